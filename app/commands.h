@@ -1,0 +1,10 @@
+#pragma once
+// Each subcommand of hrad registers itself on the top-level CLI11 app.
+
+#include <CLI/CLI.hpp>
+
+namespace hrad {
+
+void add_info_command(CLI::App& app);
+
+}  // namespace hrad

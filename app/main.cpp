@@ -1,0 +1,21 @@
+// hrad: hierarchical radiosity with information-theory refinement oracles.
+
+#include <iostream>
+
+#include "app/commands.h"
+
+int main(int argc, char** argv) {
+  CLI::App app("hrad: hierarchical radiosity with information-theory refinement oracles");
+  app.set_version_flag("--version", std::string("hrad ") + HRAD_VERSION);
+  app.require_subcommand(1);
+  hrad::add_info_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const std::exception& e) {
+    std::cerr << "hrad: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,23 @@
+#pragma once
+// VTK XML unstructured grids (.vtu) that ParaView opens as they are.
+
+#include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "solver/scene.h"
+
+namespace hrad {
+
+struct VtuOptions {
+  bool ascii = false;  // default: binary appended, zlib-compressed
+  // Run metadata, stored as string field data (name, value).
+  std::vector<std::pair<std::string, std::string>> metadata;
+};
+
+// One cell per patch (VTK_TRIANGLE or VTK_QUAD), with cell data reflectance (3), emission (3,
+// W/unit^2), area (unit^2), normal (3), patch_id and group_id. Throws naming the path on failure.
+void write_patches_vtu(const Scene& scene, const std::filesystem::path& path, const VtuOptions& options = {});
+
+}  // namespace hrad

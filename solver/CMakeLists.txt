@@ -1,0 +1,10 @@
+# The solver: scene model, ray casting, form factors, hierarchy and oracles. No VTK, no files.
+add_library(solver
+  polygon.cpp
+  scene.cpp
+  ray_caster.cpp
+  form_factor.cpp
+)
+add_library(hrad::solver ALIAS solver)
+target_include_directories(solver PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(solver PUBLIC embree TBB::tbb PRIVATE hrad_warnings)

@@ -1,0 +1,87 @@
+#include "form_factor.h"
+
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "random.h"
+#include "ray_caster.h"
+
+namespace hrad {
+
+double point_kernel(const Vec3& x, const Vec3& nx, const Vec3& y, const Vec3& ny) {
+  Vec3 d = y - x;
+  double r2 = dot(d, d);
+  double cos_x = dot(nx, d), cos_y = -dot(ny, d);  // each times r
+  if (cos_x <= 0 || cos_y <= 0 || r2 == 0) return 0;
+  return cos_x * cos_y / (std::numbers::pi * r2 * r2);
+}
+
+double point_to_polygon(const Vec3& x, const Vec3& nx, const Surface& polygon) {
+  if (dot(polygon.normal, x - polygon.shape.vertex[0]) <= 0) return 0;  // x sees its back
+
+  // Clip to x's upper hemisphere (Sutherland-Hodgman against the tangent plane).
+  Vec3 clipped[8];
+  int count = 0;
+  const auto vertices = polygon.shape.vertices();
+  for (size_t k = 0; k < vertices.size(); ++k) {
+    const Vec3& a = vertices[k];
+    const Vec3& b = vertices[(k + 1) % vertices.size()];
+    double ha = dot(nx, a - x), hb = dot(nx, b - x);
+    if (ha >= 0) clipped[count++] = a;
+    if ((ha < 0) != (hb < 0) && ha != hb) clipped[count++] = a + (b - a) * (ha / (ha - hb));
+  }
+  if (count < 3) return 0;
+
+  // Lambert: F = 1/(2 pi) sum_k gamma_k nx . unit(R_k x R_k+1), gamma_k the angle between them.
+  double sum = 0;
+  for (int k = 0; k < count; ++k) {
+    Vec3 a = clipped[k] - x, b = clipped[(k + 1) % count] - x;
+    Vec3 c = cross(a, b);
+    double c_length = length(c);
+    if (c_length == 0) continue;  // x on the edge's line: the edge subtends no area
+    double gamma = std::atan2(c_length, dot(a, b));
+    sum += gamma * dot(nx, c) / c_length;
+  }
+  return std::fabs(sum) / (2 * std::numbers::pi);
+}
+
+FormFactorEstimate estimate_form_factor(const Surface& receiver, const Surface& source, int samples,
+                                        std::uint64_t key, const RayCaster* visibility,
+                                        FormFactorMethod method) {
+  RandomStream rng(key);
+  auto on_receiver = latin_hypercube(samples, rng);
+  auto on_source = latin_hypercube(samples, rng);
+  std::vector<double> value(samples);
+  std::vector<Segment> segments;
+  segments.reserve(samples);
+  std::vector<int> segment_sample;
+  for (int k = 0; k < samples; ++k) {
+    Vec3 x = sample_point(receiver.shape, on_receiver[k].first, on_receiver[k].second);
+    Vec3 y = sample_point(source.shape, on_source[k].first, on_source[k].second);
+    double f = point_kernel(x, receiver.normal, y, source.normal);
+    if (f == 0) continue;  // facing away: no ray needed
+    value[k] = method == FormFactorMethod::point_pairs ? source.area * f
+                                                       : point_to_polygon(x, receiver.normal, source);
+    segments.push_back({x, y, receiver.patch, source.patch});
+    segment_sample.push_back(k);
+  }
+  std::vector<std::uint8_t> blocked(segments.size(), 0);
+  if (visibility) visibility->occluded(segments, blocked);
+
+  FormFactorEstimate estimate;
+  estimate.samples = samples;
+  for (size_t s = 0; s < segments.size(); ++s) {
+    if (blocked[s]) value[segment_sample[s]] = 0;
+    else ++estimate.visible;
+  }
+  double sum = 0, sum2 = 0;
+  for (double v : value) sum += v, sum2 += v * v;
+  double mean = sum / samples;
+  double variance = samples > 1 ? std::fmax(0.0, (sum2 - samples * mean * mean) / (samples - 1)) : 0;
+  estimate.value = mean;
+  estimate.standard_error = std::sqrt(variance / samples);
+  return estimate;
+}
+
+}  // namespace hrad

@@ -1,0 +1,128 @@
+#include "polygon.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace hrad {
+
+Polygon make_triangle(const Vec3& a, const Vec3& b, const Vec3& c) { return {{a, b, c, Vec3{}}, 3}; }
+Polygon make_quad(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) { return {{a, b, c, d}, 4}; }
+
+Vec3 newell_normal(std::span<const Vec3> polygon) {
+  Vec3 n;
+  for (size_t i = 0; i < polygon.size(); ++i) {
+    const Vec3& a = polygon[i];
+    const Vec3& b = polygon[(i + 1) % polygon.size()];
+    n += cross(a, b);
+  }
+  return n;
+}
+
+Surface make_surface(const Polygon& shape, int patch) {
+  return {shape, unit_normal(shape), centroid(shape), area(shape), patch};
+}
+
+double area(const Polygon& p) { return 0.5 * length(newell_normal(p.vertices())); }
+
+Vec3 unit_normal(const Polygon& p) { return normalize(newell_normal(p.vertices())); }
+
+Vec3 centroid(const Polygon& p) {
+  const Vec3& a = p.vertex[0];
+  if (p.count == 3) return (a + p.vertex[1] + p.vertex[2]) / 3.0;
+  double area0 = 0.5 * length(cross(p.vertex[1] - a, p.vertex[2] - a));
+  double area1 = 0.5 * length(cross(p.vertex[2] - a, p.vertex[3] - a));
+  Vec3 c0 = (a + p.vertex[1] + p.vertex[2]) / 3.0;
+  Vec3 c1 = (a + p.vertex[2] + p.vertex[3]) / 3.0;
+  return (c0 * area0 + c1 * area1) / (area0 + area1);
+}
+
+namespace {
+Vec3 sample_triangle(const Vec3& a, const Vec3& b, const Vec3& c, double u, double v) {
+  double su = std::sqrt(u);
+  return a * (1 - su) + b * (su * (1 - v)) + c * (su * v);
+}
+}  // namespace
+
+Vec3 sample_point(const Polygon& p, double u, double v) {
+  const Vec3& a = p.vertex[0];
+  if (p.count == 3) return sample_triangle(a, p.vertex[1], p.vertex[2], u, v);
+  double area0 = length(cross(p.vertex[1] - a, p.vertex[2] - a));
+  double area1 = length(cross(p.vertex[2] - a, p.vertex[3] - a));
+  double split = area0 / (area0 + area1);
+  if (u < split) return sample_triangle(a, p.vertex[1], p.vertex[2], u / split, v);
+  return sample_triangle(a, p.vertex[2], p.vertex[3], (u - split) / (1 - split), v);
+}
+
+std::array<Polygon, 4> subdivide(const Polygon& p) {
+  const auto& v = p.vertex;
+  if (p.count == 3) {
+    Vec3 m01 = midpoint(v[0], v[1]), m12 = midpoint(v[1], v[2]), m20 = midpoint(v[2], v[0]);
+    return {make_triangle(v[0], m01, m20), make_triangle(m01, v[1], m12),
+            make_triangle(m20, m12, v[2]), make_triangle(m01, m12, m20)};
+  }
+  Vec3 m01 = midpoint(v[0], v[1]), m12 = midpoint(v[1], v[2]);
+  Vec3 m23 = midpoint(v[2], v[3]), m30 = midpoint(v[3], v[0]);
+  Vec3 centre = (v[0] + v[1] + v[2] + v[3]) * 0.25;
+  return {make_quad(v[0], m01, centre, m30), make_quad(m01, v[1], m12, centre),
+          make_quad(centre, m12, v[2], m23), make_quad(m30, centre, m23, v[3])};
+}
+
+double planarity_deviation(std::span<const Vec3> polygon) {
+  Vec3 n = newell_normal(polygon);
+  double n_length = length(n);
+  if (n_length == 0) return 0;
+  n = n / n_length;
+  Vec3 mean;
+  for (const Vec3& p : polygon) mean += p;
+  mean = mean / static_cast<double>(polygon.size());
+  double deviation = 0, extent = 0;
+  for (size_t i = 0; i < polygon.size(); ++i) {
+    deviation = std::max(deviation, std::fabs(dot(polygon[i] - mean, n)));
+    for (size_t j = i + 1; j < polygon.size(); ++j) extent = std::max(extent, length(polygon[i] - polygon[j]));
+  }
+  return extent > 0 ? deviation / extent : 0;
+}
+
+bool is_convex(std::span<const Vec3> polygon, const Vec3& normal) {
+  const size_t n = polygon.size();
+  for (size_t i = 0; i < n; ++i) {
+    Vec3 e0 = polygon[(i + 1) % n] - polygon[i];
+    Vec3 e1 = polygon[(i + 2) % n] - polygon[(i + 1) % n];
+    if (dot(cross(e0, e1), normal) <= 0) return false;
+  }
+  return true;
+}
+
+std::vector<std::array<int, 3>> triangulate(std::span<const Vec3> polygon, const Vec3& normal) {
+  std::vector<int> remaining(polygon.size());
+  for (size_t i = 0; i < remaining.size(); ++i) remaining[i] = static_cast<int>(i);
+  auto turns_left = [&](int a, int b, int c) {
+    return dot(cross(polygon[b] - polygon[a], polygon[c] - polygon[b]), normal) > 0;
+  };
+  auto inside = [&](int p, int a, int b, int c) {
+    return dot(cross(polygon[b] - polygon[a], polygon[p] - polygon[a]), normal) >= 0 &&
+           dot(cross(polygon[c] - polygon[b], polygon[p] - polygon[b]), normal) >= 0 &&
+           dot(cross(polygon[a] - polygon[c], polygon[p] - polygon[c]), normal) >= 0;
+  };
+  std::vector<std::array<int, 3>> triangles;
+  while (remaining.size() > 3) {
+    const size_t n = remaining.size();
+    bool clipped = false;
+    for (size_t i = 0; i < n && !clipped; ++i) {
+      int a = remaining[(i + n - 1) % n], b = remaining[i], c = remaining[(i + 1) % n];
+      if (!turns_left(a, b, c)) continue;
+      bool is_ear = std::none_of(remaining.begin(), remaining.end(), [&](int p) {
+        return p != a && p != b && p != c && inside(p, a, b, c);
+      });
+      if (!is_ear) continue;
+      triangles.push_back({a, b, c});
+      remaining.erase(remaining.begin() + static_cast<std::ptrdiff_t>(i));
+      clipped = true;
+    }
+    if (!clipped) return triangles;  // not simple, or degenerate
+  }
+  if (remaining.size() == 3) triangles.push_back({remaining[0], remaining[1], remaining[2]});
+  return triangles;
+}
+
+}  // namespace hrad

@@ -1,0 +1,57 @@
+#pragma once
+// Planar convex polygons of 3 or 4 vertices (the shape of every patch and element), and the
+// helpers that turn arbitrary input polygons into them.
+
+#include <array>
+#include <span>
+#include <vector>
+
+#include "vec3.h"
+
+namespace hrad {
+
+struct Polygon {
+  std::array<Vec3, 4> vertex{};
+  int count = 0;  // 3 (triangle) or 4 (quad); vertices counter-clockwise about the normal
+
+  std::span<const Vec3> vertices() const { return {vertex.data(), static_cast<size_t>(count)}; }
+};
+
+// A polygon with the quantities every form factor needs, computed once.
+struct Surface {
+  Polygon shape;
+  Vec3 normal;  // unit
+  Vec3 centroid;
+  double area = 0;
+  int patch = -1;  // the scene patch it lies on; visibility ignores hits on it
+};
+
+Surface make_surface(const Polygon& shape, int patch = -1);
+
+Polygon make_triangle(const Vec3& a, const Vec3& b, const Vec3& c);
+Polygon make_quad(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
+
+// Newell's normal of a closed polygon: its length is twice the area of a planar polygon.
+Vec3 newell_normal(std::span<const Vec3> polygon);
+double area(const Polygon& p);
+Vec3 unit_normal(const Polygon& p);
+Vec3 centroid(const Polygon& p);  // area centroid
+
+// Uniform area sampling: (u, v) in [0,1)^2 maps to a point with density 1/area. A quad is two
+// triangles, chosen by u in proportion to their areas, so that stratification in (u, v) carries
+// over to the surface.
+Vec3 sample_point(const Polygon& p, double u, double v);
+
+// Regular subdivision into 4 by the edge midpoints (a quad also by its centre): the children
+// keep the parent's orientation and tile it exactly.
+std::array<Polygon, 4> subdivide(const Polygon& p);
+
+// Largest distance of a vertex from the polygon's mean plane, relative to its longest diagonal.
+double planarity_deviation(std::span<const Vec3> polygon);
+bool is_convex(std::span<const Vec3> polygon, const Vec3& normal);
+
+// Ear-clipping triangulation of a simple planar polygon: indices into polygon, counter-clockwise
+// about normal. Returns fewer than n-2 triangles only for degenerate input.
+std::vector<std::array<int, 3>> triangulate(std::span<const Vec3> polygon, const Vec3& normal);
+
+}  // namespace hrad

@@ -1,0 +1,123 @@
+#include "scene.h"
+
+#include <cmath>
+#include <sstream>
+
+namespace hrad {
+
+namespace {
+
+std::string located(const std::string& origin, const std::string& message) {
+  return origin.empty() ? message : origin + ": " + message;
+}
+
+bool valid_reflectance(double rho) { return rho >= 0 && rho < 1; }  // false for NaN too
+bool valid_emission(double e) { return e >= 0 && std::isfinite(e); }
+
+void check_material(const Material& m) {
+  const Rgb& rho = m.reflectance;
+  if (!valid_reflectance(rho.r) || !valid_reflectance(rho.g) || !valid_reflectance(rho.b)) {
+    std::ostringstream s;
+    s << "material '" << m.name << "': reflectance (" << rho.r << ", " << rho.g << ", " << rho.b
+      << ") must be in [0, 1) per channel (rho >= 1 creates energy)";
+    throw SceneError(located(m.origin, s.str()));
+  }
+  const Rgb& e = m.emission;
+  if (!valid_emission(e.r) || !valid_emission(e.g) || !valid_emission(e.b))
+    throw SceneError(located(m.origin, "material '" + m.name + "': emission must be finite and >= 0"));
+}
+
+// Appends the patches of one face: planar convex triangles and quads as they are, others split.
+void add_face(const InputFace& face, const SceneBuildOptions& options, Scene& scene) {
+  const auto& v = face.vertices;
+  auto add = [&](const Polygon& shape) {
+    double a = area(shape);
+    double extent = 0;
+    for (const Vec3& p : shape.vertices()) extent = std::fmax(extent, length(p - shape.vertex[0]));
+    if (!(a > 1e-12 * extent * extent)) return false;  // zero area, or a point
+    Patch patch{make_surface(shape, static_cast<int>(scene.patches.size()))};
+    patch.material = face.material;
+    patch.group = face.group;
+    scene.patches.push_back(patch);
+    return true;
+  };
+  const size_t before = scene.patches.size();
+  if (v.size() == 3) {
+    add(make_triangle(v[0], v[1], v[2]));
+  } else if (v.size() == 4 && planarity_deviation(v) <= options.planarity_tolerance &&
+             is_convex(v, newell_normal(v))) {
+    add(make_quad(v[0], v[1], v[2], v[3]));
+  } else if (v.size() == 4) {
+    Vec3 n = newell_normal(v);
+    if (!is_convex(v, n)) {
+      for (auto t : triangulate(v, n)) add(make_triangle(v[t[0]], v[t[1]], v[t[2]]));
+    } else if (length(v[2] - v[0]) <= length(v[3] - v[1])) {
+      // Not planar: split along the shorter diagonal, where the two triangles fold least.
+      add(make_triangle(v[0], v[1], v[2]));
+      add(make_triangle(v[0], v[2], v[3]));
+    } else {
+      add(make_triangle(v[1], v[2], v[3]));
+      add(make_triangle(v[1], v[3], v[0]));
+    }
+    if (scene.patches.size() > before) ++scene.split_quads;
+  } else {
+    for (auto t : triangulate(v, newell_normal(v))) add(make_triangle(v[t[0]], v[t[1]], v[t[2]]));
+    if (scene.patches.size() > before) ++scene.triangulated_polygons;
+  }
+  if (scene.patches.size() == before) ++scene.dropped_faces;
+}
+
+}  // namespace
+
+Scene build_scene(SceneInput input, const SceneBuildOptions& options) {
+  Scene scene;
+  scene.materials = std::move(input.materials);
+  scene.groups = std::move(input.groups);
+  scene.camera = input.camera;
+  if (scene.groups.empty()) scene.groups.push_back("default");
+  for (const Material& m : scene.materials) check_material(m);
+
+  scene.input_faces = static_cast<int>(input.faces.size());
+  for (const InputFace& face : input.faces) {
+    if (face.vertices.size() < 3) throw SceneError(located(face.origin, "face with fewer than 3 vertices"));
+    for (const Vec3& p : face.vertices)
+      if (!is_finite(p)) throw SceneError(located(face.origin, "face has a NaN or infinite coordinate"));
+    if (face.material < 0 || static_cast<size_t>(face.material) >= scene.materials.size())
+      throw SceneError(located(face.origin, "face refers to an undefined material"));
+    if (face.group < 0 || static_cast<size_t>(face.group) >= scene.groups.size())
+      throw SceneError(located(face.origin, "face refers to an undefined group"));
+    add_face(face, options, scene);
+  }
+
+  for (const Patch& p : scene.patches) {
+    scene.total_area += p.area;
+    const Rgb& e = scene.material(p).emission;
+    scene.emitted_power += e * p.area;
+    if (!is_black(e)) ++scene.emitter_count;
+    for (const Vec3& q : p.shape.vertices()) scene.bounds.extend(q);
+  }
+  if (scene.patches.empty()) throw SceneError(located(input.name, "scene has no faces of non-zero area"));
+  if (options.require_emitter && scene.emitter_count == 0)
+    throw SceneError(located(input.name, "scene has no emitter (no face has a material with Ke > 0)"));
+  return scene;
+}
+
+std::string describe(const Scene& scene) {
+  std::ostringstream s;
+  s.precision(9);
+  const Box& b = scene.bounds;
+  s << "faces           " << scene.input_faces << "\n"
+    << "patches         " << scene.patches.size() << " (" << scene.split_quads
+    << " quads split into triangles, " << scene.triangulated_polygons << " polygons triangulated)\n"
+    << "dropped faces   " << scene.dropped_faces << " (zero area)\n"
+    << "emitters        " << scene.emitter_count << "\n"
+    << "materials       " << scene.materials.size() << "\n"
+    << "total area A_T  " << scene.total_area << "\n"
+    << "emitted power   " << scene.emitted_power.r << " " << scene.emitted_power.g << " "
+    << scene.emitted_power.b << "\n"
+    << "bounding box    (" << b.lower.x << ", " << b.lower.y << ", " << b.lower.z << ") - ("
+    << b.upper.x << ", " << b.upper.y << ", " << b.upper.z << ")\n";
+  return s.str();
+}
+
+}  // namespace hrad

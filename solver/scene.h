@@ -1,0 +1,88 @@
+#pragma once
+// The scene model: planar convex patches with a diffuse material. Lengths are in scene units,
+// areas in units^2, radiosity and emission in W/units^2, power in W.
+
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "polygon.h"
+#include "rgb.h"
+
+namespace hrad {
+
+struct Material {
+  std::string name;
+  Rgb reflectance;     // rho per channel, each in [0, 1)
+  Rgb emission;        // emitted radiosity E = pi * L_e
+  std::string origin;  // where it was defined ("file:line"), for error messages
+};
+
+// The normal of a patch is the side that emits and receives.
+struct Patch : Surface {
+  int material = 0;
+  int group = 0;  // index into Scene::groups (OBJ object or group name)
+};
+
+struct Camera {
+  Vec3 eye;
+  Vec3 direction{0, 0, 1};
+  Vec3 up{0, 1, 0};
+  double vertical_fov_degrees = 40;
+};
+
+// A polygon as read from a file, before it becomes patches.
+struct InputFace {
+  std::vector<Vec3> vertices;  // counter-clockwise seen from the side it faces
+  int material = 0;
+  int group = 0;
+  std::string origin;
+};
+
+struct SceneInput {
+  std::string name;  // prefixes errors about the scene as a whole
+  std::vector<InputFace> faces;
+  std::vector<Material> materials;
+  std::vector<std::string> groups;
+  std::optional<Camera> camera;
+};
+
+struct SceneBuildOptions {
+  // A quad whose vertices leave its mean plane by more than this fraction of its longest
+  // diagonal is split into two triangles.
+  double planarity_tolerance = 1e-3;
+  bool require_emitter = true;
+};
+
+struct Scene {
+  std::vector<Patch> patches;
+  std::vector<Material> materials;
+  std::vector<std::string> groups;
+  std::optional<Camera> camera;
+
+  double total_area = 0;  // A_T
+  Rgb emitted_power;      // sum of E * A
+  Box bounds;
+  int emitter_count = 0;  // patches with non-zero emission
+
+  int input_faces = 0;
+  int dropped_faces = 0;          // zero area
+  int split_quads = 0;            // not planar within tolerance, or not convex
+  int triangulated_polygons = 0;  // more than four vertices
+
+  const Material& material(const Patch& p) const { return materials[static_cast<size_t>(p.material)]; }
+};
+
+// Thrown for input the solver cannot model; the message names the origin of the offending face
+// or material.
+struct SceneError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+Scene build_scene(SceneInput input, const SceneBuildOptions& options = {});
+
+// One line per fact, as `hrad info` prints it.
+std::string describe(const Scene& scene);
+
+}  // namespace hrad

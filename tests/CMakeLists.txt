@@ -1,0 +1,23 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_executable(hrad_tests
+  support.cpp
+  polygon_test.cpp
+  scene_test.cpp
+  obj_reader_test.cpp
+  form_factor_test.cpp
+  ray_caster_test.cpp
+  vtu_writer_test.cpp
+  cli_test.cpp
+  display_test.cpp
+)
+target_link_libraries(hrad_tests PRIVATE
+  hrad::app GTest::gtest GTest::gmock GTest::gtest_main hrad_warnings
+  VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
+target_compile_definitions(hrad_tests PRIVATE
+  HRAD_EXECUTABLE="$<TARGET_FILE:hrad>"
+  HRAD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  HRAD_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+add_dependencies(hrad_tests hrad)
+gtest_discover_tests(hrad_tests DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,138 @@
+// The hrad executable: its output on the Cornell box, and a clear message with a non-zero exit
+// for every kind of bad input.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "tests/support.h"
+
+namespace hrad {
+namespace {
+
+using test::run_hrad;
+using testing::HasSubstr;
+
+const std::string cornell = std::string(HRAD_SOURCE_DIR) + "/data/cornell_box.obj";
+
+TEST(Cli, InfoOnTheCornellBox) {
+  auto r = run_hrad({"info", cornell});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("faces           16\n"));
+  EXPECT_THAT(r.out, HasSubstr("patches         17 "));
+  EXPECT_THAT(r.out, HasSubstr("emitters        1\n"));
+  // pi * (17, 12, 4) * 130 * 105
+  EXPECT_THAT(r.out, HasSubstr("emitted power   729006.575 514592.877 171530.959\n"));
+  EXPECT_THAT(r.out, HasSubstr("dropped faces   0"));
+}
+
+TEST(Cli, EmbeddedSceneIsTheDefault) {
+  auto r = run_hrad({"info"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("patches         17 "));
+}
+
+TEST(Cli, VersionAndHelp) {
+  auto v = run_hrad({"--version"});
+  EXPECT_EQ(v.exit_code, 0);
+  EXPECT_THAT(v.out, HasSubstr("hrad " HRAD_VERSION));
+  auto h = run_hrad({"info", "--help"});
+  EXPECT_EQ(h.exit_code, 0);
+  EXPECT_THAT(h.out, HasSubstr("--vtu"));
+  EXPECT_NE(run_hrad({}).exit_code, 0);  // a subcommand is required
+  EXPECT_NE(run_hrad({"frobnicate"}).exit_code, 0);
+}
+
+TEST(Cli, WritesThePatchesAsVtu) {
+  test::TempDir dir;
+  auto out = dir.path() / "sub" / "patches.vtu";
+  auto r = run_hrad({"info", cornell, "-o", out.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(std::filesystem::is_regular_file(out));
+}
+
+TEST(Cli, UnwritableOutputFailsBeforeReadingAndLeavesNothing) {
+  test::TempDir dir;
+  std::filesystem::permissions(dir.path(), std::filesystem::perms::owner_read | std::filesystem::perms::owner_exec);
+  if (::geteuid() == 0) {
+    // root writes anywhere: make the output's parent a file instead.
+    std::filesystem::permissions(dir.path(), std::filesystem::perms::owner_all);
+    dir.write("blocker", "");
+    auto r = run_hrad({"info", cornell, "-o", (dir.path() / "blocker" / "p.vtu").string()});
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_THAT(r.err, HasSubstr("blocker"));
+    return;
+  }
+  auto r = run_hrad({"info", cornell, "-o", (dir.path() / "p.vtu").string()});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_THAT(r.err, HasSubstr("not writable"));
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "p.vtu"));
+}
+
+struct BadInput {
+  const char* name;
+  const char* obj;
+  const char* mtl;
+  const char* expected;  // the message after "hrad: error: <dir>/"
+  friend void PrintTo(const BadInput& b, std::ostream* os) { *os << b.name; }
+};
+
+class CliBadInput : public testing::TestWithParam<BadInput> {};
+
+constexpr const char* lamp_mtl = "newmtl lamp\nKd 0.5 0.5 0.5\nKe 1 1 1\n";
+constexpr const char* triangle = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+
+TEST_P(CliBadInput, NamesFileAndLineAndExitsNonZero) {
+  const BadInput& bad = GetParam();
+  test::TempDir dir;
+  dir.write("scene.mtl", bad.mtl);
+  auto obj = dir.write("scene.obj", bad.obj);
+  auto r = run_hrad({"info", obj.string()});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.out, "");
+  EXPECT_THAT(r.err, HasSubstr("hrad: error: " + dir.path().string() + "/" + bad.expected));
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Obj, CliBadInput,
+    testing::Values(
+        BadInput{"malformed_vertex", "mtllib scene.mtl\nusemtl lamp\nv 0 0\n", lamp_mtl,
+                 "scene.obj:3: a vertex needs 3 coordinates"},
+        BadInput{"not_a_number", "v 0 zero 0\n", lamp_mtl, "scene.obj:1: 'zero' is not a number"},
+        BadInput{"malformed_face", "mtllib scene.mtl\nusemtl lamp\nv 0 0 0\nf 1 2\n", lamp_mtl,
+                 "scene.obj:4: a face needs at least 3 vertices"},
+        BadInput{"bad_face_token", "v 0 0 0\nf 1 a 3\n", lamp_mtl, "scene.obj:2: 'a' is not a vertex reference"},
+        BadInput{"unknown_statement", "v 0 0 0\nvx 1 2\n", lamp_mtl, "scene.obj:2: unknown statement 'vx'"},
+        BadInput{"index_out_of_range", "mtllib scene.mtl\nusemtl lamp\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n",
+                 lamp_mtl, "scene.obj:6: vertex index 4 is out of range"},
+        BadInput{"nan_coordinate", "v 0 0 0\nv nan 0 0\n", lamp_mtl, "scene.obj:2: vertex has a NaN or infinite coordinate"},
+        BadInput{"inf_coordinate", "v 0 0 0\nv 1 0 0\nv 0 inf 0\n", lamp_mtl,
+                 "scene.obj:3: vertex has a NaN or infinite coordinate"},
+        BadInput{"kd_one", "mtllib scene.mtl\n", "newmtl lamp\nKe 1 1 1\nKd 0.5 1.0 0.5\n",
+                 "scene.mtl:3: material 'lamp': Kd components must be in [0, 1)"},
+        BadInput{"kd_negative", "mtllib scene.mtl\n", "# materials\nnewmtl lamp\nKd -0.1 0.5 0.5\n",
+                 "scene.mtl:3: material 'lamp': Kd components must be in [0, 1)"},
+        BadInput{"undefined_material", "usemtl nothing\n", lamp_mtl, "scene.obj:1: material 'nothing' is not defined"},
+        BadInput{"missing_mtl", "mtllib other.mtl\n", lamp_mtl, "scene.obj:1: cannot open material library 'other.mtl'"},
+        BadInput{"no_emitter", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", lamp_mtl,
+                 "scene.obj: scene has no emitter"},
+        BadInput{"no_faces", triangle, lamp_mtl, "scene.obj: no faces"}),
+    [](const auto& info) { return std::string(info.param.name); });
+
+TEST(Cli, MissingFile) {
+  auto r = run_hrad({"info", "/nonexistent/scene.obj"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_THAT(r.err, HasSubstr("hrad: error: /nonexistent/scene.obj: no such file"));
+}
+
+TEST(Cli, UnknownFormat) {
+  test::TempDir dir;
+  auto f = dir.write("scene.xyz", "");
+  auto r = run_hrad({"info", f.string()});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_THAT(r.err, HasSubstr("unknown scene format '.xyz'"));
+}
+
+}  // namespace
+}  // namespace hrad

@@ -1,0 +1,190 @@
+// Form factors against closed forms (Howell's catalogue) and the identities every form factor
+// obeys: reciprocity and row sums of one in a closed enclosure.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "solver/form_factor.h"
+#include "solver/random.h"
+#include "solver/ray_caster.h"
+#include "tests/support.h"
+
+namespace hrad {
+namespace {
+
+using std::atan;
+using std::log;
+using std::numbers::pi;
+using std::sqrt;
+using test::rectangle;
+
+// Two directly opposed parallel a x b rectangles at distance c.
+double parallel_rectangles(double a, double b, double c) {
+  double X = a / c, Y = b / c;
+  return 2 / (pi * X * Y) *
+         (log(sqrt((1 + X * X) * (1 + Y * Y) / (1 + X * X + Y * Y))) +
+          X * sqrt(1 + Y * Y) * atan(X / sqrt(1 + Y * Y)) + Y * sqrt(1 + X * X) * atan(Y / sqrt(1 + X * X)) -
+          X * atan(X) - Y * atan(Y));
+}
+
+// From a w x l rectangle to an h x l rectangle sharing its edge of length l, at right angles.
+double perpendicular_rectangles(double w, double h, double l) {
+  double W = w / l, H = h / l, W2 = W * W, H2 = H * H, S = W2 + H2;
+  double log_term = log((1 + W2) * (1 + H2) / (1 + S)) + W2 * log(W2 * (1 + S) / ((1 + W2) * S)) +
+                    H2 * log(H2 * (1 + S) / ((1 + H2) * S));
+  return (W * atan(1 / W) + H * atan(1 / H) - sqrt(S) * atan(1 / sqrt(S)) + 0.25 * log_term) / (pi * W);
+}
+
+// From a differential area to a parallel a x b rectangle at distance c, one corner above it.
+double point_to_corner_rectangle(double a, double b, double c) {
+  double A = a / c, B = b / c;
+  return (A / sqrt(1 + A * A) * atan(B / sqrt(1 + A * A)) + B / sqrt(1 + B * B) * atan(A / sqrt(1 + B * B))) /
+         (2 * pi);
+}
+
+TEST(PointKernel, FacingPointsAndBackFaces) {
+  Vec3 up{0, 0, 1}, down{0, 0, -1};
+  EXPECT_DOUBLE_EQ(point_kernel({0, 0, 0}, up, {0, 0, 2}, down), 1 / (pi * 4));
+  EXPECT_EQ(point_kernel({0, 0, 0}, up, {0, 0, 2}, up), 0);     // receiver sees the source's back
+  EXPECT_EQ(point_kernel({0, 0, 0}, down, {0, 0, 2}, down), 0); // source behind the receiver
+  // cos 45 * cos 45 / (pi r^2), r^2 = 2
+  EXPECT_NEAR(point_kernel({0, 0, 0}, up, {1, 0, 1}, down), 0.5 / (pi * 2), 1e-15);
+}
+
+TEST(PointToPolygon, MatchesParallelRectangleClosedForm) {
+  for (auto [a, b, c] : {std::tuple{1.0, 1.0, 1.0}, {2.0, 0.5, 1.0}, {0.1, 3.0, 0.7}, {5.0, 5.0, 0.01}}) {
+    Surface r = make_surface(rectangle(2, c, 0, a, 0, b, true));  // faces down towards the origin
+    EXPECT_NEAR(point_to_polygon({0, 0, 0}, {0, 0, 1}, r), point_to_corner_rectangle(a, b, c), 1e-9)
+        << a << " " << b << " " << c;
+  }
+  // A point under the middle sees four corner rectangles.
+  Surface centred = make_surface(rectangle(2, 1, -1, 1, -2, 2, true));
+  EXPECT_NEAR(point_to_polygon({0, 0, 0}, {0, 0, 1}, centred), 4 * point_to_corner_rectangle(1, 2, 1), 1e-9);
+}
+
+TEST(PointToPolygon, ZeroFromBehindAndBelow) {
+  Surface facing_up = make_surface(rectangle(2, 1, 0, 1, 0, 1));
+  EXPECT_EQ(point_to_polygon({0, 0, 0}, {0, 0, 1}, facing_up), 0);  // the back of the polygon
+  Surface below = make_surface(rectangle(2, -1, 0, 1, 0, 1));
+  EXPECT_EQ(point_to_polygon({0, 0, 0}, {0, 0, 1}, below), 0);  // under the tangent plane
+}
+
+// Inside a closed box, whatever the normal, the hemisphere is covered exactly once: this
+// exercises the clipping of faces that straddle the tangent plane.
+TEST(PointToPolygon, SumsToOneInsideAClosedBoxForAnyNormal) {
+  std::vector<Surface> faces;
+  for (const Polygon& p : test::cube_faces(1)) faces.push_back(make_surface(p));
+  RandomStream rng(42);
+  for (int trial = 0; trial < 200; ++trial) {
+    Vec3 x{0.05 + 0.9 * rng.next(), 0.05 + 0.9 * rng.next(), 0.05 + 0.9 * rng.next()};
+    double z = 2 * rng.next() - 1, phi = 2 * pi * rng.next(), s = sqrt(1 - z * z);
+    Vec3 n{s * std::cos(phi), s * std::sin(phi), z};
+    double sum = 0;
+    for (const Surface& f : faces) sum += point_to_polygon(x, n, f);
+    EXPECT_NEAR(sum, 1, 1e-9);
+  }
+}
+
+struct McCase {
+  FormFactorMethod method;
+  const char* name;
+  friend void PrintTo(const McCase& c, std::ostream* os) { *os << c.name; }
+};
+
+class FormFactorMonteCarlo : public testing::TestWithParam<McCase> {};
+
+// Each Monte Carlo check: within 4 of the estimator's own standard errors, and that standard
+// error small enough for the check to mean something.
+void expect_within_4_sigma(const FormFactorEstimate& e, double exact, double max_relative_error) {
+  EXPECT_NEAR(e.value, exact, 4 * e.standard_error) << "standard error " << e.standard_error;
+  EXPECT_LT(e.standard_error, max_relative_error * exact);
+}
+
+TEST_P(FormFactorMonteCarlo, ParallelSquares) {
+  Surface lower = make_surface(rectangle(2, 0, 0, 1, 0, 1));
+  Surface upper = make_surface(rectangle(2, 1, 0, 1, 0, 1, true));
+  auto e = estimate_form_factor(lower, upper, 20000, 7, nullptr, GetParam().method);
+  expect_within_4_sigma(e, parallel_rectangles(1, 1, 1), 0.01);
+  EXPECT_EQ(e.visible, e.samples);
+}
+
+TEST_P(FormFactorMonteCarlo, PerpendicularRectanglesSharingAnEdge) {
+  // Floor w x l (x in [0,w], y in [0,l]) and wall h x l at x = 0 above it.
+  const double w = 1, h = 2, l = 1.5;
+  Surface floor = make_surface(rectangle(2, 0, 0, w, 0, l));
+  Surface wall = make_surface(rectangle(0, 0, 0, l, 0, h));
+  auto e = estimate_form_factor(floor, wall, 40000, 11, nullptr, GetParam().method);
+  expect_within_4_sigma(e, perpendicular_rectangles(w, h, l), 0.02);
+}
+
+TEST_P(FormFactorMonteCarlo, Reciprocity) {
+  Surface a = make_surface(rectangle(2, 0, 0, 2, 0, 1));
+  Surface b = make_surface(make_triangle({0.5, 0.2, 1.5}, {2.5, 1.0, 0.8}, {0.0, 1.5, 0.9}));
+  if (dot(b.normal, a.centroid - b.centroid) < 0) b = make_surface(make_triangle({0.5, 0.2, 1.5}, {0.0, 1.5, 0.9}, {2.5, 1.0, 0.8}));
+  auto ab = estimate_form_factor(a, b, 40000, 3, nullptr, GetParam().method);
+  auto ba = estimate_form_factor(b, a, 40000, 4, nullptr, GetParam().method);
+  double sigma = std::hypot(a.area * ab.standard_error, b.area * ba.standard_error);
+  EXPECT_NEAR(a.area * ab.value, b.area * ba.value, 4 * sigma);
+  EXPECT_LT(sigma, 0.02 * a.area * ab.value);
+}
+
+// Row sums over the faces of an empty cube, with visibility: no line may be blocked (no
+// self-hits), and the sum is one. Within 4 sigma only for point_to_polygon: next to the shared
+// edges F(x,y) ~ 1/r^2 has infinite variance, so the point-pair estimate converges more slowly
+// than its sample variance claims (error ~ N^-1/3); it is held to 3% instead.
+double row_sum_error_bound(FormFactorMethod method, double sigma) {
+  return method == FormFactorMethod::point_to_polygon ? 4 * sigma : 0.03;
+}
+
+TEST_P(FormFactorMonteCarlo, RowsSumToOneInAClosedBoxWithVisibility) {
+  std::vector<test::TestFace> faces;
+  for (const Polygon& p : test::cube_faces(2)) faces.push_back({p, {0.5, 0.5, 0.5}, {}});
+  Scene scene = test::make_scene(faces);
+  RayCaster caster(scene);
+  const int samples = GetParam().method == FormFactorMethod::point_pairs ? 100000 : 20000;
+  for (size_t i = 0; i < scene.patches.size(); ++i) {
+    double sum = 0, variance = 0;
+    for (size_t j = 0; j < scene.patches.size(); ++j) {
+      if (i == j) continue;
+      auto e = estimate_form_factor(scene.patches[i], scene.patches[j], samples, stream_key(1, i, j), &caster,
+                                    GetParam().method);
+      EXPECT_EQ(e.visible, e.samples) << "a face of an empty box hid another (self-hit)";
+      sum += e.value;
+      variance += e.standard_error * e.standard_error;
+    }
+    EXPECT_NEAR(sum, 1, row_sum_error_bound(GetParam().method, sqrt(variance))) << "face " << i;
+    EXPECT_LT(sqrt(variance), 0.02);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Methods, FormFactorMonteCarlo,
+                         testing::Values(McCase{FormFactorMethod::point_pairs, "point_pairs"},
+                                         McCase{FormFactorMethod::point_to_polygon, "point_to_polygon"}),
+                         [](const auto& info) { return std::string(info.param.name); });
+
+TEST(FormFactorVisibility, ABlockerBetweenTwoSquaresHidesThem) {
+  Scene scene = test::make_scene({{rectangle(2, 0, 0, 1, 0, 1), {0.5, 0.5, 0.5}, {}},
+                                  {rectangle(2, 2, 0, 1, 0, 1, true), {0.5, 0.5, 0.5}, {}},
+                                  {rectangle(2, 1, -5, 6, -5, 6), {0.5, 0.5, 0.5}, {}}});
+  RayCaster caster(scene);
+  auto blocked = estimate_form_factor(scene.patches[0], scene.patches[1], 1000, 5, &caster);
+  EXPECT_EQ(blocked.value, 0);
+  EXPECT_EQ(blocked.visible, 0);
+  auto free = estimate_form_factor(scene.patches[0], scene.patches[1], 1000, 5, nullptr);
+  EXPECT_GT(free.value, 0);
+}
+
+TEST(FormFactorVisibility, SameKeySameEstimate) {
+  Surface a = make_surface(rectangle(2, 0, 0, 1, 0, 1));
+  Surface b = make_surface(rectangle(2, 1, 0, 1, 0, 1, true));
+  auto e1 = estimate_form_factor(a, b, 10, 99, nullptr);
+  auto e2 = estimate_form_factor(a, b, 10, 99, nullptr);
+  auto e3 = estimate_form_factor(a, b, 10, 100, nullptr);
+  EXPECT_EQ(e1.value, e2.value);
+  EXPECT_NE(e1.value, e3.value);
+}
+
+}  // namespace
+}  // namespace hrad

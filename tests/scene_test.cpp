@@ -1,0 +1,88 @@
+#include <gtest/gtest.h>
+
+#include <numbers>
+
+#include "io/scene_reader.h"
+#include "tests/support.h"
+
+namespace hrad {
+namespace {
+
+TEST(CornellBox, FacesPatchesAndEmittedPower) {
+  Scene scene = read_scene("cornell_box");
+  EXPECT_EQ(scene.input_faces, 16);
+  // The left wall is 3 mm out of plane over 559 mm (0.4% of its diagonal, above the 0.1%
+  // tolerance), so it becomes two triangles: 17 patches.
+  EXPECT_EQ(scene.split_quads, 1);
+  EXPECT_EQ(scene.patches.size(), 17u);
+  EXPECT_EQ(scene.emitter_count, 1);
+  const double light_area = 130 * 105;
+  const double pi = std::numbers::pi;
+  EXPECT_NEAR(scene.emitted_power.r, pi * 17 * light_area, 1e-6);
+  EXPECT_NEAR(scene.emitted_power.g, pi * 12 * light_area, 1e-6);
+  EXPECT_NEAR(scene.emitted_power.b, pi * 4 * light_area, 1e-6);
+  EXPECT_EQ(scene.dropped_faces, 0);
+  ASSERT_TRUE(scene.camera.has_value());
+  EXPECT_DOUBLE_EQ(scene.camera->eye.z, -800);
+  EXPECT_DOUBLE_EQ(scene.camera->vertical_fov_degrees, 39.3);
+  EXPECT_DOUBLE_EQ(scene.bounds.upper.y, 548.8);
+}
+
+TEST(CornellBox, NormalsFaceIntoTheRoomOrOutOfTheBlocks) {
+  Scene scene = read_scene("cornell_box");
+  const Vec3 room_centre{278, 274.4, 279.6};
+  for (const Patch& p : scene.patches) {
+    const std::string& group = scene.groups[p.group];
+    Vec3 centre = room_centre;
+    double sign = 1;  // room faces point towards the room's centre
+    if (group == "short_block") centre = {186, 82.5, 168.5}, sign = -1;
+    if (group == "tall_block") centre = {368.5, 165, 351.5}, sign = -1;
+    EXPECT_GT(sign * dot(p.normal, centre - p.centroid), 0) << group;
+    if (group == "light") {
+      EXPECT_DOUBLE_EQ(p.normal.y, -1);
+    }
+  }
+}
+
+TEST(SceneBuild, KeepsPlanarConvexQuadsAndSplitsTheRest) {
+  SceneInput input;
+  input.materials.push_back({"lamp", {0.5, 0.5, 0.5}, {1, 1, 1}, ""});
+  auto face = [&](std::vector<Vec3> v) { input.faces.push_back({std::move(v), 0, 0, "f"}); };
+  face({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}});              // planar convex quad
+  face({{0, 0, 0}, {1, 0, 0}, {1, 1, 0.2}, {0, 1, 0}});            // bent: two triangles
+  face({{0, 0, 0}, {2, 0, 0}, {0.5, 0.5, 0}, {0, 2, 0}});          // dart: two triangles
+  face({{0, 0, 0}, {2, 0, 0}, {3, 1, 0}, {1, 2, 0}, {-1, 1, 0}});  // pentagon: three
+  face({{0, 0, 0}, {1, 1, 1}, {2, 2, 2}});                         // zero area: dropped
+  Scene scene = build_scene(input);
+  EXPECT_EQ(scene.patches.size(), 1u + 2 + 2 + 3);
+  EXPECT_EQ(scene.patches[0].shape.count, 4);
+  EXPECT_EQ(scene.split_quads, 2);
+  EXPECT_EQ(scene.triangulated_polygons, 1);
+  EXPECT_EQ(scene.dropped_faces, 1);
+  EXPECT_EQ(scene.input_faces, 5);
+}
+
+TEST(SceneBuild, RejectsWhatCannotBeModelled) {
+  auto build = [](Rgb rho, Rgb emission, Vec3 corner = {1, 1, 0}) {
+    SceneInput input;
+    input.name = "s.obj";
+    input.materials.push_back({"m", rho, emission, "s.mtl:3"});
+    input.faces.push_back({{{0, 0, 0}, {1, 0, 0}, corner}, 0, 0, "s.obj:7"});
+    return build_scene(input);
+  };
+  EXPECT_NO_THROW(build({0.5, 0.5, 0.5}, {1, 0, 0}));
+  EXPECT_THROW(build({1.0, 0.5, 0.5}, {1, 0, 0}), SceneError);
+  EXPECT_THROW(build({0.5, -0.1, 0.5}, {1, 0, 0}), SceneError);
+  EXPECT_THROW(build({0.5, 0.5, NAN}, {1, 0, 0}), SceneError);
+  EXPECT_THROW(build({0.5, 0.5, 0.5}, {-1, 0, 0}), SceneError);
+  EXPECT_THROW(build({0.5, 0.5, 0.5}, {1, 0, 0}, {NAN, 1, 0}), SceneError);
+  try {
+    build({0.5, 0.5, 0.5}, {0, 0, 0});
+    FAIL() << "a scene without emitter was accepted";
+  } catch (const SceneError& e) {
+    EXPECT_STREQ(e.what(), "s.obj: scene has no emitter (no face has a material with Ke > 0)");
+  }
+}
+
+}  // namespace
+}  // namespace hrad
