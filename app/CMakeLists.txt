@@ -1,6 +1,7 @@
 # The hrad command line: wires solver/, io/ and vis/ together.
 add_library(app
   info_command.cpp
+  solve_command.cpp
 )
 add_library(hrad::app ALIAS app)
 target_include_directories(app PUBLIC ${PROJECT_SOURCE_DIR})

@@ -6,5 +6,6 @@
 namespace hrad {
 
 void add_info_command(CLI::App& app);
+void add_solve_command(CLI::App& app);
 
 }  // namespace hrad

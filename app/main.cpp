@@ -9,6 +9,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("hrad ") + HRAD_VERSION);
   app.require_subcommand(1);
   hrad::add_info_command(app);
+  hrad::add_solve_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -16,11 +16,11 @@ add_library(io
   scene_reader.cpp
   atomic_file.cpp
   vtu_writer.cpp
+  solution_writer.cpp
   ${embedded_source}
 )
 add_library(hrad::io ALIAS io)
 target_include_directories(io PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(io
-  PUBLIC hrad::solver
-  PRIVATE hrad_warnings OpenMeshCore
-          VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
+  PUBLIC hrad::solver VTK::CommonCore VTK::CommonDataModel
+  PRIVATE hrad_warnings OpenMeshCore VTK::IOXML)

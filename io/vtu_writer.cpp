@@ -18,8 +18,6 @@
 
 namespace hrad {
 
-namespace {
-
 vtkNew<vtkDoubleArray> make_array(const char* name, int components, vtkIdType tuples) {
   vtkNew<vtkDoubleArray> a;
   a->SetName(name);
@@ -54,8 +52,6 @@ void write_grid(vtkUnstructuredGrid* grid, const std::filesystem::path& path, co
       throw std::runtime_error(path.string() + ": cannot write VTK file");
   });
 }
-
-}  // namespace
 
 void write_patches_vtu(const Scene& scene, const std::filesystem::path& path, const VtuOptions& options) {
   vtkNew<vtkUnstructuredGrid> grid;

@@ -1,12 +1,18 @@
 #pragma once
 // VTK XML unstructured grids (.vtu) that ParaView opens as they are.
 
+#include <vtkDoubleArray.h>
+#include <vtkNew.h>
+
 #include <filesystem>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "solver/scene.h"
+
+class vtkFieldData;
+class vtkUnstructuredGrid;
 
 namespace hrad {
 
@@ -18,6 +24,11 @@ struct VtuOptions {
 
 // One cell per patch (VTK_TRIANGLE or VTK_QUAD), with cell data reflectance (3), emission (3,
 // W/unit^2), area (unit^2), normal (3), patch_id and group_id. Throws naming the path on failure.
+vtkNew<vtkDoubleArray> make_array(const char* name, int components, vtkIdType tuples);
+void add_metadata(vtkFieldData* field, const VtuOptions& options);
+// Writes grid to path through a temporary file; throws naming the path on failure.
+void write_grid(vtkUnstructuredGrid* grid, const std::filesystem::path& path, const VtuOptions& options);
+
 void write_patches_vtu(const Scene& scene, const std::filesystem::path& path, const VtuOptions& options = {});
 
 }  // namespace hrad

@@ -4,6 +4,17 @@ add_library(solver
   scene.cpp
   ray_caster.cpp
   form_factor.cpp
+  hierarchy.cpp
+  link.cpp
+  information.cpp
+  oracle.cpp
+  oracles/transported_power.cpp
+  oracles/kernel_smoothness.cpp
+  oracles/received_smoothness.cpp
+  oracles/transported_information.cpp
+  oracles/information_smoothness.cpp
+  oracles/mutual_information.cpp
+  solver.cpp
 )
 add_library(hrad::solver ALIAS solver)
 target_include_directories(solver PUBLIC ${PROJECT_SOURCE_DIR})

@@ -1,0 +1,121 @@
+#include <tbb/global_control.h>
+#include <unistd.h>
+
+#include <fstream>
+#include <sstream>
+#include <iostream>
+#include <thread>
+
+#include "app/commands.h"
+#include "io/atomic_file.h"
+#include "io/scene_reader.h"
+#include "io/solution_writer.h"
+#include "solver/information.h"
+#include "solver/oracle.h"
+#include "solver/ray_caster.h"
+
+namespace hrad {
+
+namespace {
+
+struct SolveCommandOptions {
+  std::string scene = default_scene;
+  std::string output = "out";
+  int threads = 0;
+  std::string form_factor = "point_to_polygon";
+  SolveOptions solve;
+};
+
+std::vector<std::pair<std::string, std::string>> metadata(const SolveCommandOptions& o, const SolveStats& s, int threads) {
+  auto str = [](auto v) {
+    std::ostringstream out;
+    out.precision(10);
+    out << v;
+    return out.str();
+  };
+  return {{"scene", o.scene},
+          {"hrad_version", HRAD_VERSION},
+          {"oracle", s.oracle},
+          {"epsilon", str(s.eps)},
+          {"samples", str(o.solve.samples)},
+          {"transport_samples", str(o.solve.transport_samples)},
+          {"form_factor", o.form_factor},
+          {"seed", str(o.solve.seed)},
+          {"threads", str(threads)},
+          {"log_base", str(log_base)},
+          {"rays", str(s.rays)},
+          {"leaves", str(s.leaves)},
+          {"links", str(s.links)},
+          {"refine_seconds", str(s.refine_seconds)},
+          {"solve_seconds", str(s.solve_seconds)},
+          {"H_dv", str(s.entropy)},
+          {"I_dv", str(s.mutual_information)},
+          {"I_v", str(s.continuous_mi)},
+          {"delta", str(s.delta)}};
+}
+
+void run_solve(const SolveCommandOptions& o) {
+  require_writable_directory(o.output);  // before any work
+  SolveOptions options = o.solve;
+  options.form_factor = o.form_factor == "point_pairs" ? FormFactorMethod::point_pairs : FormFactorMethod::point_to_polygon;
+  const int threads = o.threads > 0 ? o.threads : static_cast<int>(std::thread::hardware_concurrency());
+  tbb::global_control parallelism(tbb::global_control::max_allowed_parallelism, threads);
+
+  Scene scene = read_scene(o.scene);
+  RayCaster caster(scene);
+  const bool terminal = ::isatty(STDERR_FILENO);
+  Progress progress;
+  if (terminal) progress = [](const std::string& stage) { std::cerr << "\r\033[K" << stage << std::flush; };
+  Solution solution = solve(scene, caster, options, progress);
+  if (terminal) std::cerr << "\r\033[K";
+
+  const std::string summary = "scene           " + o.scene + "\n" + describe(solution.stats);
+  std::cout << summary;
+  if (!solution.stats.converged)
+    std::cerr << "hrad: warning: the solution did not converge within " << options.max_iterations
+              << " iterations (residual " << solution.stats.residual << ")\n";
+  const std::filesystem::path leaves = std::filesystem::path(o.output) / "leaves.vtu";
+  write_leaves_vtu(scene, solution, leaves, {.metadata = metadata(o, solution.stats, threads)});
+  write_atomically(std::filesystem::path(o.output) / "summary.txt",
+                   [&](const std::filesystem::path& tmp) { std::ofstream(tmp) << summary; });
+  std::cout << "wrote           " << leaves.string() << "\n";
+}
+
+}  // namespace
+
+void add_solve_command(CLI::App& app) {
+  auto o = std::make_shared<SolveCommandOptions>();
+  CLI::App* cmd = app.add_subcommand("solve", "Hierarchical radiosity with a refinement oracle");
+  std::vector<std::string> oracles = oracle_names();
+  oracles.push_back("uniform");
+  oracles.push_back("none");
+  cmd->add_option("scene", o->scene, "Scene file or embedded scene name")->capture_default_str();
+  cmd->add_option("--oracle", o->solve.oracle, "Refinement oracle, or a baseline (uniform, none)")
+      ->check(CLI::IsMember(oracles))
+      ->capture_default_str();
+  auto eps = cmd->add_option("--eps", o->solve.eps, "Refine while the oracle's value >= eps")->check(CLI::PositiveNumber);
+  cmd->add_option("--target-elements", o->solve.target_elements,
+                  "Search eps for this many leaves (within 3%); the uniform baseline's budget")
+      ->check(CLI::PositiveNumber)
+      ->excludes(eps);
+  cmd->add_option("--samples", o->solve.samples, "Oracle lines (RS: points and lines per point); 0: the paper's")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd->add_option("--transport-samples", o->solve.transport_samples, "Lines per link where the oracle casts none")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--form-factor", o->form_factor, "Link form factor estimator")
+      ->check(CLI::IsMember({"point_to_polygon", "point_pairs"}))
+      ->capture_default_str();
+  cmd->add_option("--min-area", o->solve.min_area, "Smallest element split, as a fraction of the total area")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--max-depth", o->solve.max_depth, "Deepest level split")->capture_default_str();
+  cmd->add_option("--max-passes", o->solve.max_passes, "Refine/solve rounds")->check(CLI::PositiveNumber)->capture_default_str();
+  cmd->add_option("--seed", o->solve.seed, "Random seed")->capture_default_str();
+  cmd->add_option("--threads", o->threads, "Worker threads (0: all cores)")->check(CLI::NonNegativeNumber)->capture_default_str();
+  cmd->add_option("-o,--output", o->output, "Output directory")->capture_default_str();
+  cmd->callback([o] { run_solve(*o); });
+}
+
+}  // namespace hrad

@@ -1,0 +1,54 @@
+#pragma once
+// Links: the interactions of hierarchical radiosity, receiver i gathering from source j, and the
+// lines drawn between the two elements to estimate them.
+
+#include <cstdint>
+#include <vector>
+
+#include "solver/form_factor.h"
+#include "solver/hierarchy.h"
+
+namespace hrad {
+
+class RayCaster;
+
+struct Link {
+  int receiver = -1, source = -1;  // element indices
+  double form_factor = 0;          // F_ij, unitless
+  double entropy = 0;              // H_ij (9), bits
+  double mutual_information = 0;   // I_ij (11), bits
+  double continuous_mi = 0;        // Iv_ij (13), bits
+  double delta = 0;                // delta_ij (15), bits
+  double oracle_factor = 0;        // the oracle's value divided by its radiometric factor rho_i B_j
+  double oracle = 0;               // the oracle's value at the last refinement
+  bool has_transport = false;      // form factor and information computed
+};
+
+// Lines between a receiver and a source: `points` stratified points x_p on the receiver, each
+// joined to `lines_per_point` stratified points on the source.
+struct LinkSamples {
+  int points = 0, lines_per_point = 0;
+  std::vector<double> kernel;            // F(x,y) V(x,y) per line, 1/unit^2 (eq. 2)
+  std::vector<double> point_to_polygon;  // F(x_p, S_j) V(x,y) per line: the inner integral exact
+  std::vector<double> point_to_source;   // F_j(x_p) = A_j * mean over x_p's lines of kernel
+  int rays = 0;                          // visibility rays cast
+};
+
+// Whether any part of each element lies in front of the other's plane: pairs that fail cannot
+// exchange light and get no link.
+bool can_interact(const Surface& receiver, const Surface& source);
+
+// Receiver points are keyed by (seed, receiver) alone, so all links of one receiver see the same
+// points; source points by (seed, receiver, source).
+LinkSamples sample_link(const Surface& receiver, int receiver_id, const Surface& source, int source_id,
+                        int points, int lines_per_point, std::uint64_t seed, const RayCaster& caster);
+
+// A form factor estimate with no rays: the disc approximation along the line between the two
+// centroids, A_j cos cos / (pi r^2 + A_j), which stays below 1 for touching elements.
+double cheap_form_factor(const Surface& receiver, const Surface& source);
+
+// Fills F_ij and the information quantities of a link from its lines.
+void set_transport(Link& link, const LinkSamples& samples, const Surface& receiver, const Surface& source,
+                   double total_area, FormFactorMethod method);
+
+}  // namespace hrad

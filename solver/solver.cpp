@@ -1,0 +1,453 @@
+#include "solver/solver.h"
+
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+
+#include "solver/information.h"
+#include "solver/oracle.h"
+#include "solver/ray_caster.h"
+
+namespace hrad {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
+
+template <typename Body>
+void parallel_for_index(size_t n, Body body) {
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, n), [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t i = r.begin(); i != r.end(); ++i) body(i);
+  });
+}
+
+class Refiner {
+ public:
+  Refiner(const Scene& scene, const RayCaster& caster, const SolveOptions& options)
+      : scene_(scene), caster_(caster), options_(options), total_area_(scene.total_area),
+        min_split_area_(options.min_area * scene.total_area) {
+    if (options.oracle != "uniform" && options.oracle != "none") oracle_ = make_oracle(options.oracle, options.samples);
+  }
+
+  const Oracle* oracle() const { return oracle_.get(); }
+
+  const Rgb& reflectance(const Hierarchy& h, int e) const {
+    return scene_.material(scene_.patches[h.elements[e].surface.patch]).reflectance;
+  }
+
+  // A new link with its oracle factor; its transport too when the oracle's lines provide it.
+  Link make_link(const Hierarchy& h, int receiver, int source) const {
+    Link link;
+    link.receiver = receiver;
+    link.source = source;
+    if (!oracle_) return link;
+    const Surface& r = h.elements[receiver].surface;
+    const Surface& s = h.elements[source].surface;
+    const OracleSampling sampling = oracle_->sampling();
+    LinkSamples samples;
+    if (sampling.points > 0)
+      samples = sample_link(r, receiver, s, source, sampling.points, sampling.lines_per_point, options_.seed, caster_);
+    link.oracle_factor = oracle_->geometric_factor({r, s, total_area_, samples});
+    if (sampling.points > 0) set_transport(link, samples, r, s, total_area_, options_.form_factor);
+    return link;
+  }
+
+  void ensure_transport(const Hierarchy& h, Link& link) const {
+    if (link.has_transport) return;
+    const Surface& r = h.elements[link.receiver].surface;
+    const Surface& s = h.elements[link.source].surface;
+    LinkSamples samples = sample_link(r, link.receiver, s, link.source, options_.transport_samples, 1, options_.seed, caster_);
+    set_transport(link, samples, r, s, total_area_, options_.form_factor);
+  }
+
+  bool splittable(const Element& e) const { return e.surface.area > min_split_area_ && e.level < options_.max_depth; }
+
+  // Which element of the link to split (-1: none), given its current oracle value.
+  int element_to_split(const Hierarchy& h, const Link& link, double eps) const {
+    if (link.oracle < eps) return -1;
+    const Element& r = h.elements[link.receiver];
+    const Element& s = h.elements[link.source];
+    const bool receiver_first = r.surface.area >= s.surface.area;
+    const int first = receiver_first ? link.receiver : link.source;
+    const int second = receiver_first ? link.source : link.receiver;
+    if (splittable(h.elements[first])) return first;
+    if (splittable(h.elements[second])) return second;
+    return -1;
+  }
+
+  std::vector<Link> initial_links(const Hierarchy& h) const {
+    std::vector<std::pair<int, int>> pairs;
+    for (int i = 0; i < h.patch_count; ++i)
+      for (int j = 0; j < h.patch_count; ++j)
+        if (can_interact(h.elements[i].surface, h.elements[j].surface)) pairs.emplace_back(i, j);
+    std::vector<Link> links(pairs.size());
+    parallel_for_index(pairs.size(), [&](size_t k) { links[k] = make_link(h, pairs[k].first, pairs[k].second); });
+    return links;
+  }
+
+  // Refines with the current radiosities until no link asks for more; returns the splits made.
+  int refine(Hierarchy& h, std::vector<Link>& links, double eps) const {
+    int splits = 0;
+    for (;;) {
+      std::vector<int> split_of(links.size());
+      parallel_for_index(links.size(), [&](size_t k) {
+        Link& l = links[k];
+        l.oracle = l.oracle_factor * max_channel(reflectance(h, l.receiver) * h.elements[l.source].radiosity);
+        split_of[k] = element_to_split(h, l, eps);
+      });
+      // Split serially in link order, so that element ids do not depend on threads.
+      if (std::none_of(split_of.begin(), split_of.end(), [](int e) { return e >= 0; })) return splits;
+      for (int e : split_of)
+        if (e >= 0 && h.elements[e].is_leaf()) split(h, e), ++splits;
+
+      std::vector<std::vector<Link>> children(links.size());
+      parallel_for_index(links.size(), [&](size_t k) {
+        const int e = split_of[k];
+        if (e < 0) return;
+        const Link& l = links[k];
+        for (int c = h.elements[e].first_child; c < h.elements[e].first_child + 4; ++c) {
+          const int r = e == l.receiver ? c : l.receiver, s = e == l.source ? c : l.source;
+          if (can_interact(h.elements[r].surface, h.elements[s].surface)) children[k].push_back(make_link(h, r, s));
+        }
+      });
+      std::vector<Link> next;
+      next.reserve(links.size() * 2);
+      for (size_t k = 0; k < links.size(); ++k) {
+        if (split_of[k] < 0) next.push_back(links[k]);
+        else next.insert(next.end(), children[k].begin(), children[k].end());
+      }
+      links.swap(next);
+    }
+  }
+
+  // The uniform baseline: patches split to the target area, every leaf gathering from every
+  // patch (Cohen's substructuring), no oracle.
+  std::vector<Link> uniform_links(Hierarchy& h, double target_area) const {
+    for (int e = 0; e < static_cast<int>(h.elements.size()); ++e)
+      if (h.elements[e].surface.area > target_area && splittable(h.elements[e])) split(h, e);
+    std::vector<std::pair<int, int>> pairs;
+    for (int r = 0; r < static_cast<int>(h.elements.size()); ++r) {
+      if (!h.elements[r].is_leaf()) continue;
+      for (int s = 0; s < h.patch_count; ++s)
+        if (can_interact(h.elements[r].surface, h.elements[s].surface)) pairs.emplace_back(r, s);
+    }
+    std::vector<Link> links(pairs.size());
+    parallel_for_index(pairs.size(), [&](size_t k) { links[k] = make_link(h, pairs[k].first, pairs[k].second); });
+    return links;
+  }
+
+  void complete_transport(const Hierarchy& h, std::vector<Link>& links) const {
+    parallel_for_index(links.size(), [&](size_t k) { ensure_transport(h, links[k]); });
+  }
+
+ private:
+  const Scene& scene_;
+  const RayCaster& caster_;
+  const SolveOptions& options_;
+  std::unique_ptr<Oracle> oracle_;
+  double total_area_, min_split_area_;
+};
+
+// Links grouped by receiver: links of element e are order[offset[e] .. offset[e+1]).
+struct LinksByReceiver {
+  std::vector<int> order, offset;
+};
+
+LinksByReceiver group_by_receiver(const Hierarchy& h, const std::vector<Link>& links) {
+  LinksByReceiver g;
+  g.offset.assign(h.elements.size() + 1, 0);
+  for (const Link& l : links) ++g.offset[l.receiver + 1];
+  for (size_t e = 0; e < h.elements.size(); ++e) g.offset[e + 1] += g.offset[e];
+  g.order.resize(links.size());
+  std::vector<int> next(g.offset.begin(), g.offset.end() - 1);
+  for (size_t k = 0; k < links.size(); ++k) g.order[next[links[k].receiver]++] = static_cast<int>(k);
+  return g;
+}
+
+struct Iteration {
+  int count = 0;
+  double residual = 0;
+  bool converged = false;
+};
+
+class Gatherer {
+ public:
+  Gatherer(const Scene& scene, Hierarchy& h, const std::vector<Link>& links)
+      : scene_(scene), h_(h), links_(links), by_receiver_(group_by_receiver(h, links)), row_scale_(h.elements.size(), 1) {
+    // A leaf's form factors, its ancestors' included, cannot sum above 1; where Monte Carlo
+    // noise makes them, scale them to 1, which keeps the iteration a contraction.
+    std::vector<double> row(h.elements.size(), 0);
+    for (size_t e = 0; e < h.elements.size(); ++e) {
+      const int parent = h.elements[e].parent;
+      row[e] = parent >= 0 ? row[parent] : 0;  // parents precede their children
+      for (int k = by_receiver_.offset[e]; k < by_receiver_.offset[e + 1]; ++k) row[e] += links[by_receiver_.order[k]].form_factor;
+      if (h.elements[e].is_leaf() && row[e] > 1) row_scale_[e] = 1 / row[e], ++clamped_rows_;
+    }
+  }
+
+  int clamped_rows() const { return clamped_rows_; }
+
+  Iteration solve(double tolerance, int max_iterations) {
+    Iteration it;
+    for (it.count = 1; it.count <= max_iterations; ++it.count) {
+      gather();
+      auto [change, largest] = tbb::parallel_reduce(
+          tbb::blocked_range<int>(0, h_.patch_count), std::pair<double, double>{0, 0},
+          [&](const tbb::blocked_range<int>& r, std::pair<double, double> acc) {
+            for (int root = r.begin(); root != r.end(); ++root) {
+              auto [rc, rl] = push_pull(root, Rgb{});
+              acc = {std::max(acc.first, rc), std::max(acc.second, rl)};
+            }
+            return acc;
+          },
+          [](std::pair<double, double> a, std::pair<double, double> b) {
+            return std::pair<double, double>{std::max(a.first, b.first), std::max(a.second, b.second)};
+          });
+      it.residual = largest > 0 ? change / largest : 0;
+      if (!(it.residual > tolerance)) {
+        it.converged = std::isfinite(it.residual);
+        return it;
+      }
+    }
+    it.count = max_iterations;
+    return it;
+  }
+
+ private:
+  void gather() {
+    parallel_for_index(h_.elements.size(), [&](size_t e) {
+      Rgb sum;
+      for (int k = by_receiver_.offset[e]; k < by_receiver_.offset[e + 1]; ++k) {
+        const Link& l = links_[by_receiver_.order[k]];
+        sum += h_.elements[l.source].radiosity * l.form_factor;
+      }
+      h_.elements[e].gathered = sum;
+    });
+  }
+
+  // Pushes irradiance down and pulls radiosity up; returns (largest change, largest B) of the
+  // leaves below e, as the max channel.
+  std::pair<double, double> push_pull(int e, const Rgb& above) {
+    Element& el = h_.elements[e];
+    el.irradiance = above + el.gathered;
+    if (el.is_leaf()) {
+      const Material& m = scene_.material(scene_.patches[el.surface.patch]);
+      const Rgb b = m.emission + m.reflectance * (el.irradiance * row_scale_[e]);
+      const Rgb d = b - el.radiosity;
+      el.radiosity = b;
+      return {std::max({std::fabs(d.r), std::fabs(d.g), std::fabs(d.b)}), max_channel(b)};
+    }
+    Rgb b;
+    double change = 0, largest = 0;
+    const int first = el.first_child;
+    double area = 0;
+    for (int c = first; c < first + 4; ++c) area += h_.elements[c].surface.area;
+    for (int c = first; c < first + 4; ++c) {
+      auto [cc, cl] = push_pull(c, h_.elements[e].irradiance);
+      b += h_.elements[c].radiosity * (h_.elements[c].surface.area / area);
+      change = std::max(change, cc), largest = std::max(largest, cl);
+    }
+    h_.elements[e].radiosity = b;
+    return {change, largest};
+  }
+
+ public:
+  // Power absorbed by the leaves, from the irradiance they gathered (black patches count too).
+  Rgb absorbed() const {
+    Rgb sum;
+    for (size_t e = 0; e < h_.elements.size(); ++e) {
+      const Element& el = h_.elements[e];
+      if (!el.is_leaf()) continue;
+      const Rgb& rho = scene_.material(scene_.patches[el.surface.patch]).reflectance;
+      sum += (Rgb{1, 1, 1} - rho) * el.irradiance * (row_scale_[e] * el.surface.area);
+    }
+    return sum;
+  }
+
+ private:
+  const Scene& scene_;
+  Hierarchy& h_;
+  const std::vector<Link>& links_;
+  LinksByReceiver by_receiver_;
+  std::vector<double> row_scale_;
+  int clamped_rows_ = 0;
+};
+
+// Per-element fields and the scene's information measures (eqs. 6-8).
+void compute_fields(const Scene& scene, Solution& s, double eps) {
+  const Hierarchy& h = s.hierarchy;
+  const LinksByReceiver g = group_by_receiver(h, s.links);
+  s.fields.assign(h.elements.size(), {});
+  // Per unit area, so that an ancestor's sums pass to a child in proportion to its area.
+  std::vector<double> mi_density(h.elements.size(), 0), delta_density(h.elements.size(), 0);
+  SolveStats& st = s.stats;
+  st.entropy = st.mutual_information = st.delta = 0;
+  for (size_t e = 0; e < h.elements.size(); ++e) {  // parents precede their children
+    const Element& el = h.elements[e];
+    ElementFields& f = s.fields[e];
+    if (el.parent >= 0) {
+      f.entropy = s.fields[el.parent].entropy;
+      f.oracle = s.fields[el.parent].oracle;
+      mi_density[e] = mi_density[el.parent];
+      delta_density[e] = delta_density[el.parent];
+    }
+    for (int k = g.offset[e]; k < g.offset[e + 1]; ++k) {
+      const Link& l = s.links[g.order[k]];
+      f.entropy -= x_log_x(std::clamp(l.form_factor, 0.0, 1.0));
+      mi_density[e] += l.mutual_information / el.surface.area;
+      delta_density[e] += l.delta / el.surface.area;
+      if (eps > 0) f.oracle = std::max(f.oracle, l.oracle / eps);
+    }
+    f.mutual_information = mi_density[e] * el.surface.area;
+    f.delta = delta_density[e] * el.surface.area;
+    if (el.is_leaf()) {
+      st.entropy += el.surface.area / scene.total_area * f.entropy;
+      st.mutual_information += f.mutual_information;
+      st.delta += f.delta;
+    }
+  }
+  st.continuous_mi = st.mutual_information + st.delta;
+}
+
+Solution solve_once(const Scene& scene, const RayCaster& caster, const SolveOptions& options, double eps,
+                    const Progress& progress) {
+  const auto rays_before = caster.rays_cast();
+  Refiner refiner(scene, caster, options);
+  Solution s;
+  s.hierarchy = make_hierarchy(scene);
+  SolveStats& st = s.stats;
+  st.oracle = options.oracle;
+  st.eps = eps;
+  auto report = [&](const std::string& stage) {
+    if (progress) progress(stage);
+  };
+
+  auto t = Clock::now();
+  if (options.oracle == "uniform") {
+    const int target = options.target_elements > 0 ? options.target_elements : 1000;
+    s.links = refiner.uniform_links(s.hierarchy, scene.total_area / target);
+  } else {
+    s.links = refiner.initial_links(s.hierarchy);
+  }
+  for (int pass = 1; pass <= options.max_passes; ++pass) {
+    t = Clock::now();
+    int splits = refiner.oracle() ? refiner.refine(s.hierarchy, s.links, eps) : 0;
+    if (pass > 1 && splits == 0) break;
+    refiner.complete_transport(s.hierarchy, s.links);
+    st.refine_seconds += seconds_since(t);
+    st.passes = pass;
+    report("pass " + std::to_string(pass) + ": " + std::to_string(count_leaves(s.hierarchy)) + " leaves, " +
+           std::to_string(s.links.size()) + " links; solving");
+
+    t = Clock::now();
+    Gatherer gatherer(scene, s.hierarchy, s.links);
+    Iteration it = gatherer.solve(options.tolerance, options.max_iterations);
+    st.solve_seconds += seconds_since(t);
+    st.iterations += it.count;
+    st.residual = it.residual;
+    st.converged = it.converged;
+    st.clamped_rows = gatherer.clamped_rows();
+    st.absorbed = gatherer.absorbed();
+    if (!refiner.oracle()) break;
+  }
+  st.emitted = scene.emitted_power;
+  st.escaped = st.emitted - st.absorbed;
+  st.leaves = count_leaves(s.hierarchy);
+  st.elements = static_cast<int>(s.hierarchy.elements.size());
+  st.links = static_cast<int>(s.links.size());
+  st.rays = caster.rays_cast() - rays_before;
+  compute_fields(scene, s, eps);
+  return s;
+}
+
+}  // namespace
+
+Solution solve(const Scene& scene, const RayCaster& caster, const SolveOptions& options, const Progress& progress) {
+  if (options.oracle != "uniform" && options.oracle != "none") make_oracle(options.oracle);  // validates the name
+  const bool search = options.target_elements > 0 && options.oracle != "uniform" && options.oracle != "none";
+  if (!search) {
+    if (options.oracle != "uniform" && options.oracle != "none" && !(options.eps > 0))
+      throw std::invalid_argument("give --eps > 0 or --target-elements for oracle " + options.oracle);
+    return solve_once(scene, caster, options, options.eps, progress);
+  }
+
+  // Leaves fall as epsilon grows, roughly as a power of it. Start where nothing is refined (the
+  // largest oracle value on the initial links) and come down a decade at a time, so that no
+  // trial over-refines by much; then interpolate log(leaves) against log(epsilon) in the bracket.
+  const auto start = Clock::now();
+  const double target = options.target_elements;
+  double eps = 0;
+  {
+    Refiner refiner(scene, caster, options);
+    Hierarchy h = make_hierarchy(scene);
+    for (Link& l : refiner.initial_links(h))
+      eps = std::max(eps, l.oracle_factor * max_channel(refiner.reflectance(h, l.receiver) * h.elements[l.source].radiosity));
+  }
+  if (!(eps > 0)) throw std::runtime_error("oracle " + options.oracle + " asks for no refinement anywhere in this scene");
+  struct Trial {
+    double eps, leaves;
+  };
+  std::optional<Trial> above, below;  // leaves above and below the target
+  Solution best;
+  double best_error = INFINITY;
+  int searches = 0;
+  for (; searches < 40; ++searches) {
+    Solution s = solve_once(scene, caster, options, eps, {});
+    const double leaves = s.stats.leaves;
+    const double error = std::fabs(leaves - target) / target;
+    if (progress) progress("search " + std::to_string(searches + 1) + ": eps " + std::to_string(eps) + " gives " +
+                           std::to_string(s.stats.leaves) + " leaves");
+    if (error < best_error) best_error = error, best = std::move(s);
+    if (error <= 0.03) break;
+    (leaves > target ? above : below) = Trial{eps, leaves};
+    if (!above) {
+      eps /= 10;
+      continue;
+    }
+    if (!below) {
+      eps *= 10;
+      continue;
+    }
+    if (above->eps / below->eps > 1 - 1e-12) break;  // the count jumps across the target
+    const double t = (std::log(target) - std::log(below->leaves)) / (std::log(above->leaves) - std::log(below->leaves));
+    const double f = std::clamp(t, 0.1, 0.9);  // keep a bisection's worst case
+    eps = std::exp(std::log(below->eps) + f * (std::log(above->eps) - std::log(below->eps)));
+  }
+  best.stats.searches = searches + 1;
+  best.stats.search_seconds = seconds_since(start);
+  return best;
+}
+
+std::string describe(const SolveStats& s) {
+  std::ostringstream o;
+  o.precision(6);
+  o << "oracle          " << s.oracle << "\n"
+    << "epsilon         " << s.eps << "\n"
+    << "leaves          " << s.leaves << " (" << s.elements << " elements)\n"
+    << "links           " << s.links << "\n"
+    << "rays            " << s.rays << "\n"
+    << "passes          " << s.passes << " (" << s.iterations << " iterations, residual " << s.residual
+    << (s.converged ? "" : ", NOT CONVERGED") << ")\n"
+    << "refine time     " << s.refine_seconds << " s\n"
+    << "solve time      " << s.solve_seconds << " s\n";
+  if (s.searches > 0) o << "epsilon search  " << s.searches << " solves, " << s.search_seconds << " s\n";
+  o << "emitted power   " << s.emitted.r << " " << s.emitted.g << " " << s.emitted.b << " W\n"
+    << "absorbed power  " << s.absorbed.r << " " << s.absorbed.g << " " << s.absorbed.b << " W\n"
+    << "escaped power   " << s.escaped.r << " " << s.escaped.g << " " << s.escaped.b << " W\n"
+    << "clamped rows    " << s.clamped_rows << "\n"
+    << "H_dv            " << s.entropy << " bits\n"
+    << "I_dv            " << s.mutual_information << " bits\n"
+    << "I_v             " << s.continuous_mi << " bits\n"
+    << "delta           " << s.delta << " bits\n";
+  return o.str();
+}
+
+}  // namespace hrad
