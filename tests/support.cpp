@@ -8,6 +8,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "io/scene_reader.h"
+
 namespace hrad::test {
 
 namespace fs = std::filesystem;
@@ -37,6 +39,8 @@ Scene make_scene(const std::vector<TestFace>& faces, bool require_emitter) {
   options.require_emitter = require_emitter;
   return build_scene(std::move(input), options);
 }
+
+Scene cornell_box() { return read_scene("cornell_box"); }
 
 std::vector<Polygon> cube_faces(double s) {
   return {rectangle(0, 0, 0, s, 0, s), rectangle(0, s, 0, s, 0, s, true),

@@ -22,6 +22,9 @@ struct TestFace {
 };
 Scene make_scene(const std::vector<TestFace>& faces, bool require_emitter = false);
 
+// The embedded Cornell box.
+Scene cornell_box();
+
 // The six faces of the cube [0,size]^3, facing inwards.
 std::vector<Polygon> cube_faces(double size);
 
