@@ -1,5 +1,6 @@
 #include "solver/link.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -19,6 +20,14 @@ bool partly_in_front(const Surface& of, const Surface& plane) {
   return false;
 }
 }  // namespace
+
+SampleRange sample_range(const std::vector<double>& values) {
+  if (values.empty()) return {};
+  SampleRange r{values[0], values[0], 0};
+  for (double v : values) r.min = std::min(r.min, v), r.max = std::max(r.max, v), r.mean += v;
+  r.mean /= static_cast<double>(values.size());
+  return r;
+}
 
 bool can_interact(const Surface& receiver, const Surface& source) {
   if (receiver.patch >= 0 && receiver.patch == source.patch) return false;

@@ -34,6 +34,12 @@ struct LinkSamples {
   int rays = 0;                          // visibility rays cast
 };
 
+// The extremes and mean of a set of sample values (KS, IS and RS look at all three).
+struct SampleRange {
+  double min = 0, max = 0, mean = 0;
+};
+SampleRange sample_range(const std::vector<double>& values);
+
 // Whether any part of each element lies in front of the other's plane: pairs that fail cannot
 // exchange light and get no link.
 bool can_interact(const Surface& receiver, const Surface& source);

@@ -103,7 +103,9 @@ TEST_P(EveryOracle, CornellBoxAtTheIssuesBudget) {
   RayCaster caster(scene);
   Solution s = solve(scene, caster, options_for(GetParam(), 1000));
   expect_finite(s);
-  if (GetParam() != "none" && GetParam() != "uniform") EXPECT_NEAR(s.stats.leaves, 1000, 30);
+  if (GetParam() != "none" && GetParam() != "uniform") {
+    EXPECT_NEAR(s.stats.leaves, 1000, 30);
+  }
   // Open at the front: some power escapes, none is created.
   for (int c = 0; c < 3; ++c) {
     EXPECT_GT(s.stats.escaped[c], 0);

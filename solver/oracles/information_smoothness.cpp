@@ -6,7 +6,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numeric>
 
 #include "solver/information.h"
 #include "solver/oracle.h"
@@ -20,11 +19,10 @@ class InformationSmoothness final : public Oracle {
   std::string_view name() const override { return "is"; }
   OracleSampling sampling() const override { return {lines_, 1}; }
   double geometric_factor(const OracleInput& in) const override {
-    const auto& f = in.samples.kernel;
-    const auto [min, max] = std::minmax_element(f.begin(), f.end());
+    const SampleRange f = sample_range(in.samples.kernel);
     const double aj = in.source.area, weight = -in.receiver.area / in.total_area;
-    const double h = weight * x_log_x(aj * std::accumulate(f.begin(), f.end(), 0.0) / static_cast<double>(f.size()));
-    const double h_min = weight * x_log_x(aj * *min), h_max = weight * x_log_x(aj * *max);
+    const double h = weight * x_log_x(aj * f.mean);
+    const double h_min = weight * x_log_x(aj * f.min), h_max = weight * x_log_x(aj * f.max);
     return std::max(std::fabs(h - h_min), std::fabs(h - h_max));
   }
 

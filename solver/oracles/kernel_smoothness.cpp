@@ -5,7 +5,6 @@
 // Sampling: `lines` random lines (the paper: 10).
 
 #include <algorithm>
-#include <numeric>
 
 #include "solver/oracle.h"
 
@@ -18,10 +17,8 @@ class KernelSmoothness final : public Oracle {
   std::string_view name() const override { return "ks"; }
   OracleSampling sampling() const override { return {lines_, 1}; }
   double geometric_factor(const OracleInput& in) const override {
-    const auto& f = in.samples.kernel;
-    const auto [min, max] = std::minmax_element(f.begin(), f.end());
-    const double mean = std::accumulate(f.begin(), f.end(), 0.0) / static_cast<double>(f.size());
-    return std::max(mean - *min, *max - mean) * in.source.area;
+    const SampleRange f = sample_range(in.samples.kernel);
+    return std::max(f.mean - f.min, f.max - f.mean) * in.source.area;
   }
 
  private:

@@ -5,7 +5,6 @@
 // 10 x 10).
 
 #include <algorithm>
-#include <numeric>
 
 #include "solver/oracle.h"
 
@@ -18,10 +17,8 @@ class ReceivedSmoothness final : public Oracle {
   std::string_view name() const override { return "rs"; }
   OracleSampling sampling() const override { return {points_, lines_}; }
   double geometric_factor(const OracleInput& in) const override {
-    const auto& f = in.samples.point_to_source;
-    const auto [min, max] = std::minmax_element(f.begin(), f.end());
-    const double mean = std::accumulate(f.begin(), f.end(), 0.0) / static_cast<double>(f.size());
-    return std::max(mean - *min, *max - mean);
+    const SampleRange f = sample_range(in.samples.point_to_source);
+    return std::max(f.mean - f.min, f.max - f.mean);
   }
 
  private:
