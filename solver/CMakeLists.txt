@@ -14,6 +14,7 @@ add_library(solver
   oracles/transported_information.cpp
   oracles/information_smoothness.cpp
   oracles/mutual_information.cpp
+  rows.cpp
   solver.cpp
 )
 add_library(hrad::solver ALIAS solver)

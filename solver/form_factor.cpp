@@ -1,5 +1,6 @@
 #include "form_factor.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <vector>
@@ -44,6 +45,52 @@ double point_to_polygon(const Vec3& x, const Vec3& nx, const Surface& polygon) {
     sum += gamma * dot(nx, c) / c_length;
   }
   return std::fabs(sum) / (2 * std::numbers::pi);
+}
+
+UnoccludedFormFactor unoccluded_form_factor(const Surface& receiver, const Surface& source, double tolerance,
+                                            int max_depth) {
+  struct Cell {
+    Polygon shape;
+    double area, value;  // value: F(x, S_j) at the centroid
+    int depth;
+  };
+  UnoccludedFormFactor result;
+  // Far from the source, relative to the receiver's size r, F(x, S_j) is smooth: the midpoint
+  // rule's relative error is of order (r / distance)^2, here below 0.25%.
+  auto radius = [](const Surface& s) {
+    double r2 = 0;
+    for (const Vec3& v : s.shape.vertices()) r2 = std::max(r2, dot(v - s.centroid, v - s.centroid));
+    return std::sqrt(r2);
+  };
+  if (length(source.centroid - receiver.centroid) - radius(source) > 20 * radius(receiver)) {
+    result.evaluations = 1;
+    result.value = point_to_polygon(receiver.centroid, receiver.normal, source);
+    return result;
+  }
+  auto cell = [&](const Polygon& shape, int depth) {
+    ++result.evaluations;
+    return Cell{shape, area(shape), point_to_polygon(centroid(shape), receiver.normal, source), depth};
+  };
+  std::vector<Cell> open{cell(receiver.shape, 0)};
+  double allowed = -1;  // error allowed per unit area of the receiver
+  double integral = 0;  // of F(x, S_j) over the receiver
+  while (!open.empty()) {
+    const Cell parent = open.back();
+    open.pop_back();
+    const auto shapes = subdivide(parent.shape);
+    std::array<Cell, 4> children;
+    double fine = 0;
+    for (int k = 0; k < 4; ++k) children[k] = cell(shapes[k], parent.depth + 1), fine += children[k].area * children[k].value;
+    if (allowed < 0) allowed = tolerance * fine / receiver.area;
+    const double coarse = parent.area * parent.value;
+    if (parent.depth + 1 >= max_depth || std::fabs(fine - coarse) <= allowed * parent.area) {
+      integral += fine + (fine - coarse) / 3;  // Richardson: the midpoint rule's error is O(h^2)
+      continue;
+    }
+    open.insert(open.end(), children.begin(), children.end());
+  }
+  result.value = integral / receiver.area;
+  return result;
 }
 
 FormFactorEstimate estimate_form_factor(const Surface& receiver, const Surface& source, int samples,

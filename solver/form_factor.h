@@ -18,9 +18,22 @@ double point_kernel(const Vec3& x, const Vec3& nx, const Vec3& y, const Vec3& ny
 // above x's tangent plane. Bounded (<= 1) even where the polygon touches x.
 double point_to_polygon(const Vec3& x, const Vec3& nx, const Surface& polygon);
 
+struct UnoccludedFormFactor {
+  double value = 0;     // F_ij without visibility
+  int evaluations = 0;  // of F(x, S_j)
+};
+
+// F_ij without visibility: the exact inner integral F(x, S_j) integrated over the receiver by
+// adaptive midpoint cubature on its quadtree, a cell split while its four children's estimate
+// differs from its own by more than `tolerance` of the whole (shared per unit area), down to
+// max_depth. Deterministic. F(x, S_j) is smooth except next to a shared edge, where its
+// derivative has a log singularity and the cells crowd towards the edge.
+UnoccludedFormFactor unoccluded_form_factor(const Surface& receiver, const Surface& source, double tolerance = 1e-3,
+                                            int max_depth = 6);
+
 enum class FormFactorMethod {
   point_pairs,       // F_ij = A_j/N sum F(x_k, y_k) V(x_k, y_k)
-  point_to_polygon,  // F_ij = 1/N sum F(x_k, S_j) V(x_k, y_k): the inner integral exact
+  point_to_polygon,  // F_ij = (1/M sum_q F(x_q, S_j)) * visible fraction of the lines: the inner integral exact
 };
 
 struct FormFactorEstimate {

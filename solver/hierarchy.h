@@ -15,7 +15,7 @@ struct Element {
   int level = 0;         // 0 for a patch
   Rgb radiosity;         // B, W/unit^2; for an interior element, the area average of its leaves
   Rgb gathered;          // sum over its own links of F_ij B_j: irradiance, W/unit^2
-  Rgb irradiance;        // gathered here and by every ancestor (what a leaf reflects and absorbs)
+  Rgb irradiance;        // gathered here and by every ancestor; a leaf's row-corrected (rows.h), what it reflects and absorbs
 
   bool is_leaf() const { return first_child < 0; }
 };

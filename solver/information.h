@@ -2,9 +2,13 @@
 // Information-theory quantities of a discretised scene (Feixas et al.; paper eqs. 6-16). All in
 // bits: every logarithm is base 2.
 
+#include <cstdint>
 #include <span>
 
 namespace hrad {
+
+struct Scene;
+class RayCaster;
 
 inline constexpr int log_base = 2;
 
@@ -20,6 +24,17 @@ struct LinkInformation {
 // inner integrals it is (13) made consistent with that F_ij, so that delta_ij = Iv_ij - I_ij.
 LinkInformation link_information(double form_factor, std::span<const double> kernel, double receiver_area,
                                  double source_area, double total_area);
+
+struct McEstimate {
+  double value = 0, standard_error = 0;
+  int samples = 0;
+};
+
+// I_v (8) of the scene itself, independent of any mesh: x uniform over the surfaces and a
+// cosine-distributed direction from x give I_v = E[log2(A_T F(x, y))] over the first hits y
+// seen from their front (F(x,y) V dA_y = cos(theta_x)/pi d omega), 0 where the ray escapes or
+// meets a back. log F has finite variance, so the standard error is honest.
+McEstimate estimate_continuous_mi(const Scene& scene, const RayCaster& caster, int samples, std::uint64_t seed);
 
 // x log2 x with 0 log 0 = 0.
 double x_log_x(double x);

@@ -34,8 +34,20 @@ bool can_interact(const Surface& receiver, const Surface& source) {
   return partly_in_front(source, receiver) && partly_in_front(receiver, source);
 }
 
+namespace {
+std::vector<Vec3> stratified_points(const Surface& surface, int count, std::uint64_t key) {
+  RandomStream rng(key);
+  std::vector<Vec3> x;
+  x.reserve(count);
+  for (auto [u, v] : latin_hypercube(count, rng)) x.push_back(sample_point(surface.shape, u, v));
+  return x;
+}
+}  // namespace
+
+
 LinkSamples sample_link(const Surface& receiver, int receiver_id, const Surface& source, int source_id,
-                        int points, int lines_per_point, std::uint64_t seed, const RayCaster& caster) {
+                        int points, int lines_per_point, double quadrature_tolerance, std::uint64_t seed,
+                        const RayCaster& caster) {
   LinkSamples s;
   s.points = points;
   s.lines_per_point = lines_per_point;
@@ -44,20 +56,22 @@ LinkSamples sample_link(const Surface& receiver, int receiver_id, const Surface&
   s.point_to_polygon.assign(n, 0);
   s.point_to_source.assign(points, 0);
 
-  RandomStream receiver_rng(stream_key(seed, receiver_id));
   RandomStream source_rng(stream_key(seed, receiver_id, source_id + 1));
-  const auto receiver_uv = latin_hypercube(points, receiver_rng);
+  // One line per point: the source points are stratified across the lines; several: per point.
+  const auto paired = latin_hypercube(lines_per_point == 1 ? points : 0, source_rng);
+  const std::vector<Vec3> x = stratified_points(receiver, points, stream_key(seed, receiver_id));
   std::vector<Segment> segments;
   std::vector<int> line_of_segment;
   segments.reserve(n);
-  std::vector<Vec3> x(points);
   std::vector<double> pp(points);
+  double unoccluded = 0;
   for (int p = 0; p < points; ++p) {
-    x[p] = sample_point(receiver.shape, receiver_uv[p].first, receiver_uv[p].second);
     pp[p] = point_to_polygon(x[p], receiver.normal, source);
-    const auto source_uv = latin_hypercube(lines_per_point, source_rng);
+    unoccluded += pp[p] * lines_per_point;
+    const auto own = latin_hypercube(lines_per_point == 1 ? 0 : lines_per_point, source_rng);
     for (int l = 0; l < lines_per_point; ++l) {
-      Vec3 y = sample_point(source.shape, source_uv[l].first, source_uv[l].second);
+      const auto [u, v] = lines_per_point == 1 ? paired[p] : own[l];
+      const Vec3 y = sample_point(source.shape, u, v);
       const double f = point_kernel(x[p], receiver.normal, y, source.normal);
       if (f == 0 && pp[p] == 0) continue;  // facing away: no ray
       const int line = p * lines_per_point + l;
@@ -72,6 +86,10 @@ LinkSamples sample_link(const Surface& receiver, int receiver_id, const Surface&
   s.rays = static_cast<int>(segments.size());
   for (size_t k = 0; k < segments.size(); ++k)
     if (blocked[k]) s.kernel[line_of_segment[k]] = s.point_to_polygon[line_of_segment[k]] = 0;
+  double visible = 0;
+  for (double v : s.point_to_polygon) visible += v;
+  if (unoccluded > 0) s.visibility = visible / unoccluded;
+  s.unoccluded_form_factor = unoccluded_form_factor(receiver, source, quadrature_tolerance).value;
   for (int p = 0; p < points; ++p) {
     double sum = 0;
     for (int l = 0; l < lines_per_point; ++l) sum += s.kernel[p * lines_per_point + l];
@@ -81,22 +99,21 @@ LinkSamples sample_link(const Surface& receiver, int receiver_id, const Surface&
 }
 
 double cheap_form_factor(const Surface& receiver, const Surface& source) {
-  const Vec3 d = source.centroid - receiver.centroid;
-  const double r2 = dot(d, d);
-  const double r = std::sqrt(r2);
-  const double cos_r = dot(receiver.normal, d) / r, cos_s = -dot(source.normal, d) / r;
-  if (!(cos_r > 0 && cos_s > 0)) return 0;
-  return source.area * cos_r * cos_s / (std::numbers::pi * r2 + source.area);
+  const double at_receiver = point_to_polygon(receiver.centroid, receiver.normal, source);
+  if (at_receiver > 0) return at_receiver;
+  return std::min(1.0, source.area / receiver.area * point_to_polygon(source.centroid, source.normal, receiver));
 }
 
 void set_transport(Link& link, const LinkSamples& samples, const Surface& receiver, const Surface& source,
                    double total_area, FormFactorMethod method) {
-  double sum = 0;
-  const auto& values = method == FormFactorMethod::point_pairs ? samples.kernel : samples.point_to_polygon;
-  for (double v : values) sum += v;
-  double f = sum / static_cast<double>(values.size());
-  if (method == FormFactorMethod::point_pairs) f *= source.area;
+  double f = samples.unoccluded_form_factor * samples.visibility;
+  if (method == FormFactorMethod::point_pairs) {
+    double sum = 0;
+    for (double v : samples.kernel) sum += v;
+    f = source.area * sum / static_cast<double>(samples.kernel.size());
+  }
   link.form_factor = f;
+  link.visibility = samples.visibility;
   const LinkInformation info = link_information(f, samples.kernel, receiver.area, source.area, total_area);
   link.entropy = info.entropy;
   link.mutual_information = info.mutual_information;

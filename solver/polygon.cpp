@@ -37,20 +37,26 @@ Vec3 centroid(const Polygon& p) {
 }
 
 namespace {
-Vec3 sample_triangle(const Vec3& a, const Vec3& b, const Vec3& c, double u, double v) {
-  double su = std::sqrt(u);
-  return a * (1 - su) + b * (su * (1 - v)) + c * (su * v);
+// x in [0, 1] where the integral of the linear density (1 - s) f0 + s f1 reaches the fraction t.
+double invert_linear_density(double f0, double f1, double t) {
+  const double c = t * (f0 + f1);  // twice the mass to reach
+  const double root = std::sqrt(std::max(0.0, f0 * f0 + (f1 - f0) * c));
+  return f0 + root > 0 ? std::clamp(c / (f0 + root), 0.0, 1.0) : t;
 }
 }  // namespace
 
 Vec3 sample_point(const Polygon& p, double u, double v) {
-  const Vec3& a = p.vertex[0];
-  if (p.count == 3) return sample_triangle(a, p.vertex[1], p.vertex[2], u, v);
-  double area0 = length(cross(p.vertex[1] - a, p.vertex[2] - a));
-  double area1 = length(cross(p.vertex[2] - a, p.vertex[3] - a));
-  double split = area0 / (area0 + area1);
-  if (u < split) return sample_triangle(a, p.vertex[1], p.vertex[2], u / split, v);
-  return sample_triangle(a, p.vertex[2], p.vertex[3], (u - split) / (1 - split), v);
+  // The bilinear patch (1-v)[(1-u)a + ub] + v[(1-u)d + uc], a triangle being the quad with
+  // d = c. Its area element J(u, v) is bilinear in (u, v) with corner values j_uv; inverting
+  // the marginal in v, then the conditional in u, makes the density 1/area.
+  const Vec3 &a = p.vertex[0], &b = p.vertex[1], &c = p.vertex[2];
+  const Vec3& d = p.count == 3 ? c : p.vertex[3];
+  const Vec3 n = newell_normal(p.vertices());
+  const double j00 = dot(n, cross(b - a, d - a)), j10 = dot(n, cross(b - a, c - b));
+  const double j01 = dot(n, cross(c - d, d - a)), j11 = dot(n, cross(c - d, c - b));
+  const double y = invert_linear_density(j00 + j10, j01 + j11, v);
+  const double x = invert_linear_density((1 - y) * j00 + y * j01, (1 - y) * j10 + y * j11, u);
+  return ((a * (1 - x) + b * x) * (1 - y)) + ((d * (1 - x) + c * x) * y);
 }
 
 std::array<Polygon, 4> subdivide(const Polygon& p) {

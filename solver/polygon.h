@@ -37,9 +37,9 @@ double area(const Polygon& p);
 Vec3 unit_normal(const Polygon& p);
 Vec3 centroid(const Polygon& p);  // area centroid
 
-// Uniform area sampling: (u, v) in [0,1)^2 maps to a point with density 1/area. A quad is two
-// triangles, chosen by u in proportion to their areas, so that stratification in (u, v) carries
-// over to the surface.
+// Uniform area sampling: (u, v) in [0,1)^2 maps to a point with density 1/area, by a map that
+// is monotone in u and in v, so that points well spread in the square are well spread on the
+// polygon (a triangle is a quad with its last two vertices equal).
 Vec3 sample_point(const Polygon& p, double u, double v);
 
 // Regular subdivision into 4 by the edge midpoints (a quad also by its centre): the children

@@ -14,6 +14,7 @@
 #include "solver/information.h"
 #include "solver/oracle.h"
 #include "solver/ray_caster.h"
+#include "solver/rows.h"
 
 namespace hrad {
 
@@ -54,7 +55,8 @@ class Refiner {
     const OracleSampling sampling = oracle_->sampling();
     LinkSamples samples;
     if (sampling.points > 0)
-      samples = sample_link(r, receiver, s, source, sampling.points, sampling.lines_per_point, options_.seed, caster_);
+      samples = sample_link(r, receiver, s, source, sampling.points, sampling.lines_per_point,
+                            options_.quadrature_tolerance, options_.seed, caster_);
     link.oracle_factor = oracle_->geometric_factor({r, s, total_area_, samples});
     if (sampling.points > 0) set_transport(link, samples, r, s, total_area_, options_.form_factor);
     return link;
@@ -64,7 +66,8 @@ class Refiner {
     if (link.has_transport) return;
     const Surface& r = h.elements[link.receiver].surface;
     const Surface& s = h.elements[link.source].surface;
-    LinkSamples samples = sample_link(r, link.receiver, s, link.source, options_.transport_samples, 1, options_.seed, caster_);
+    LinkSamples samples = sample_link(r, link.receiver, s, link.source, options_.transport_samples, 1,
+                                      options_.quadrature_tolerance, options_.seed, caster_);
     set_transport(link, samples, r, s, total_area_, options_.form_factor);
   }
 
@@ -93,9 +96,10 @@ class Refiner {
     return links;
   }
 
-  // Refines with the current radiosities until no link asks for more; returns the splits made.
+  // Refines with the current radiosities until no link asks for more; returns the links refined.
+  // With a leaf budget (max_leaves > 0) the links that ask most are granted first.
   int refine(Hierarchy& h, std::vector<Link>& links, double eps) const {
-    int splits = 0;
+    int refined = 0, leaves = count_leaves(h);
     for (;;) {
       std::vector<int> split_of(links.size());
       parallel_for_index(links.size(), [&](size_t k) {
@@ -103,10 +107,27 @@ class Refiner {
         l.oracle = l.oracle_factor * max_channel(reflectance(h, l.receiver) * h.elements[l.source].radiosity);
         split_of[k] = element_to_split(h, l, eps);
       });
-      // Split serially in link order, so that element ids do not depend on threads.
-      if (std::none_of(split_of.begin(), split_of.end(), [](int e) { return e >= 0; })) return splits;
-      for (int e : split_of)
-        if (e >= 0 && h.elements[e].is_leaf()) split(h, e), ++splits;
+      std::vector<int> asking;
+      for (size_t k = 0; k < links.size(); ++k)
+        if (split_of[k] >= 0) asking.push_back(static_cast<int>(k));
+      if (options_.max_leaves > 0)
+        std::stable_sort(asking.begin(), asking.end(), [&](int a, int b) { return links[a].oracle > links[b].oracle; });
+      // Split serially, in link order or by the budget's order, so that ids do not depend on threads.
+      int granted = 0;
+      for (int k : asking) {
+        const int e = split_of[k];
+        if (h.elements[e].is_leaf()) {
+          if (options_.max_leaves > 0 && leaves + 3 > options_.max_leaves) {
+            split_of[k] = -1;
+            continue;
+          }
+          split(h, e);
+          leaves += 3;
+        }
+        ++granted;
+      }
+      if (granted == 0) return refined;
+      refined += granted;
 
       std::vector<std::vector<Link>> children(links.size());
       parallel_for_index(links.size(), [&](size_t k) {
@@ -156,44 +177,21 @@ class Refiner {
   double total_area_, min_split_area_;
 };
 
-// Links grouped by receiver: links of element e are order[offset[e] .. offset[e+1]).
-struct LinksByReceiver {
-  std::vector<int> order, offset;
-};
-
-LinksByReceiver group_by_receiver(const Hierarchy& h, const std::vector<Link>& links) {
-  LinksByReceiver g;
-  g.offset.assign(h.elements.size() + 1, 0);
-  for (const Link& l : links) ++g.offset[l.receiver + 1];
-  for (size_t e = 0; e < h.elements.size(); ++e) g.offset[e + 1] += g.offset[e];
-  g.order.resize(links.size());
-  std::vector<int> next(g.offset.begin(), g.offset.end() - 1);
-  for (size_t k = 0; k < links.size(); ++k) g.order[next[links[k].receiver]++] = static_cast<int>(k);
-  return g;
-}
-
 struct Iteration {
   int count = 0;
   double residual = 0;
   bool converged = false;
 };
 
+// Jacobi iteration of B = E + rho H: every element gathers along its links from what the
+// sources send, then each patch's quadtree pushes irradiance down and pulls radiosity up.
 class Gatherer {
  public:
-  Gatherer(const Scene& scene, Hierarchy& h, const std::vector<Link>& links)
-      : scene_(scene), h_(h), links_(links), by_receiver_(group_by_receiver(h, links)), row_scale_(h.elements.size(), 1) {
-    // A leaf's form factors, its ancestors' included, cannot sum above 1; where Monte Carlo
-    // noise makes them, scale them to 1, which keeps the iteration a contraction.
-    std::vector<double> row(h.elements.size(), 0);
-    for (size_t e = 0; e < h.elements.size(); ++e) {
-      const int parent = h.elements[e].parent;
-      row[e] = parent >= 0 ? row[parent] : 0;  // parents precede their children
-      for (int k = by_receiver_.offset[e]; k < by_receiver_.offset[e + 1]; ++k) row[e] += links[by_receiver_.order[k]].form_factor;
-      if (h.elements[e].is_leaf() && row[e] > 1) row_scale_[e] = 1 / row[e], ++clamped_rows_;
-    }
+  Gatherer(const Scene& scene, Hierarchy& h, const std::vector<Link>& links, const LinksByElement& by_receiver,
+           const RowScales& rows)
+      : scene_(scene), h_(h), links_(links), by_receiver_(by_receiver), rows_(rows), sent_(h.elements.size()) {
+    for (size_t e = 0; e < h.elements.size(); ++e) sent_[e] = h.elements[e].radiosity;
   }
-
-  int clamped_rows() const { return clamped_rows_; }
 
   Iteration solve(double tolerance, int max_iterations) {
     Iteration it;
@@ -202,8 +200,9 @@ class Gatherer {
       auto [change, largest] = tbb::parallel_reduce(
           tbb::blocked_range<int>(0, h_.patch_count), std::pair<double, double>{0, 0},
           [&](const tbb::blocked_range<int>& r, std::pair<double, double> acc) {
+            std::vector<int> path;
             for (int root = r.begin(); root != r.end(); ++root) {
-              auto [rc, rl] = push_pull(root, Rgb{});
+              auto [rc, rl] = push_pull(root, path);
               acc = {std::max(acc.first, rc), std::max(acc.second, rl)};
             }
             return acc;
@@ -221,37 +220,60 @@ class Gatherer {
     return it;
   }
 
+  // Power absorbed by the leaves, from the irradiance they gathered (black patches count too).
+  Rgb absorbed() const {
+    Rgb sum;
+    for (const Element& el : h_.elements) {
+      if (!el.is_leaf()) continue;
+      const Rgb& rho = scene_.material(scene_.patches[el.surface.patch]).reflectance;
+      sum += (Rgb{1, 1, 1} - rho) * el.irradiance * el.surface.area;
+    }
+    return sum;
+  }
+
  private:
   void gather() {
     parallel_for_index(h_.elements.size(), [&](size_t e) {
       Rgb sum;
       for (int k = by_receiver_.offset[e]; k < by_receiver_.offset[e + 1]; ++k) {
         const Link& l = links_[by_receiver_.order[k]];
-        sum += h_.elements[l.source].radiosity * l.form_factor;
+        sum += sent_[l.source] * l.form_factor;
       }
       h_.elements[e].gathered = sum;
     });
   }
 
-  // Pushes irradiance down and pulls radiosity up; returns (largest change, largest B) of the
-  // leaves below e, as the max channel.
-  std::pair<double, double> push_pull(int e, const Rgb& above) {
+  // Pushes irradiance down and pulls radiosity up through the quadtree below e, with the
+  // leaves' receiving and sending factors (rows.h); path holds e's ancestors. Returns (largest
+  // change, largest B) of the leaves below e, as the max channel.
+  std::pair<double, double> push_pull(int e, std::vector<int>& path) {
     Element& el = h_.elements[e];
-    el.irradiance = above + el.gathered;
+    path.resize(el.level);
     if (el.is_leaf()) {
+      el.irradiance = el.gathered * rows_.receiving(e, el.level);
+      for (int level = 0; level < el.level; ++level)
+        el.irradiance += h_.elements[path[level]].gathered * rows_.receiving(e, level);
       const Material& m = scene_.material(scene_.patches[el.surface.patch]);
-      const Rgb b = m.emission + m.reflectance * (el.irradiance * row_scale_[e]);
+      const Rgb b = m.emission + m.reflectance * el.irradiance;
       const Rgb d = b - el.radiosity;
       el.radiosity = b;
+      sent_[e] = b * rows_.sending(e, el.level);
+      for (int level = 0; level < el.level; ++level) {
+        const int ancestor = path[level];
+        sent_[ancestor] += b * (rows_.sending(e, level) * el.surface.area / h_.elements[ancestor].surface.area);
+      }
       return {std::max({std::fabs(d.r), std::fabs(d.g), std::fabs(d.b)}), max_channel(b)};
     }
+    el.irradiance = el.level > 0 ? h_.elements[el.parent].irradiance + el.gathered : el.gathered;
+    sent_[e] = Rgb{};
     Rgb b;
-    double change = 0, largest = 0;
+    double change = 0, largest = 0, area = 0;
     const int first = el.first_child;
-    double area = 0;
     for (int c = first; c < first + 4; ++c) area += h_.elements[c].surface.area;
     for (int c = first; c < first + 4; ++c) {
-      auto [cc, cl] = push_pull(c, h_.elements[e].irradiance);
+      path.resize(el.level);
+      path.push_back(e);
+      auto [cc, cl] = push_pull(c, path);
       b += h_.elements[c].radiosity * (h_.elements[c].surface.area / area);
       change = std::max(change, cc), largest = std::max(largest, cl);
     }
@@ -259,37 +281,23 @@ class Gatherer {
     return {change, largest};
   }
 
- public:
-  // Power absorbed by the leaves, from the irradiance they gathered (black patches count too).
-  Rgb absorbed() const {
-    Rgb sum;
-    for (size_t e = 0; e < h_.elements.size(); ++e) {
-      const Element& el = h_.elements[e];
-      if (!el.is_leaf()) continue;
-      const Rgb& rho = scene_.material(scene_.patches[el.surface.patch]).reflectance;
-      sum += (Rgb{1, 1, 1} - rho) * el.irradiance * (row_scale_[e] * el.surface.area);
-    }
-    return sum;
-  }
-
- private:
   const Scene& scene_;
   Hierarchy& h_;
   const std::vector<Link>& links_;
-  LinksByReceiver by_receiver_;
-  std::vector<double> row_scale_;
-  int clamped_rows_ = 0;
+  const LinksByElement& by_receiver_;
+  const RowScales& rows_;
+  std::vector<Rgb> sent_;  // per element, the radiosity its links carry: its leaves' B, weighted by sending factors
 };
 
 // Per-element fields and the scene's information measures (eqs. 6-8).
 void compute_fields(const Scene& scene, Solution& s, double eps) {
   const Hierarchy& h = s.hierarchy;
-  const LinksByReceiver g = group_by_receiver(h, s.links);
+  const LinksByElement g = group_by_receiver(h, s.links);
   s.fields.assign(h.elements.size(), {});
   // Per unit area, so that an ancestor's sums pass to a child in proportion to its area.
   std::vector<double> mi_density(h.elements.size(), 0), delta_density(h.elements.size(), 0);
   SolveStats& st = s.stats;
-  st.entropy = st.mutual_information = st.delta = 0;
+  st.entropy = st.mutual_information = st.link_delta = 0;
   for (size_t e = 0; e < h.elements.size(); ++e) {  // parents precede their children
     const Element& el = h.elements[e];
     ElementFields& f = s.fields[e];
@@ -311,14 +319,36 @@ void compute_fields(const Scene& scene, Solution& s, double eps) {
     if (el.is_leaf()) {
       st.entropy += el.surface.area / scene.total_area * f.entropy;
       st.mutual_information += f.mutual_information;
-      st.delta += f.delta;
+      st.link_delta += f.delta;
     }
   }
-  st.continuous_mi = st.mutual_information + st.delta;
 }
 
-Solution solve_once(const Scene& scene, const RayCaster& caster, const SolveOptions& options, double eps,
-                    const Progress& progress) {
+// Solves the linear system on the current links; with correct, with the leaves' row corrections.
+void solve_links(const Scene& scene, Solution& s, const SolveOptions& options, bool correct) {
+  const auto t = Clock::now();
+  SolveStats& st = s.stats;
+  const LinksByElement by_receiver = group_by_receiver(s.hierarchy, s.links);
+  const RowScales rows = row_scales(s.hierarchy, s.links, by_receiver, group_by_source(s.hierarchy, s.links), correct,
+                                    options.quadrature_tolerance);
+  if (correct) st.correction_seconds = seconds_since(t);
+  Gatherer gatherer(scene, s.hierarchy, s.links, by_receiver, rows);
+  const Iteration it = gatherer.solve(options.tolerance, options.max_iterations);
+  st.solve_seconds += seconds_since(t);
+  st.iterations += it.count;
+  st.residual = it.residual;
+  st.converged = it.converged;
+  st.clamped_rows = rows.clamped;
+  st.rows_corrected = correct;
+  st.absorbed = gatherer.absorbed();
+  st.emitted = scene.emitted_power;
+  st.escaped = st.emitted - st.absorbed;
+}
+
+// Refine / solve / refine with plain hierarchical radiosity, as the paper's oracles assume;
+// the row corrections (rows.h), which do not change what is refined, are left to the end.
+Solution refine_and_solve(const Scene& scene, const RayCaster& caster, const SolveOptions& options, double eps,
+                          const Progress& progress) {
   const auto rays_before = caster.rays_cast();
   Refiner refiner(scene, caster, options);
   Solution s;
@@ -326,11 +356,8 @@ Solution solve_once(const Scene& scene, const RayCaster& caster, const SolveOpti
   SolveStats& st = s.stats;
   st.oracle = options.oracle;
   st.eps = eps;
-  auto report = [&](const std::string& stage) {
-    if (progress) progress(stage);
-  };
+  st.leaf_budget = options.max_leaves;
 
-  auto t = Clock::now();
   if (options.oracle == "uniform") {
     const int target = options.target_elements > 0 ? options.target_elements : 1000;
     s.links = refiner.uniform_links(s.hierarchy, scene.total_area / target);
@@ -338,34 +365,37 @@ Solution solve_once(const Scene& scene, const RayCaster& caster, const SolveOpti
     s.links = refiner.initial_links(s.hierarchy);
   }
   for (int pass = 1; pass <= options.max_passes; ++pass) {
-    t = Clock::now();
-    int splits = refiner.oracle() ? refiner.refine(s.hierarchy, s.links, eps) : 0;
-    if (pass > 1 && splits == 0) break;
+    const auto t = Clock::now();
+    const int refined = refiner.oracle() ? refiner.refine(s.hierarchy, s.links, eps) : 0;
+    if (pass > 1 && refined == 0) break;
     refiner.complete_transport(s.hierarchy, s.links);
     st.refine_seconds += seconds_since(t);
     st.passes = pass;
-    report("pass " + std::to_string(pass) + ": " + std::to_string(count_leaves(s.hierarchy)) + " leaves, " +
-           std::to_string(s.links.size()) + " links; solving");
-
-    t = Clock::now();
-    Gatherer gatherer(scene, s.hierarchy, s.links);
-    Iteration it = gatherer.solve(options.tolerance, options.max_iterations);
-    st.solve_seconds += seconds_since(t);
-    st.iterations += it.count;
-    st.residual = it.residual;
-    st.converged = it.converged;
-    st.clamped_rows = gatherer.clamped_rows();
-    st.absorbed = gatherer.absorbed();
+    if (progress)
+      progress("pass " + std::to_string(pass) + ": " + std::to_string(count_leaves(s.hierarchy)) + " leaves, " +
+               std::to_string(s.links.size()) + " links; solving");
+    solve_links(scene, s, options, false);
     if (!refiner.oracle()) break;
   }
-  st.emitted = scene.emitted_power;
-  st.escaped = st.emitted - st.absorbed;
   st.leaves = count_leaves(s.hierarchy);
   st.elements = static_cast<int>(s.hierarchy.elements.size());
   st.links = static_cast<int>(s.links.size());
   st.rays = caster.rays_cast() - rays_before;
   compute_fields(scene, s, eps);
   return s;
+}
+
+void finish(const Scene& scene, const RayCaster& caster, Solution& s, const SolveOptions& options,
+            const Progress& progress) {
+  if (options.correct_rows) {
+    if (progress) progress("correcting rows and solving again");
+    solve_links(scene, s, options, true);
+  }
+  SolveStats& st = s.stats;
+  const McEstimate iv = estimate_continuous_mi(scene, caster, options.information_samples, options.seed);
+  st.continuous_mi = iv.value;
+  st.continuous_mi_error = iv.standard_error;
+  st.delta = st.continuous_mi - st.mutual_information;
 }
 
 }  // namespace
@@ -376,7 +406,9 @@ Solution solve(const Scene& scene, const RayCaster& caster, const SolveOptions& 
   if (!search) {
     if (options.oracle != "uniform" && options.oracle != "none" && !(options.eps > 0))
       throw std::invalid_argument("give --eps > 0 or --target-elements for oracle " + options.oracle);
-    return solve_once(scene, caster, options, options.eps, progress);
+    Solution s = refine_and_solve(scene, caster, options, options.eps, progress);
+    finish(scene, caster, s, options, progress);
+    return s;
   }
 
   // Leaves fall as epsilon grows, roughly as a power of it. Start where nothing is refined (the
@@ -400,7 +432,7 @@ Solution solve(const Scene& scene, const RayCaster& caster, const SolveOptions& 
   double best_error = INFINITY;
   int searches = 0;
   for (; searches < 40; ++searches) {
-    Solution s = solve_once(scene, caster, options, eps, {});
+    Solution s = refine_and_solve(scene, caster, options, eps, {});
     const double leaves = s.stats.leaves;
     const double error = std::fabs(leaves - target) / target;
     if (progress) progress("search " + std::to_string(searches + 1) + ": eps " + std::to_string(eps) + " gives " +
@@ -416,13 +448,28 @@ Solution solve(const Scene& scene, const RayCaster& caster, const SolveOptions& 
       eps *= 10;
       continue;
     }
-    if (above->eps / below->eps > 1 - 1e-12) break;  // the count jumps across the target
+    if (above->eps / below->eps > 0.999) {
+      // The count jumps across the target (ties, a cascade of splits, or radiosity feeding back
+      // between passes): refine with the target as a leaf budget, granted to the links that ask
+      // most, at an epsilon low enough for the budget to bind.
+      SolveOptions capped = options;
+      capped.max_leaves = options.target_elements;
+      for (double low = above->eps; best_error > 0.03 && searches < 40; low /= 2, ++searches) {
+        Solution s = refine_and_solve(scene, caster, capped, low, {});
+        const double capped_error = std::fabs(s.stats.leaves - target) / target;
+        if (progress) progress("search " + std::to_string(searches + 1) + ": eps " + std::to_string(low) +
+                               " with a budget gives " + std::to_string(s.stats.leaves) + " leaves");
+        if (capped_error < best_error) best_error = capped_error, best = std::move(s);
+      }
+      break;
+    }
     const double t = (std::log(target) - std::log(below->leaves)) / (std::log(above->leaves) - std::log(below->leaves));
     const double f = std::clamp(t, 0.1, 0.9);  // keep a bisection's worst case
     eps = std::exp(std::log(below->eps) + f * (std::log(above->eps) - std::log(below->eps)));
   }
   best.stats.searches = searches + 1;
   best.stats.search_seconds = seconds_since(start);
+  finish(scene, caster, best, options, progress);
   return best;
 }
 
@@ -430,14 +477,16 @@ std::string describe(const SolveStats& s) {
   std::ostringstream o;
   o.precision(6);
   o << "oracle          " << s.oracle << "\n"
-    << "epsilon         " << s.eps << "\n"
+    << "epsilon         " << s.eps << (s.leaf_budget > 0 ? " with a budget of " + std::to_string(s.leaf_budget) + " leaves" : "") << "\n"
     << "leaves          " << s.leaves << " (" << s.elements << " elements)\n"
     << "links           " << s.links << "\n"
     << "rays            " << s.rays << "\n"
     << "passes          " << s.passes << " (" << s.iterations << " iterations, residual " << s.residual
     << (s.converged ? "" : ", NOT CONVERGED") << ")\n"
     << "refine time     " << s.refine_seconds << " s\n"
-    << "solve time      " << s.solve_seconds << " s\n";
+    << "solve time      " << s.solve_seconds << " s";
+  if (s.rows_corrected) o << " (row corrections " << s.correction_seconds << " s)";
+  o << "\n";
   if (s.searches > 0) o << "epsilon search  " << s.searches << " solves, " << s.search_seconds << " s\n";
   o << "emitted power   " << s.emitted.r << " " << s.emitted.g << " " << s.emitted.b << " W\n"
     << "absorbed power  " << s.absorbed.r << " " << s.absorbed.g << " " << s.absorbed.b << " W\n"
@@ -445,8 +494,8 @@ std::string describe(const SolveStats& s) {
     << "clamped rows    " << s.clamped_rows << "\n"
     << "H_dv            " << s.entropy << " bits\n"
     << "I_dv            " << s.mutual_information << " bits\n"
-    << "I_v             " << s.continuous_mi << " bits\n"
-    << "delta           " << s.delta << " bits\n";
+    << "I_v             " << s.continuous_mi << " +- " << s.continuous_mi_error << " bits (scene estimate, eq. 8)\n"
+    << "delta           " << s.delta << " bits (I_v - I_dv; the links' own delta_ij sum to " << s.link_delta << ")\n";
   return o.str();
 }
 

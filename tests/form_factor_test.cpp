@@ -9,6 +9,7 @@
 #include "solver/form_factor.h"
 #include "solver/random.h"
 #include "solver/ray_caster.h"
+#include "tests/closed_forms.h"
 #include "tests/support.h"
 
 namespace hrad {
@@ -18,31 +19,10 @@ using std::atan;
 using std::log;
 using std::numbers::pi;
 using std::sqrt;
+using test::parallel_rectangles;
+using test::perpendicular_rectangles;
+using test::point_to_corner_rectangle;
 using test::rectangle;
-
-// Two directly opposed parallel a x b rectangles at distance c.
-double parallel_rectangles(double a, double b, double c) {
-  double X = a / c, Y = b / c;
-  return 2 / (pi * X * Y) *
-         (log(sqrt((1 + X * X) * (1 + Y * Y) / (1 + X * X + Y * Y))) +
-          X * sqrt(1 + Y * Y) * atan(X / sqrt(1 + Y * Y)) + Y * sqrt(1 + X * X) * atan(Y / sqrt(1 + X * X)) -
-          X * atan(X) - Y * atan(Y));
-}
-
-// From a w x l rectangle to an h x l rectangle sharing its edge of length l, at right angles.
-double perpendicular_rectangles(double w, double h, double l) {
-  double W = w / l, H = h / l, W2 = W * W, H2 = H * H, S = W2 + H2;
-  double log_term = log((1 + W2) * (1 + H2) / (1 + S)) + W2 * log(W2 * (1 + S) / ((1 + W2) * S)) +
-                    H2 * log(H2 * (1 + S) / ((1 + H2) * S));
-  return (W * atan(1 / W) + H * atan(1 / H) - sqrt(S) * atan(1 / sqrt(S)) + 0.25 * log_term) / (pi * W);
-}
-
-// From a differential area to a parallel a x b rectangle at distance c, one corner above it.
-double point_to_corner_rectangle(double a, double b, double c) {
-  double A = a / c, B = b / c;
-  return (A / sqrt(1 + A * A) * atan(B / sqrt(1 + A * A)) + B / sqrt(1 + B * B) * atan(A / sqrt(1 + B * B))) /
-         (2 * pi);
-}
 
 TEST(PointKernel, FacingPointsAndBackFaces) {
   Vec3 up{0, 0, 1}, down{0, 0, -1};
@@ -116,7 +96,9 @@ TEST_P(FormFactorMonteCarlo, PerpendicularRectanglesSharingAnEdge) {
   Surface floor = make_surface(rectangle(2, 0, 0, w, 0, l));
   Surface wall = make_surface(rectangle(0, 0, 0, l, 0, h));
   auto e = estimate_form_factor(floor, wall, 40000, 11, nullptr, GetParam().method);
-  expect_within_4_sigma(e, perpendicular_rectangles(w, h, l), 0.02);
+  // Point pairs next to the shared edge have infinite variance: their sample error is erratic.
+  const bool pairs = GetParam().method == FormFactorMethod::point_pairs;
+  expect_within_4_sigma(e, perpendicular_rectangles(w, h, l), pairs ? 0.04 : 0.02);
 }
 
 TEST_P(FormFactorMonteCarlo, Reciprocity) {

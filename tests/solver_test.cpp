@@ -42,12 +42,7 @@ void expect_finite(const Solution& s) {
 
 class EveryOracle : public testing::TestWithParam<std::string> {};
 
-// The three closed-form tests below are DISABLED while issue 3 is open: the baselines (uniform,
-// none) pass them, but hierarchical links give each leaf its ancestors' average coverage, and at
-// these budgets the per-leaf error is 12% (rho 0.5) and 37% (rho 0.9) in the furnace, 7% of the
-// maximum over the floor, and 2% energy imbalance. Run them with --gtest_also_run_disabled_tests.
-
-TEST_P(EveryOracle, DISABLED_FurnaceGivesEOverOneMinusRho) {
+TEST_P(EveryOracle, FurnaceGivesEOverOneMinusRho) {
   for (double rho : {0.5, 0.9}) {
     Scene scene = furnace(rho, 1);
     RayCaster caster(scene);
@@ -62,7 +57,7 @@ TEST_P(EveryOracle, DISABLED_FurnaceGivesEOverOneMinusRho) {
   }
 }
 
-TEST_P(EveryOracle, DISABLED_ClosedSceneAbsorbsWhatItEmits) {
+TEST_P(EveryOracle, ClosedSceneAbsorbsWhatItEmits) {
   // A closed box with one emitting face and a black one: absorption must balance emission.
   std::vector<test::TestFace> faces;
   auto cube = test::cube_faces(1);
@@ -71,10 +66,10 @@ TEST_P(EveryOracle, DISABLED_ClosedSceneAbsorbsWhatItEmits) {
   Scene scene = test::make_scene(faces, true);
   RayCaster caster(scene);
   Solution s = solve(scene, caster, options_for(GetParam(), 300));
-  for (int c = 0; c < 3; ++c) EXPECT_NEAR(s.stats.absorbed[c] / s.stats.emitted[c], 1, 0.01) << "channel " << c;
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(s.stats.absorbed[c] / s.stats.emitted[c], 1, 0.01) << "channel " << c << " leaves " << s.stats.leaves;
 }
 
-TEST_P(EveryOracle, DISABLED_SquareEmitterOverAFloorMatchesTheExactFormFactor) {
+TEST_P(EveryOracle, SquareEmitterOverAFloorMatchesTheExactFormFactor) {
   // Floor 4 x 4 (rho 0.5) under a 1 x 1 emitter at height 1 (rho 0): B = 0.5 * E * F(x, light).
   Scene scene = test::make_scene({{rectangle(2, 0, -2, 2, -2, 2), {0.5, 0.5, 0.5}, {}},
                                   {rectangle(2, 1, -0.5, 0.5, -0.5, 0.5, true), {}, {1, 1, 1}}},
@@ -130,7 +125,10 @@ TEST(Information, InequalitiesOnEveryLink) {
       ASSERT_GE(l.entropy, 0);
     }
     EXPECT_GE(s.stats.mutual_information, previous) << "I_dv fell as epsilon fell to " << eps;
-    EXPECT_LE(s.stats.mutual_information, s.stats.continuous_mi);
+    // I_v is estimated from the scene alone, by rays: an upper bound within its error.
+    EXPECT_GT(s.stats.continuous_mi_error, 0);
+    EXPECT_LT(s.stats.continuous_mi_error, 0.01 * s.stats.continuous_mi);
+    EXPECT_LE(s.stats.mutual_information, s.stats.continuous_mi + 4 * s.stats.continuous_mi_error);
     previous = s.stats.mutual_information;
   }
 }
