@@ -26,11 +26,10 @@ void run_info(const InfoOptions& options) {
     const Patch& p = scene.patches[i];
     const Material& m = scene.material(p);
     if (is_black(m.emission)) continue;
-    std::cout << "emitter         patch " << i << " '" << scene.groups[p.group] << "' area " << p.area
-              << ", E = (" << m.emission.r << ", " << m.emission.g << ", " << m.emission.b << ")\n";
+    std::cout << "emitter         patch " << i << " '" << scene.groups[p.group] << "' area " << p.area << ", E = ("
+              << m.emission.r << ", " << m.emission.g << ", " << m.emission.b << ")\n";
   }
-  if (scene.dropped_faces > 0)
-    std::cerr << "hrad: warning: dropped " << scene.dropped_faces << " zero-area face(s)\n";
+  if (scene.dropped_faces > 0) std::cerr << "hrad: warning: dropped " << scene.dropped_faces << " zero-area face(s)\n";
   if (!options.vtu.empty()) {
     write_patches_vtu(scene, options.vtu, {.metadata = {{"scene", options.scene}, {"hrad_version", HRAD_VERSION}}});
     std::cout << "wrote           " << options.vtu << "\n";

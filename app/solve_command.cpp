@@ -2,8 +2,8 @@
 #include <unistd.h>
 
 #include <fstream>
-#include <sstream>
 #include <iostream>
+#include <sstream>
 #include <thread>
 
 #include "app/commands.h"
@@ -26,7 +26,8 @@ struct SolveCommandOptions {
   SolveOptions solve;
 };
 
-std::vector<std::pair<std::string, std::string>> metadata(const SolveCommandOptions& o, const SolveStats& s, int threads) {
+std::vector<std::pair<std::string, std::string>> metadata(const SolveCommandOptions& o, const SolveStats& s,
+                                                          int threads) {
   auto str = [](auto v) {
     std::ostringstream out;
     out.precision(10);
@@ -48,16 +49,20 @@ std::vector<std::pair<std::string, std::string>> metadata(const SolveCommandOpti
           {"links", str(s.links)},
           {"refine_seconds", str(s.refine_seconds)},
           {"solve_seconds", str(s.solve_seconds)},
+          {"row_correction", s.rows_corrected ? "yes" : "no"},
+          {"min_area", str(o.solve.min_area)},
           {"H_dv", str(s.entropy)},
           {"I_dv", str(s.mutual_information)},
           {"I_v", str(s.continuous_mi)},
+          {"I_v_standard_error", str(s.continuous_mi_error)},
           {"delta", str(s.delta)}};
 }
 
 void run_solve(const SolveCommandOptions& o) {
   require_writable_directory(o.output);  // before any work
   SolveOptions options = o.solve;
-  options.form_factor = o.form_factor == "point_pairs" ? FormFactorMethod::point_pairs : FormFactorMethod::point_to_polygon;
+  options.form_factor =
+      o.form_factor == "point_pairs" ? FormFactorMethod::point_pairs : FormFactorMethod::point_to_polygon;
   const int threads = o.threads > 0 ? o.threads : static_cast<int>(std::thread::hardware_concurrency());
   tbb::global_control parallelism(tbb::global_control::max_allowed_parallelism, threads);
 
@@ -93,7 +98,8 @@ void add_solve_command(CLI::App& app) {
   cmd->add_option("--oracle", o->solve.oracle, "Refinement oracle, or a baseline (uniform, none)")
       ->check(CLI::IsMember(oracles))
       ->capture_default_str();
-  auto eps = cmd->add_option("--eps", o->solve.eps, "Refine while the oracle's value >= eps")->check(CLI::PositiveNumber);
+  auto eps =
+      cmd->add_option("--eps", o->solve.eps, "Refine while the oracle's value >= eps")->check(CLI::PositiveNumber);
   cmd->add_option("--target-elements", o->solve.target_elements,
                   "Search eps for this many leaves (within 3%); the uniform baseline's budget")
       ->check(CLI::PositiveNumber)
@@ -111,9 +117,20 @@ void add_solve_command(CLI::App& app) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   cmd->add_option("--max-depth", o->solve.max_depth, "Deepest level split")->capture_default_str();
-  cmd->add_option("--max-passes", o->solve.max_passes, "Refine/solve rounds")->check(CLI::PositiveNumber)->capture_default_str();
+  cmd->add_option("--max-passes", o->solve.max_passes, "Refine/solve rounds")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--max-leaves", o->solve.max_leaves, "Leaf budget, granted to the links whose oracle asks most")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_flag("!--no-row-correction", o->solve.correct_rows,
+                "Skip the final correction of each leaf's row and column (plain hierarchical radiosity)");
+  cmd->add_option("--information-samples", o->solve.information_samples, "Rays for the estimate of I_v")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   cmd->add_option("--seed", o->solve.seed, "Random seed")->capture_default_str();
-  cmd->add_option("--threads", o->threads, "Worker threads (0: all cores)")->check(CLI::NonNegativeNumber)->capture_default_str();
+  cmd->add_option("--threads", o->threads, "Worker threads (0: all cores)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   cmd->add_option("-o,--output", o->output, "Output directory")->capture_default_str();
   cmd->callback([o] { run_solve(*o); });
 }

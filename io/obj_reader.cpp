@@ -57,7 +57,8 @@ double parse_number(const std::string& token, const std::string& file, int line)
 
 Rgb parse_color(const Line& line, const std::string& file, int number) {
   if (line.args.size() != 1 && line.args.size() != 3)
-    throw InputError(file, number, line.keyword + " needs 1 or 3 numbers (r [g b]), got " + std::to_string(line.args.size()));
+    throw InputError(file, number,
+                     line.keyword + " needs 1 or 3 numbers (r [g b]), got " + std::to_string(line.args.size()));
   double r = parse_number(line.args[0], file, number);
   if (line.args.size() == 1) return {r, r, r};
   return {r, parse_number(line.args[1], file, number), parse_number(line.args[2], file, number)};
@@ -86,8 +87,9 @@ void read_mtl(std::istream& in, const std::string& file, std::vector<Material>& 
       Rgb color = parse_color(line, file, number);
       if (line.keyword == "Kd") {
         if (!all_in(color, 0, 1))
-          throw InputError(file, number, "material '" + m.name +
-                                             "': Kd components must be in [0, 1) (a reflectance >= 1 creates energy)");
+          throw InputError(
+              file, number,
+              "material '" + m.name + "': Kd components must be in [0, 1) (a reflectance >= 1 creates energy)");
         m.reflectance = color;
         m.origin = origin;
       } else {
@@ -102,9 +104,9 @@ void read_mtl(std::istream& in, const std::string& file, std::vector<Material>& 
 
 const std::set<std::string>& ignored_obj_statements() {
   static const std::set<std::string> ignored = {
-      "vt", "vn", "vp", "s", "l", "p", "mg", "lod", "usemap", "maplib", "shadow_obj", "trace_obj",
-      "bevel", "c_interp", "d_interp", "cstype", "deg", "bmat", "step", "curv", "curv2", "surf",
-      "parm", "trim", "hole", "scrv", "sp", "end", "con", "ctech", "stech", "call", "csh"};
+      "vt",        "vn",    "vp",       "s",        "l",      "p",   "mg",   "lod",   "usemap", "maplib", "shadow_obj",
+      "trace_obj", "bevel", "c_interp", "d_interp", "cstype", "deg", "bmat", "step",  "curv",   "curv2",  "surf",
+      "parm",      "trim",  "hole",     "scrv",     "sp",     "end", "con",  "ctech", "stech",  "call",   "csh"};
   return ignored;
 }
 
@@ -150,7 +152,8 @@ SceneInput read_obj(std::istream& obj, const std::string& name, const MtlOpener&
         if (error != std::errc() || end != position.data() + position.size() || index == 0)
           throw InputError(name, number, "'" + token + "' is not a vertex reference (indices start at 1)");
         if (index < 0) index += static_cast<long>(positions.size()) + 1;  // relative to the last vertex
-        if (index <= 0) throw InputError(name, number, "relative vertex index " + position + " refers before the first vertex");
+        if (index <= 0)
+          throw InputError(name, number, "relative vertex index " + position + " refers before the first vertex");
         face.index.push_back(index);
       }
       if (material < 0) material = default_material();
@@ -184,8 +187,9 @@ SceneInput read_obj(std::istream& obj, const std::string& name, const MtlOpener&
   for (size_t f = 0; f < pending.size(); ++f) {
     for (long index : pending[f].index) {
       if (index > static_cast<long>(positions.size()))
-        throw InputError(name, pending[f].line, "vertex index " + std::to_string(index) + " is out of range (the file has " +
-                                                    std::to_string(positions.size()) + " vertices)");
+        throw InputError(name, pending[f].line,
+                         "vertex index " + std::to_string(index) + " is out of range (the file has " +
+                             std::to_string(positions.size()) + " vertices)");
       scene.faces[f].vertices.push_back(positions[index - 1]);
     }
   }

@@ -2,7 +2,6 @@
 
 #include <OpenMesh/Core/IO/MeshIO.hh>
 #include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
-
 #include <algorithm>
 #include <cctype>
 #include <fstream>
@@ -79,11 +78,16 @@ Camera read_camera(std::istream& in, const std::string& name) {
       v.z = camera_number(words, name, line);
       return v;
     };
-    if (key == "eye") camera.eye = vec(), has_eye = true;
-    else if (key == "direction") camera.direction = vec();
-    else if (key == "up") camera.up = vec();
-    else if (key == "fov") camera.vertical_fov_degrees = camera_number(words, name, line);
-    else throw InputError(name, line, "unknown camera key '" + key + "' (eye, direction, up, fov)");
+    if (key == "eye")
+      camera.eye = vec(), has_eye = true;
+    else if (key == "direction")
+      camera.direction = vec();
+    else if (key == "up")
+      camera.up = vec();
+    else if (key == "fov")
+      camera.vertical_fov_degrees = camera_number(words, name, line);
+    else
+      throw InputError(name, line, "unknown camera key '" + key + "' (eye, direction, up, fov)");
     std::string extra;
     if (words >> extra) throw InputError(name, line, "unexpected '" + extra + "'");
   }

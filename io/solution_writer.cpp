@@ -68,8 +68,9 @@ void write_leaves_vtu(const Scene& scene, const Solution& solution, const std::f
     element_id->InsertNextValue(e);
   }
   grid->SetPoints(points);
-  for (vtkAbstractArray* a : std::initializer_list<vtkAbstractArray*>{
-           radiosity, luminance, emission, reflectance, area, level, patch_id, element_id, entropy, mutual_information, delta, oracle})
+  for (vtkAbstractArray* a :
+       std::initializer_list<vtkAbstractArray*>{radiosity, luminance, emission, reflectance, area, level, patch_id,
+                                                element_id, entropy, mutual_information, delta, oracle})
     grid->GetCellData()->AddArray(a);
   add_metadata(grid->GetFieldData(), options);
   write_grid(grid, path, options);

@@ -8,8 +8,8 @@
 
 namespace hrad {
 
-// Cell data: radiosity (3, W/unit^2), luminance, emission (3), reflectance (3), level, patch_id, element_id, area, entropy,
-// mutual_information, delta (bits) and oracle (largest oracle value / eps).
+// Cell data: radiosity (3, W/unit^2), luminance, emission (3), reflectance (3), level, patch_id, element_id, area,
+// entropy, mutual_information, delta (bits) and oracle (largest oracle value / eps).
 void write_leaves_vtu(const Scene& scene, const Solution& solution, const std::filesystem::path& path,
                       const VtuOptions& options = {});
 

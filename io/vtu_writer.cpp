@@ -87,7 +87,8 @@ void write_patches_vtu(const Scene& scene, const std::filesystem::path& path, co
     group_id->InsertNextValue(p.group);
   }
   grid->SetPoints(points);
-  for (vtkAbstractArray* a : std::initializer_list<vtkAbstractArray*>{reflectance, emission, area, normal, patch_id, group_id})
+  for (vtkAbstractArray* a :
+       std::initializer_list<vtkAbstractArray*>{reflectance, emission, area, normal, patch_id, group_id})
     grid->GetCellData()->AddArray(a);
   add_metadata(grid->GetFieldData(), options);
   write_grid(grid, path, options);

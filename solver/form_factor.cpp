@@ -80,7 +80,8 @@ UnoccludedFormFactor unoccluded_form_factor(const Surface& receiver, const Surfa
     const auto shapes = subdivide(parent.shape);
     std::array<Cell, 4> children;
     double fine = 0;
-    for (int k = 0; k < 4; ++k) children[k] = cell(shapes[k], parent.depth + 1), fine += children[k].area * children[k].value;
+    for (int k = 0; k < 4; ++k)
+      children[k] = cell(shapes[k], parent.depth + 1), fine += children[k].area * children[k].value;
     if (allowed < 0) allowed = tolerance * fine / receiver.area;
     const double coarse = parent.area * parent.value;
     if (parent.depth + 1 >= max_depth || std::fabs(fine - coarse) <= allowed * parent.area) {
@@ -93,9 +94,8 @@ UnoccludedFormFactor unoccluded_form_factor(const Surface& receiver, const Surfa
   return result;
 }
 
-FormFactorEstimate estimate_form_factor(const Surface& receiver, const Surface& source, int samples,
-                                        std::uint64_t key, const RayCaster* visibility,
-                                        FormFactorMethod method) {
+FormFactorEstimate estimate_form_factor(const Surface& receiver, const Surface& source, int samples, std::uint64_t key,
+                                        const RayCaster* visibility, FormFactorMethod method) {
   RandomStream rng(key);
   auto on_receiver = latin_hypercube(samples, rng);
   auto on_source = latin_hypercube(samples, rng);
@@ -108,8 +108,7 @@ FormFactorEstimate estimate_form_factor(const Surface& receiver, const Surface& 
     Vec3 y = sample_point(source.shape, on_source[k].first, on_source[k].second);
     double f = point_kernel(x, receiver.normal, y, source.normal);
     if (f == 0) continue;  // facing away: no ray needed
-    value[k] = method == FormFactorMethod::point_pairs ? source.area * f
-                                                       : point_to_polygon(x, receiver.normal, source);
+    value[k] = method == FormFactorMethod::point_pairs ? source.area * f : point_to_polygon(x, receiver.normal, source);
     segments.push_back({x, y, receiver.patch, source.patch});
     segment_sample.push_back(k);
   }
@@ -119,8 +118,10 @@ FormFactorEstimate estimate_form_factor(const Surface& receiver, const Surface& 
   FormFactorEstimate estimate;
   estimate.samples = samples;
   for (size_t s = 0; s < segments.size(); ++s) {
-    if (blocked[s]) value[segment_sample[s]] = 0;
-    else ++estimate.visible;
+    if (blocked[s])
+      value[segment_sample[s]] = 0;
+    else
+      ++estimate.visible;
   }
   double sum = 0, sum2 = 0;
   for (double v : value) sum += v, sum2 += v * v;

@@ -40,14 +40,14 @@ struct FormFactorEstimate {
   double value = 0;           // F_ij, receiver i to source j
   double standard_error = 0;  // of value, from the sample variance
   int samples = 0;
-  int visible = 0;            // unoccluded lines among samples
+  int visible = 0;  // unoccluded lines among samples
 };
 
 // Monte Carlo estimate of F_ij from N lines between stratified (Latin hypercube) points x_k on
 // the receiver and y_k on the source; the key makes it reproducible. visibility may be null
 // for an unoccluded estimate.
-FormFactorEstimate estimate_form_factor(const Surface& receiver, const Surface& source, int samples,
-                                        std::uint64_t key, const RayCaster* visibility,
+FormFactorEstimate estimate_form_factor(const Surface& receiver, const Surface& source, int samples, std::uint64_t key,
+                                        const RayCaster* visibility,
                                         FormFactorMethod method = FormFactorMethod::point_pairs);
 
 }  // namespace hrad

@@ -35,7 +35,8 @@ int split(Hierarchy& h, int e) {
 }
 
 int count_leaves(const Hierarchy& h) {
-  return static_cast<int>(std::count_if(h.elements.begin(), h.elements.end(), [](const Element& e) { return e.is_leaf(); }));
+  return static_cast<int>(
+      std::count_if(h.elements.begin(), h.elements.end(), [](const Element& e) { return e.is_leaf(); }));
 }
 
 }  // namespace hrad

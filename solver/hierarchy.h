@@ -9,13 +9,13 @@
 namespace hrad {
 
 struct Element {
-  Surface surface;       // surface.patch is the patch it subdivides
+  Surface surface;  // surface.patch is the patch it subdivides
   int parent = -1;
   int first_child = -1;  // its four children are consecutive; -1 for a leaf
   int level = 0;         // 0 for a patch
   Rgb radiosity;         // B, W/unit^2; for an interior element, the area average of its leaves
   Rgb gathered;          // sum over its own links of F_ij B_j: irradiance, W/unit^2
-  Rgb irradiance;        // gathered here and by every ancestor; a leaf's row-corrected (rows.h), what it reflects and absorbs
+  Rgb irradiance;  // gathered here and by every ancestor; a leaf's row-corrected (rows.h), what it reflects and absorbs
 
   bool is_leaf() const { return first_child < 0; }
 };

@@ -73,7 +73,9 @@ McEstimate estimate_continuous_mi(const Scene& scene, const RayCaster& caster, i
         }
         return acc;
       },
-      [](Sums a, Sums b) { return Sums{a.sum + b.sum, a.sum2 + b.sum2}; });
+      [](Sums a, Sums b) {
+        return Sums{a.sum + b.sum, a.sum2 + b.sum2};
+      });
   McEstimate e;
   e.samples = samples;
   if (samples == 0) return e;

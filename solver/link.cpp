@@ -44,10 +44,8 @@ std::vector<Vec3> stratified_points(const Surface& surface, int count, std::uint
 }
 }  // namespace
 
-
-LinkSamples sample_link(const Surface& receiver, int receiver_id, const Surface& source, int source_id,
-                        int points, int lines_per_point, double quadrature_tolerance, std::uint64_t seed,
-                        const RayCaster& caster) {
+LinkSamples sample_link(const Surface& receiver, int receiver_id, const Surface& source, int source_id, int points,
+                        int lines_per_point, double quadrature_tolerance, std::uint64_t seed, const RayCaster& caster) {
   LinkSamples s;
   s.points = points;
   s.lines_per_point = lines_per_point;
@@ -84,11 +82,19 @@ LinkSamples sample_link(const Surface& receiver, int receiver_id, const Surface&
   std::vector<std::uint8_t> blocked(segments.size());
   caster.occluded(segments, blocked);
   s.rays = static_cast<int>(segments.size());
+  double kernel_sum = 0, visible_kernel = 0, visible = 0;
+  for (double f : s.kernel) kernel_sum += f;
   for (size_t k = 0; k < segments.size(); ++k)
     if (blocked[k]) s.kernel[line_of_segment[k]] = s.point_to_polygon[line_of_segment[k]] = 0;
-  double visible = 0;
+  for (double f : s.kernel) visible_kernel += f;
   for (double v : s.point_to_polygon) visible += v;
-  if (unoccluded > 0) s.visibility = visible / unoccluded;
+  // F_ij / F_ij(unoccluded) is the kernel-weighted visible fraction: the ratio of the lines'
+  // kernel sums estimates it consistently, within [0, 1] even where the kernel is unbounded.
+  // Where no line has a positive kernel, weight by the inner integral instead.
+  if (kernel_sum > 0)
+    s.visibility = visible_kernel / kernel_sum;
+  else if (unoccluded > 0)
+    s.visibility = visible / unoccluded;
   s.unoccluded_form_factor = unoccluded_form_factor(receiver, source, quadrature_tolerance).value;
   for (int p = 0; p < points; ++p) {
     double sum = 0;

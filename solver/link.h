@@ -15,7 +15,7 @@ class RayCaster;
 struct Link {
   int receiver = -1, source = -1;  // element indices
   double form_factor = 0;          // F_ij, unitless
-  double visibility = 1;           // visible fraction of the lines, weighted by F(x_p, S_j)
+  double visibility = 1;           // visible fraction of the lines, weighted by the kernel F(x, y)
   double entropy = 0;              // H_ij (9), bits
   double mutual_information = 0;   // I_ij (11), bits
   double continuous_mi = 0;        // Iv_ij (13), bits
@@ -32,7 +32,7 @@ struct LinkSamples {
   std::vector<double> kernel;            // F(x,y) V(x,y) per line, 1/unit^2 (eq. 2)
   std::vector<double> point_to_polygon;  // F(x_p, S_j) V(x,y) per line: the inner integral exact
   std::vector<double> point_to_source;   // F_j(x_p) = A_j * mean over x_p's lines of kernel
-  double visibility = 1;                 // sum of F(x_p, S_j) V over the sum of F(x_p, S_j)
+  double visibility = 1;                 // sum over the lines of F(x, y) V over the sum of F(x, y)
   double unoccluded_form_factor = 0;     // F_ij without visibility, by adaptive cubature
   int rays = 0;                          // visibility rays cast
 };
@@ -49,9 +49,8 @@ bool can_interact(const Surface& receiver, const Surface& source);
 
 // The lines' receiver points are keyed by (seed, receiver) alone, so all links of one receiver
 // see the same points; source points by (seed, receiver, source).
-LinkSamples sample_link(const Surface& receiver, int receiver_id, const Surface& source, int source_id,
-                        int points, int lines_per_point, double quadrature_tolerance, std::uint64_t seed,
-                        const RayCaster& caster);
+LinkSamples sample_link(const Surface& receiver, int receiver_id, const Surface& source, int source_id, int points,
+                        int lines_per_point, double quadrature_tolerance, std::uint64_t seed, const RayCaster& caster);
 
 // A form factor estimate with one point and no rays: the exact inner integral F(c_i, S_j) at
 // the receiver's centroid; where that is 0 (the centroid in the source's plane, as when the two

@@ -63,14 +63,14 @@ std::array<Polygon, 4> subdivide(const Polygon& p) {
   const auto& v = p.vertex;
   if (p.count == 3) {
     Vec3 m01 = midpoint(v[0], v[1]), m12 = midpoint(v[1], v[2]), m20 = midpoint(v[2], v[0]);
-    return {make_triangle(v[0], m01, m20), make_triangle(m01, v[1], m12),
-            make_triangle(m20, m12, v[2]), make_triangle(m01, m12, m20)};
+    return {make_triangle(v[0], m01, m20), make_triangle(m01, v[1], m12), make_triangle(m20, m12, v[2]),
+            make_triangle(m01, m12, m20)};
   }
   Vec3 m01 = midpoint(v[0], v[1]), m12 = midpoint(v[1], v[2]);
   Vec3 m23 = midpoint(v[2], v[3]), m30 = midpoint(v[3], v[0]);
   Vec3 centre = (v[0] + v[1] + v[2] + v[3]) * 0.25;
-  return {make_quad(v[0], m01, centre, m30), make_quad(m01, v[1], m12, centre),
-          make_quad(centre, m12, v[2], m23), make_quad(m30, centre, m23, v[3])};
+  return {make_quad(v[0], m01, centre, m30), make_quad(m01, v[1], m12, centre), make_quad(centre, m12, v[2], m23),
+          make_quad(m30, centre, m23, v[3])};
 }
 
 double planarity_deviation(std::span<const Vec3> polygon) {
@@ -117,9 +117,8 @@ std::vector<std::array<int, 3>> triangulate(std::span<const Vec3> polygon, const
     for (size_t i = 0; i < n && !clipped; ++i) {
       int a = remaining[(i + n - 1) % n], b = remaining[i], c = remaining[(i + 1) % n];
       if (!turns_left(a, b, c)) continue;
-      bool is_ear = std::none_of(remaining.begin(), remaining.end(), [&](int p) {
-        return p != a && p != b && p != c && inside(p, a, b, c);
-      });
+      bool is_ear = std::none_of(remaining.begin(), remaining.end(),
+                                 [&](int p) { return p != a && p != b && p != c && inside(p, a, b, c); });
       if (!is_ear) continue;
       triangles.push_back({a, b, c});
       remaining.erase(remaining.begin() + static_cast<std::ptrdiff_t>(i));

@@ -16,8 +16,7 @@ constexpr std::uint64_t mix64(std::uint64_t z) {
 }
 
 // A key for one work item: hash the seed with up to three identifiers.
-constexpr std::uint64_t stream_key(std::uint64_t seed, std::uint64_t a, std::uint64_t b = 0,
-                                   std::uint64_t c = 0) {
+constexpr std::uint64_t stream_key(std::uint64_t seed, std::uint64_t a, std::uint64_t b = 0, std::uint64_t c = 0) {
   std::uint64_t k = mix64(seed ^ 0x9e3779b97f4a7c15ULL);
   k = mix64(k ^ (a + 0x632be59bd9b4e019ULL));
   k = mix64(k ^ (b + 0x8cb92ba72f3d8dd7ULL));

@@ -52,14 +52,13 @@ RayCaster::RayCaster(const Scene& scene) {
 }
 
 void RayCaster::build(const Scene& scene) {
-
   int triangles = 0;
   for (const Patch& p : scene.patches) triangles += p.shape.count - 2;
   RTCGeometry mesh = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
-  auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
-      mesh, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), 3 * triangles));
-  auto* indices = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
-      mesh, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), triangles));
+  auto* vertices = static_cast<float*>(
+      rtcSetNewGeometryBuffer(mesh, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), 3 * triangles));
+  auto* indices = static_cast<unsigned*>(
+      rtcSetNewGeometryBuffer(mesh, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), triangles));
   throw_on_error(device_, build_error_);
   triangle_patch_.reserve(triangles);
   unsigned next = 0;
@@ -100,8 +99,7 @@ std::uint64_t RayCaster::rays_cast() const {
   return rays_.combine([](std::uint64_t a, std::uint64_t b) { return a + b; });
 }
 
-std::optional<Hit> RayCaster::closest_hit(const Vec3& origin, const Vec3& direction,
-                                          double max_distance) const {
+std::optional<Hit> RayCaster::closest_hit(const Vec3& origin, const Vec3& direction, double max_distance) const {
   Vec3 d = normalize(direction);
   RTCRayHit query{};
   query.ray.org_x = static_cast<float>(origin.x);

@@ -36,8 +36,7 @@ class RayCaster {
   RayCaster& operator=(const RayCaster&) = delete;
 
   // Closest surface along origin + t * unit(direction), t in (offset, max_distance).
-  std::optional<Hit> closest_hit(const Vec3& origin, const Vec3& direction,
-                                 double max_distance = INFINITY) const;
+  std::optional<Hit> closest_hit(const Vec3& origin, const Vec3& direction, double max_distance = INFINITY) const;
   // Whether anything blocks the segment. Its ends are also pulled in by offset(), against
   // other patches that meet at an end.
   bool occluded(const Segment& segment) const;

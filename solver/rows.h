@@ -36,7 +36,7 @@ LinksByElement group_by_source(const Hierarchy& h, const std::vector<Link>& link
 
 // Factors per leaf and level of its ancestry (the leaf's own level included).
 struct RowScales {
-  std::vector<int> first;      // per element: leaf e's factors are at first[e] + level; -1 if interior
+  std::vector<int> first;       // per element: leaf e's factors are at first[e] + level; -1 if interior
   std::vector<double> receive;  // on what the ancestor at that level gathered
   std::vector<double> send;     // on the leaf's radiosity in what that ancestor sends
   int clamped = 0;              // leaves whose row summed above 1 (quadrature or Monte Carlo error), scaled to 1
@@ -50,5 +50,11 @@ struct RowScales {
 // integrated to `tolerance`.
 RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, const LinksByElement& by_receiver,
                      const LinksByElement& by_source, bool correct, double tolerance);
+
+// The sending correction for a mesh whose leaves gather from whole patches (the uniform
+// baseline), at the cost of one pass over the links: the receivers of a patch's links tile what
+// it sees, so a leaf's light reaches F(leaf, receivers) = its own row, by reciprocity.
+RowScales patch_source_scales(const Hierarchy& h, const std::vector<Link>& links, const LinksByElement& by_receiver,
+                              const LinksByElement& by_source);
 
 }  // namespace hrad

@@ -44,8 +44,7 @@ void add_face(const InputFace& face, const SceneBuildOptions& options, Scene& sc
   const size_t before = scene.patches.size();
   if (v.size() == 3) {
     add(make_triangle(v[0], v[1], v[2]));
-  } else if (v.size() == 4 && planarity_deviation(v) <= options.planarity_tolerance &&
-             is_convex(v, newell_normal(v))) {
+  } else if (v.size() == 4 && planarity_deviation(v) <= options.planarity_tolerance && is_convex(v, newell_normal(v))) {
     add(make_quad(v[0], v[1], v[2], v[3]));
   } else if (v.size() == 4) {
     Vec3 n = newell_normal(v);
@@ -107,16 +106,16 @@ std::string describe(const Scene& scene) {
   s.precision(9);
   const Box& b = scene.bounds;
   s << "faces           " << scene.input_faces << "\n"
-    << "patches         " << scene.patches.size() << " (" << scene.split_quads
-    << " quads split into triangles, " << scene.triangulated_polygons << " polygons triangulated)\n"
+    << "patches         " << scene.patches.size() << " (" << scene.split_quads << " quads split into triangles, "
+    << scene.triangulated_polygons << " polygons triangulated)\n"
     << "dropped faces   " << scene.dropped_faces << " (zero area)\n"
     << "emitters        " << scene.emitter_count << "\n"
     << "materials       " << scene.materials.size() << "\n"
     << "total area A_T  " << scene.total_area << "\n"
-    << "emitted power   " << scene.emitted_power.r << " " << scene.emitted_power.g << " "
-    << scene.emitted_power.b << "\n"
-    << "bounding box    (" << b.lower.x << ", " << b.lower.y << ", " << b.lower.z << ") - ("
-    << b.upper.x << ", " << b.upper.y << ", " << b.upper.z << ")\n";
+    << "emitted power   " << scene.emitted_power.r << " " << scene.emitted_power.g << " " << scene.emitted_power.b
+    << "\n"
+    << "bounding box    (" << b.lower.x << ", " << b.lower.y << ", " << b.lower.z << ") - (" << b.upper.x << ", "
+    << b.upper.y << ", " << b.upper.z << ")\n";
   return s.str();
 }
 

@@ -33,7 +33,10 @@ void parallel_for_index(size_t n, Body body) {
 class Refiner {
  public:
   Refiner(const Scene& scene, const RayCaster& caster, const SolveOptions& options)
-      : scene_(scene), caster_(caster), options_(options), total_area_(scene.total_area),
+      : scene_(scene),
+        caster_(caster),
+        options_(options),
+        total_area_(scene.total_area),
         min_split_area_(options.min_area * scene.total_area) {
     if (options.oracle != "uniform" && options.oracle != "none") oracle_ = make_oracle(options.oracle, options.samples);
   }
@@ -142,18 +145,40 @@ class Refiner {
       std::vector<Link> next;
       next.reserve(links.size() * 2);
       for (size_t k = 0; k < links.size(); ++k) {
-        if (split_of[k] < 0) next.push_back(links[k]);
-        else next.insert(next.end(), children[k].begin(), children[k].end());
+        if (split_of[k] < 0)
+          next.push_back(links[k]);
+        else
+          next.insert(next.end(), children[k].begin(), children[k].end());
       }
       links.swap(next);
     }
   }
 
-  // The uniform baseline: patches split to the target area, every leaf gathering from every
-  // patch (Cohen's substructuring), no oracle.
-  std::vector<Link> uniform_links(Hierarchy& h, double target_area) const {
+  // The uniform baseline: every patch split regularly to the element area that brings the leaf
+  // count closest to `leaves` (a patch's count moves in steps of 4), every leaf gathering from
+  // every patch (Cohen's substructuring), no oracle.
+  std::vector<Link> uniform_links(Hierarchy& h, int leaves) const {
+    auto depth_for = [&](double area, double largest) {
+      int depth = 0;
+      while (area > largest && area > min_split_area_ && depth < options_.max_depth) area /= 4, ++depth;
+      return depth;
+    };
+    auto count_for = [&](double largest) {
+      double count = 0;
+      for (int p = 0; p < h.patch_count; ++p) count += std::pow(4.0, depth_for(h.elements[p].surface.area, largest));
+      return count;
+    };
+    // The count falls as the largest allowed area grows: bisect on its logarithm.
+    double low = std::log(total_area_ * 1e-12), high = std::log(total_area_), best = high;
+    for (int step = 0; step < 60; ++step) {
+      const double middle = 0.5 * (low + high);
+      (count_for(std::exp(middle)) > leaves ? low : high) = middle;
+      if (std::fabs(count_for(std::exp(middle)) - leaves) < std::fabs(count_for(std::exp(best)) - leaves))
+        best = middle;
+    }
+    const double largest = std::exp(best);
     for (int e = 0; e < static_cast<int>(h.elements.size()); ++e)
-      if (h.elements[e].surface.area > target_area && splittable(h.elements[e])) split(h, e);
+      if (h.elements[e].surface.area > largest && splittable(h.elements[e])) split(h, e);
     std::vector<std::pair<int, int>> pairs;
     for (int r = 0; r < static_cast<int>(h.elements.size()); ++r) {
       if (!h.elements[r].is_leaf()) continue;
@@ -324,14 +349,19 @@ void compute_fields(const Scene& scene, Solution& s, double eps) {
   }
 }
 
-// Solves the linear system on the current links; with correct, with the leaves' row corrections.
-void solve_links(const Scene& scene, Solution& s, const SolveOptions& options, bool correct) {
+enum class Correction { none, full, patch_sources };
+
+// Solves the linear system on the current links, with the leaves' row corrections (rows.h).
+void solve_links(const Scene& scene, Solution& s, const SolveOptions& options, Correction correction) {
   const auto t = Clock::now();
   SolveStats& st = s.stats;
   const LinksByElement by_receiver = group_by_receiver(s.hierarchy, s.links);
-  const RowScales rows = row_scales(s.hierarchy, s.links, by_receiver, group_by_source(s.hierarchy, s.links), correct,
-                                    options.quadrature_tolerance);
-  if (correct) st.correction_seconds = seconds_since(t);
+  const LinksByElement by_source = group_by_source(s.hierarchy, s.links);
+  const RowScales rows = correction == Correction::patch_sources
+                             ? patch_source_scales(s.hierarchy, s.links, by_receiver, by_source)
+                             : row_scales(s.hierarchy, s.links, by_receiver, by_source, correction == Correction::full,
+                                          options.quadrature_tolerance);
+  if (correction != Correction::none) st.correction_seconds = seconds_since(t);
   Gatherer gatherer(scene, s.hierarchy, s.links, by_receiver, rows);
   const Iteration it = gatherer.solve(options.tolerance, options.max_iterations);
   st.solve_seconds += seconds_since(t);
@@ -339,7 +369,7 @@ void solve_links(const Scene& scene, Solution& s, const SolveOptions& options, b
   st.residual = it.residual;
   st.converged = it.converged;
   st.clamped_rows = rows.clamped;
-  st.rows_corrected = correct;
+  st.rows_corrected = correction != Correction::none;
   st.absorbed = gatherer.absorbed();
   st.emitted = scene.emitted_power;
   st.escaped = st.emitted - st.absorbed;
@@ -359,8 +389,7 @@ Solution refine_and_solve(const Scene& scene, const RayCaster& caster, const Sol
   st.leaf_budget = options.max_leaves;
 
   if (options.oracle == "uniform") {
-    const int target = options.target_elements > 0 ? options.target_elements : 1000;
-    s.links = refiner.uniform_links(s.hierarchy, scene.total_area / target);
+    s.links = refiner.uniform_links(s.hierarchy, options.target_elements > 0 ? options.target_elements : 1000);
   } else {
     s.links = refiner.initial_links(s.hierarchy);
   }
@@ -374,7 +403,7 @@ Solution refine_and_solve(const Scene& scene, const RayCaster& caster, const Sol
     if (progress)
       progress("pass " + std::to_string(pass) + ": " + std::to_string(count_leaves(s.hierarchy)) + " leaves, " +
                std::to_string(s.links.size()) + " links; solving");
-    solve_links(scene, s, options, false);
+    solve_links(scene, s, options, Correction::none);
     if (!refiner.oracle()) break;
   }
   st.leaves = count_leaves(s.hierarchy);
@@ -389,7 +418,9 @@ void finish(const Scene& scene, const RayCaster& caster, Solution& s, const Solv
             const Progress& progress) {
   if (options.correct_rows) {
     if (progress) progress("correcting rows and solving again");
-    solve_links(scene, s, options, true);
+    // The uniform baseline's receivers are leaves, its sources whole patches: its rows need no
+    // correction, and its sending one has a shortcut (the full one would cost leaves x links).
+    solve_links(scene, s, options, options.oracle == "uniform" ? Correction::patch_sources : Correction::full);
   }
   SolveStats& st = s.stats;
   const McEstimate iv = estimate_continuous_mi(scene, caster, options.information_samples, options.seed);
@@ -421,9 +452,11 @@ Solution solve(const Scene& scene, const RayCaster& caster, const SolveOptions& 
     Refiner refiner(scene, caster, options);
     Hierarchy h = make_hierarchy(scene);
     for (Link& l : refiner.initial_links(h))
-      eps = std::max(eps, l.oracle_factor * max_channel(refiner.reflectance(h, l.receiver) * h.elements[l.source].radiosity));
+      eps = std::max(
+          eps, l.oracle_factor * max_channel(refiner.reflectance(h, l.receiver) * h.elements[l.source].radiosity));
   }
-  if (!(eps > 0)) throw std::runtime_error("oracle " + options.oracle + " asks for no refinement anywhere in this scene");
+  if (!(eps > 0))
+    throw std::runtime_error("oracle " + options.oracle + " asks for no refinement anywhere in this scene");
   struct Trial {
     double eps, leaves;
   };
@@ -435,8 +468,9 @@ Solution solve(const Scene& scene, const RayCaster& caster, const SolveOptions& 
     Solution s = refine_and_solve(scene, caster, options, eps, {});
     const double leaves = s.stats.leaves;
     const double error = std::fabs(leaves - target) / target;
-    if (progress) progress("search " + std::to_string(searches + 1) + ": eps " + std::to_string(eps) + " gives " +
-                           std::to_string(s.stats.leaves) + " leaves");
+    if (progress)
+      progress("search " + std::to_string(searches + 1) + ": eps " + std::to_string(eps) + " gives " +
+               std::to_string(s.stats.leaves) + " leaves");
     if (error < best_error) best_error = error, best = std::move(s);
     if (error <= 0.03) break;
     (leaves > target ? above : below) = Trial{eps, leaves};
@@ -457,8 +491,9 @@ Solution solve(const Scene& scene, const RayCaster& caster, const SolveOptions& 
       for (double low = above->eps; best_error > 0.03 && searches < 40; low /= 2, ++searches) {
         Solution s = refine_and_solve(scene, caster, capped, low, {});
         const double capped_error = std::fabs(s.stats.leaves - target) / target;
-        if (progress) progress("search " + std::to_string(searches + 1) + ": eps " + std::to_string(low) +
-                               " with a budget gives " + std::to_string(s.stats.leaves) + " leaves");
+        if (progress)
+          progress("search " + std::to_string(searches + 1) + ": eps " + std::to_string(low) + " with a budget gives " +
+                   std::to_string(s.stats.leaves) + " leaves");
         if (capped_error < best_error) best_error = capped_error, best = std::move(s);
       }
       break;
@@ -477,7 +512,8 @@ std::string describe(const SolveStats& s) {
   std::ostringstream o;
   o.precision(6);
   o << "oracle          " << s.oracle << "\n"
-    << "epsilon         " << s.eps << (s.leaf_budget > 0 ? " with a budget of " + std::to_string(s.leaf_budget) + " leaves" : "") << "\n"
+    << "epsilon         " << s.eps
+    << (s.leaf_budget > 0 ? " with a budget of " + std::to_string(s.leaf_budget) + " leaves" : "") << "\n"
     << "leaves          " << s.leaves << " (" << s.elements << " elements)\n"
     << "links           " << s.links << "\n"
     << "rays            " << s.rays << "\n"

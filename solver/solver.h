@@ -15,22 +15,22 @@ namespace hrad {
 class RayCaster;
 
 struct SolveOptions {
-  std::string oracle = "mi";  // tp ks rs ti is mi, or the baselines uniform and none
-  double eps = 0;             // refine while the oracle's value >= eps (ignored with target_elements)
-  int target_elements = 0;    // > 0: search epsilon for this many leaves, within 3%
-  int max_leaves = 0;         // > 0: a leaf budget, granted to the links whose oracle asks most
-  int samples = 0;            // oracle lines; 0: the paper's counts
-  int transport_samples = 10; // lines per link where the oracle casts none (TP, TI, baselines)
+  std::string oracle = "mi";           // tp ks rs ti is mi, or the baselines uniform and none
+  double eps = 0;                      // refine while the oracle's value >= eps (ignored with target_elements)
+  int target_elements = 0;             // > 0: search epsilon for this many leaves, within 3%
+  int max_leaves = 0;                  // > 0: a leaf budget, granted to the links whose oracle asks most
+  int samples = 0;                     // oracle lines; 0: the paper's counts
+  int transport_samples = 10;          // lines per link where the oracle casts none (TP, TI, baselines)
   double quadrature_tolerance = 1e-2;  // of the adaptive cubature of unoccluded form factors
   // Exact inner integral by default: it stays bounded next to shared edges, where point pairs
   // have infinite variance (see the README for the measurement).
   FormFactorMethod form_factor = FormFactorMethod::point_to_polygon;
-  bool correct_rows = true;   // finally, correct each leaf's row and column (rows.h) and solve again
-  double min_area = 1e-5;     // no element below this fraction of A_T is split
+  bool correct_rows = true;  // finally, correct each leaf's row and column (rows.h) and solve again
+  double min_area = 1e-5;    // no element below this fraction of A_T is split
   int max_depth = 12;
   std::uint64_t seed = 1;
-  int max_passes = 4;         // refine/solve rounds
-  double tolerance = 1e-6;    // relative change of B between iterations that ends a solve
+  int max_passes = 4;       // refine/solve rounds
+  double tolerance = 1e-6;  // relative change of B between iterations that ends a solve
   int max_iterations = 2000;
   int information_samples = 200000;  // rays for the estimate of I_v
 };
@@ -47,7 +47,7 @@ struct SolveStats {
   bool rows_corrected = false;
   double residual = 0;
   bool converged = false;
-  int clamped_rows = 0;  // leaves whose form factors summed above 1 (Monte Carlo noise), scaled to 1
+  int clamped_rows = 0;            // leaves whose form factors summed above 1 (Monte Carlo noise), scaled to 1
   Rgb emitted, absorbed, escaped;  // W
   double entropy = 0;              // H_dv (6), bits
   double mutual_information = 0;   // I_dv (7), bits
@@ -76,7 +76,6 @@ struct Solution {
 
 using Progress = std::function<void(const std::string& stage)>;
 
-Solution solve(const Scene& scene, const RayCaster& caster, const SolveOptions& options,
-               const Progress& progress = {});
+Solution solve(const Scene& scene, const RayCaster& caster, const SolveOptions& options, const Progress& progress = {});
 
 }  // namespace hrad

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <sstream>
 
 #include "tests/support.h"
 
@@ -104,9 +105,10 @@ INSTANTIATE_TEST_SUITE_P(
                  "scene.obj:4: a face needs at least 3 vertices"},
         BadInput{"bad_face_token", "v 0 0 0\nf 1 a 3\n", lamp_mtl, "scene.obj:2: 'a' is not a vertex reference"},
         BadInput{"unknown_statement", "v 0 0 0\nvx 1 2\n", lamp_mtl, "scene.obj:2: unknown statement 'vx'"},
-        BadInput{"index_out_of_range", "mtllib scene.mtl\nusemtl lamp\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n",
-                 lamp_mtl, "scene.obj:6: vertex index 4 is out of range"},
-        BadInput{"nan_coordinate", "v 0 0 0\nv nan 0 0\n", lamp_mtl, "scene.obj:2: vertex has a NaN or infinite coordinate"},
+        BadInput{"index_out_of_range", "mtllib scene.mtl\nusemtl lamp\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n", lamp_mtl,
+                 "scene.obj:6: vertex index 4 is out of range"},
+        BadInput{"nan_coordinate", "v 0 0 0\nv nan 0 0\n", lamp_mtl,
+                 "scene.obj:2: vertex has a NaN or infinite coordinate"},
         BadInput{"inf_coordinate", "v 0 0 0\nv 1 0 0\nv 0 inf 0\n", lamp_mtl,
                  "scene.obj:3: vertex has a NaN or infinite coordinate"},
         BadInput{"kd_one", "mtllib scene.mtl\n", "newmtl lamp\nKe 1 1 1\nKd 0.5 1.0 0.5\n",
@@ -114,9 +116,9 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"kd_negative", "mtllib scene.mtl\n", "# materials\nnewmtl lamp\nKd -0.1 0.5 0.5\n",
                  "scene.mtl:3: material 'lamp': Kd components must be in [0, 1)"},
         BadInput{"undefined_material", "usemtl nothing\n", lamp_mtl, "scene.obj:1: material 'nothing' is not defined"},
-        BadInput{"missing_mtl", "mtllib other.mtl\n", lamp_mtl, "scene.obj:1: cannot open material library 'other.mtl'"},
-        BadInput{"no_emitter", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", lamp_mtl,
-                 "scene.obj: scene has no emitter"},
+        BadInput{"missing_mtl", "mtllib other.mtl\n", lamp_mtl,
+                 "scene.obj:1: cannot open material library 'other.mtl'"},
+        BadInput{"no_emitter", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", lamp_mtl, "scene.obj: scene has no emitter"},
         BadInput{"no_faces", triangle, lamp_mtl, "scene.obj: no faces"}),
     [](const auto& info) { return std::string(info.param.name); });
 
@@ -132,6 +134,62 @@ TEST(Cli, UnknownFormat) {
   auto r = run_hrad({"info", f.string()});
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_THAT(r.err, HasSubstr("unknown scene format '.xyz'"));
+}
+
+}  // namespace
+}  // namespace hrad
+
+namespace hrad {
+namespace {
+
+using testing::HasSubstr;
+
+TEST(CliSolve, TargetElementsOnTheCornellBox) {
+  test::TempDir dir;
+  auto r = test::run_hrad(
+      {"solve", "--oracle", "mi", "--target-elements", "300", "--threads", "2", "-o", dir.path().string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::istringstream summary(r.out);
+  int leaves = 0;
+  for (std::string line; std::getline(summary, line);)
+    if (line.rfind("leaves", 0) == 0) leaves = std::stoi(line.substr(6));
+  EXPECT_NEAR(leaves, 300, 9);
+  for (const char* field : {"links", "rays", "refine time", "solve time", "passes", "emitted power", "absorbed power",
+                            "escaped power", "H_dv", "I_dv", "I_v", "delta"})
+    EXPECT_THAT(r.out, HasSubstr(field));
+  EXPECT_TRUE(std::filesystem::exists(dir.path() / "leaves.vtu"));
+  EXPECT_TRUE(std::filesystem::exists(dir.path() / "summary.txt"));
+  EXPECT_EQ(r.err, "");  // no progress display when not a terminal
+}
+
+TEST(CliSolve, EpsilonAndTargetExcludeEachOther) {
+  test::TempDir dir;
+  auto r = test::run_hrad({"solve", "--eps", "1e-3", "--target-elements", "100", "-o", dir.path().string()});
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_THAT(r.err, HasSubstr("excludes"));
+}
+
+TEST(CliSolve, AnOracleNeedsAThreshold) {
+  test::TempDir dir;
+  auto r = test::run_hrad({"solve", "--oracle", "ks", "-o", dir.path().string()});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_THAT(r.err, HasSubstr("--eps"));
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "leaves.vtu"));
+}
+
+TEST(CliSolve, UnknownOracle) {
+  auto r = test::run_hrad({"solve", "--oracle", "xyz", "--eps", "1"});
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_THAT(r.err, HasSubstr("xyz"));
+}
+
+TEST(CliSolve, UnwritableOutputFailsBeforeSolving) {
+  test::TempDir dir;
+  dir.write("blocker", "");
+  auto r = test::run_hrad(
+      {"solve", "--oracle", "mi", "--target-elements", "100000000", "-o", (dir.path() / "blocker" / "out").string()});
+  EXPECT_EQ(r.exit_code, 1);  // at once: a hundred million leaves would take hours
+  EXPECT_THAT(r.err, HasSubstr("blocker"));
 }
 
 }  // namespace

@@ -1,9 +1,9 @@
+#include "vis/display.h"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cstdlib>
-
-#include "vis/display.h"
 
 namespace hrad {
 namespace {
@@ -15,8 +15,10 @@ class DisplayEnvironment : public testing::Test {
     if (const char* d = std::getenv("DISPLAY")) saved_ = d;
   }
   void TearDown() override {
-    if (saved_.empty()) unsetenv("DISPLAY");
-    else setenv("DISPLAY", saved_.c_str(), 1);
+    if (saved_.empty())
+      unsetenv("DISPLAY");
+    else
+      setenv("DISPLAY", saved_.c_str(), 1);
   }
   std::string saved_;
 };

@@ -1,12 +1,15 @@
 // Form factors against closed forms (Howell's catalogue) and the identities every form factor
 // obeys: reciprocity and row sums of one in a closed enclosure.
 
+#include "solver/form_factor.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iostream>
 #include <numbers>
 
-#include "solver/form_factor.h"
+#include "solver/link.h"
 #include "solver/random.h"
 #include "solver/ray_caster.h"
 #include "tests/closed_forms.h"
@@ -17,8 +20,8 @@ namespace {
 
 using std::atan;
 using std::log;
-using std::numbers::pi;
 using std::sqrt;
+using std::numbers::pi;
 using test::parallel_rectangles;
 using test::perpendicular_rectangles;
 using test::point_to_corner_rectangle;
@@ -27,8 +30,8 @@ using test::rectangle;
 TEST(PointKernel, FacingPointsAndBackFaces) {
   Vec3 up{0, 0, 1}, down{0, 0, -1};
   EXPECT_DOUBLE_EQ(point_kernel({0, 0, 0}, up, {0, 0, 2}, down), 1 / (pi * 4));
-  EXPECT_EQ(point_kernel({0, 0, 0}, up, {0, 0, 2}, up), 0);     // receiver sees the source's back
-  EXPECT_EQ(point_kernel({0, 0, 0}, down, {0, 0, 2}, down), 0); // source behind the receiver
+  EXPECT_EQ(point_kernel({0, 0, 0}, up, {0, 0, 2}, up), 0);      // receiver sees the source's back
+  EXPECT_EQ(point_kernel({0, 0, 0}, down, {0, 0, 2}, down), 0);  // source behind the receiver
   // cos 45 * cos 45 / (pi r^2), r^2 = 2
   EXPECT_NEAR(point_kernel({0, 0, 0}, up, {1, 0, 1}, down), 0.5 / (pi * 2), 1e-15);
 }
@@ -104,7 +107,8 @@ TEST_P(FormFactorMonteCarlo, PerpendicularRectanglesSharingAnEdge) {
 TEST_P(FormFactorMonteCarlo, Reciprocity) {
   Surface a = make_surface(rectangle(2, 0, 0, 2, 0, 1));
   Surface b = make_surface(make_triangle({0.5, 0.2, 1.5}, {2.5, 1.0, 0.8}, {0.0, 1.5, 0.9}));
-  if (dot(b.normal, a.centroid - b.centroid) < 0) b = make_surface(make_triangle({0.5, 0.2, 1.5}, {0.0, 1.5, 0.9}, {2.5, 1.0, 0.8}));
+  if (dot(b.normal, a.centroid - b.centroid) < 0)
+    b = make_surface(make_triangle({0.5, 0.2, 1.5}, {0.0, 1.5, 0.9}, {2.5, 1.0, 0.8}));
   auto ab = estimate_form_factor(a, b, 40000, 3, nullptr, GetParam().method);
   auto ba = estimate_form_factor(b, a, 40000, 4, nullptr, GetParam().method);
   double sigma = std::hypot(a.area * ab.standard_error, b.area * ba.standard_error);
@@ -166,6 +170,54 @@ TEST(FormFactorVisibility, SameKeySameEstimate) {
   auto e3 = estimate_form_factor(a, b, 10, 100, nullptr);
   EXPECT_EQ(e1.value, e2.value);
   EXPECT_NE(e1.value, e3.value);
+}
+
+}  // namespace
+}  // namespace hrad
+
+namespace hrad {
+namespace {
+
+// The measurement behind the solver's default (README, "Form factors"): the RMS error of a
+// link's F_ij with the solver's 10 lines, over 200 seeds, for each method. Next to a shared
+// edge the point pairs' variance is infinite; the exact inner integral is integrated without
+// rays and only visibility is sampled. Where a blocker hides part of the source, the visible
+// fraction is not weighted by the kernel, which biases it; the test bounds what that costs.
+double rms_link_error(const Scene& scene, FormFactorMethod method, double exact) {
+  RayCaster caster(scene);
+  const Surface& r = scene.patches[0];
+  const Surface& s = scene.patches[1];
+  double sum2 = 0;
+  const int seeds = 200;
+  for (int seed = 1; seed <= seeds; ++seed) {
+    Link link;
+    set_transport(link, sample_link(r, 0, s, 1, 10, 1, 1e-2, seed, caster), r, s, scene.total_area, method);
+    sum2 += (link.form_factor - exact) * (link.form_factor - exact);
+  }
+  return std::sqrt(sum2 / seeds) / exact;
+}
+
+TEST(FormFactorMethods, ErrorAtTheSolversLineCount) {
+  Scene edge = test::make_scene({{rectangle(2, 0, 0, 1, 0, 1), {}, {}}, {rectangle(0, 0, 0, 1, 0, 1), {}, {}}});
+  const double edge_exact = perpendicular_rectangles(1, 1, 1);
+  const double edge_pairs = rms_link_error(edge, FormFactorMethod::point_pairs, edge_exact);
+  const double edge_polygon = rms_link_error(edge, FormFactorMethod::point_to_polygon, edge_exact);
+
+  // Unit squares 1 apart, a 0.5 x 1 blocker half-way over half of them.
+  Scene blocked = test::make_scene({{rectangle(2, 0, 0, 1, 0, 1), {}, {}},
+                                    {rectangle(2, 1, 0, 1, 0, 1, true), {}, {}},
+                                    {rectangle(2, 0.5, 0.5, 1.5, -0.5, 1.5), {}, {}}});
+  RayCaster caster(blocked);
+  const double blocked_exact =
+      estimate_form_factor(blocked.patches[0], blocked.patches[1], 2'000'000, 17, &caster).value;
+  const double blocked_pairs = rms_link_error(blocked, FormFactorMethod::point_pairs, blocked_exact);
+  const double blocked_polygon = rms_link_error(blocked, FormFactorMethod::point_to_polygon, blocked_exact);
+
+  std::cout << "relative RMS error of F_ij with 10 lines: shared edge point_pairs " << edge_pairs
+            << " point_to_polygon " << edge_polygon << "; half blocked point_pairs " << blocked_pairs
+            << " point_to_polygon " << blocked_polygon << "\n";
+  EXPECT_LT(edge_polygon, 0.01 * edge_pairs);
+  EXPECT_LT(blocked_polygon, 1.25 * blocked_pairs);  // measured: about equal
 }
 
 }  // namespace

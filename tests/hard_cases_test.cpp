@@ -75,9 +75,8 @@ class HardCase : public testing::TestWithParam<std::string> {};
 TEST_P(HardCase, PerpendicularPatchesSharingAnEdge) {
   // A 1 x 1 emitting wall standing on the edge of a 1 x 1 floor: the kernel is unbounded along
   // the edge, and the floor receives E * F(wall, floor) = 0.2000 (rho 0.5: absorbs half).
-  Scene scene = test::make_scene({{rectangle(2, 0, 0, 1, 0, 1), {0.5, 0.5, 0.5}, {}},
-                                  {rectangle(0, 0, 0, 1, 0, 1), {}, {1, 1, 1}}},
-                                 true);
+  Scene scene = test::make_scene(
+      {{rectangle(2, 0, 0, 1, 0, 1), {0.5, 0.5, 0.5}, {}}, {rectangle(0, 0, 0, 1, 0, 1), {}, {1, 1, 1}}}, true);
   RayCaster caster(scene);
   Solution s = solve(scene, caster, deep(GetParam()));
   expect_sound(scene, s);
@@ -86,9 +85,8 @@ TEST_P(HardCase, PerpendicularPatchesSharingAnEdge) {
 
 TEST_P(HardCase, SliverTriangleOfAspectOneToTenThousand) {
   const Polygon sliver = make_triangle({0, 0, 0}, {1, 0, 0}, {0.5, 1e-4, 0});
-  Scene scene = test::make_scene({{sliver, {0.5, 0.5, 0.5}, {}},
-                                  {rectangle(2, 1, 0, 1, -0.5, 0.5, true), {}, {1, 1, 1}}},
-                                 true);
+  Scene scene =
+      test::make_scene({{sliver, {0.5, 0.5, 0.5}, {}}, {rectangle(2, 1, 0, 1, -0.5, 0.5, true), {}, {1, 1, 1}}}, true);
   RayCaster caster(scene);
   Solution s = solve(scene, caster, deep(GetParam()));
   expect_sound(scene, s);
@@ -98,9 +96,8 @@ TEST_P(HardCase, SliverTriangleOfAspectOneToTenThousand) {
 
 TEST_P(HardCase, EmitterTouchingItsReceiver) {
   // The wall's bottom edge lies inside the floor, which extends behind it in the dark.
-  Scene scene = test::make_scene({{rectangle(2, 0, -1, 1, 0, 1), {0.5, 0.5, 0.5}, {}},
-                                  {rectangle(0, 0, 0, 1, 0, 1), {}, {1, 1, 1}}},
-                                 true);
+  Scene scene = test::make_scene(
+      {{rectangle(2, 0, -1, 1, 0, 1), {0.5, 0.5, 0.5}, {}}, {rectangle(0, 0, 0, 1, 0, 1), {}, {1, 1, 1}}}, true);
   RayCaster caster(scene);
   Solution s = solve(scene, caster, deep(GetParam()));
   expect_sound(scene, s);

@@ -1,11 +1,12 @@
 // The OBJ/MTL reader in-process: what it accepts. What it rejects is tested through the hrad
 // executable in cli_test.cpp, message and exit code.
 
+#include "io/obj_reader.h"
+
 #include <gtest/gtest.h>
 
 #include <sstream>
 
-#include "io/obj_reader.h"
 #include "io/scene_reader.h"
 #include "tests/support.h"
 
@@ -20,11 +21,11 @@ TEST(ObjReader, GroupsMaterialsRelativeAndForwardIndices) {
   std::istringstream obj(
       "mtllib lib.mtl\n"
       "o lamp\nusemtl glow\n"
-      "f 1/1/1 2//2 3\n"      // refers to vertices defined below
+      "f 1/1/1 2//2 3\n"  // refers to vertices defined below
       "v 0 0 0\nv 1 0 0\nv 1 1 0\n"
       "g floor part\nusemtl grey\n"
       "v 0 0 -1\nv 1 0 -1\nv 1 1 -1\n"
-      "f -3 -2 -1\n"          // relative: the last three vertices
+      "f -3 -2 -1\n"  // relative: the last three vertices
       "vn 0 0 1 # ignored\n");
   SceneInput in = read_obj(obj, "t.obj", mtl_from("newmtl glow\nKd 0.1\nKe 1 2 3\nnewmtl grey\nKd 0.2 0.3 0.4\n"));
   ASSERT_EQ(in.faces.size(), 2u);

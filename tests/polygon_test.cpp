@@ -1,6 +1,7 @@
+#include "solver/polygon.h"
+
 #include <gtest/gtest.h>
 
-#include "solver/polygon.h"
 #include "solver/random.h"
 
 namespace hrad {
@@ -19,8 +20,8 @@ TEST(Polygon, AreaNormalCentroid) {
 }
 
 TEST(Polygon, SubdivisionTilesTheParent) {
-  for (const Polygon& p : {make_triangle({0, 0, 0}, {3, 0, 0}, {1, 2, 0}),
-                           make_quad({0, 0, 0}, {4, 0, 0}, {3, 2, 0}, {0.5, 3, 0})}) {
+  for (const Polygon& p :
+       {make_triangle({0, 0, 0}, {3, 0, 0}, {1, 2, 0}), make_quad({0, 0, 0}, {4, 0, 0}, {3, 2, 0}, {0.5, 3, 0})}) {
     double sum = 0;
     Vec3 moment;
     for (const Polygon& child : subdivide(p)) {

@@ -1,10 +1,11 @@
+#include "solver/ray_caster.h"
+
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 
 #include "io/scene_reader.h"
 #include "solver/random.h"
-#include "solver/ray_caster.h"
 #include "tests/support.h"
 
 namespace hrad {
@@ -25,7 +26,7 @@ TEST(RayCaster, ClosestHitInACube) {
   EXPECT_NEAR(hit->distance, 0.5, 1e-6);
   EXPECT_NEAR(hit->point.x, 1, 1e-6);
   EXPECT_FALSE(caster.closest_hit({0.5, 0.5, 0.5}, {1, 0, 0}, 0.4));  // beyond max_distance
-  EXPECT_FALSE(caster.closest_hit({5, 5, 5}, {1, 0, 0}));              // outside, pointing away
+  EXPECT_FALSE(caster.closest_hit({5, 5, 5}, {1, 0, 0}));             // outside, pointing away
 }
 
 TEST(RayCaster, SegmentsBetweenSurfacePointsDoNotHitTheirOwnSurfaces) {
@@ -67,9 +68,7 @@ TEST(RayCaster, StreamQueriesAgreeWithSingleOnesOnAnyThreadCount) {
   caster.occluded(segments, stream);
   {
     tbb::global_control two(tbb::global_control::max_allowed_parallelism, 2);
-    tbb::parallel_for(size_t(0), segments.size(), [&](size_t k) {
-      parallel[k] = caster.occluded(segments[k]);
-    });
+    tbb::parallel_for(size_t(0), segments.size(), [&](size_t k) { parallel[k] = caster.occluded(segments[k]); });
   }
   EXPECT_EQ(single, stream);
   EXPECT_EQ(single, parallel);

@@ -1,6 +1,8 @@
 // The solver against closed forms: the furnace, energy balance, an emitter over a floor; the
 // information quantities' inequalities; hard geometry; reproducibility across threads.
 
+#include "solver/solver.h"
+
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
@@ -8,7 +10,6 @@
 
 #include "solver/form_factor.h"
 #include "solver/ray_caster.h"
-#include "solver/solver.h"
 #include "tests/support.h"
 
 namespace hrad {
@@ -66,7 +67,8 @@ TEST_P(EveryOracle, ClosedSceneAbsorbsWhatItEmits) {
   Scene scene = test::make_scene(faces, true);
   RayCaster caster(scene);
   Solution s = solve(scene, caster, options_for(GetParam(), 300));
-  for (int c = 0; c < 3; ++c) EXPECT_NEAR(s.stats.absorbed[c] / s.stats.emitted[c], 1, 0.01) << "channel " << c << " leaves " << s.stats.leaves;
+  for (int c = 0; c < 3; ++c)
+    EXPECT_NEAR(s.stats.absorbed[c] / s.stats.emitted[c], 1, 0.01) << "channel " << c << " leaves " << s.stats.leaves;
 }
 
 TEST_P(EveryOracle, SquareEmitterOverAFloorMatchesTheExactFormFactor) {
@@ -131,6 +133,38 @@ TEST(Information, InequalitiesOnEveryLink) {
     EXPECT_LE(s.stats.mutual_information, s.stats.continuous_mi + 4 * s.stats.continuous_mi_error);
     previous = s.stats.mutual_information;
   }
+}
+
+TEST(Information, DeltaIsSymmetricForAMirroredPair) {
+  // Two facing unit squares at distance 0.5: delta_ij (15) is symmetric in i and j, so the two
+  // links' estimates agree within their Monte Carlo error, measured over independent seeds.
+  Scene scene = test::make_scene({{rectangle(2, 0, 0, 1, 0, 1), {0.5, 0.5, 0.5}, {1, 1, 1}},
+                                  {rectangle(2, 0.5, 0, 1, 0, 1, true), {0.5, 0.5, 0.5}, {}}},
+                                 true);
+  RayCaster caster(scene);
+  const int seeds = 20;
+  std::vector<double> difference;
+  double mean_delta = 0;
+  for (int seed = 1; seed <= seeds; ++seed) {
+    SolveOptions o;
+    o.oracle = "none";
+    o.seed = seed;
+    o.transport_samples = 100;
+    Solution s = solve(scene, caster, o);
+    ASSERT_EQ(s.links.size(), 2u);
+    const Link& a = s.links[0];
+    const Link& b = s.links[1];
+    ASSERT_EQ(a.receiver, b.source);
+    difference.push_back(a.delta - b.delta);
+    mean_delta += (a.delta + b.delta) / (2 * seeds);
+  }
+  double mean = 0, variance = 0;
+  for (double d : difference) mean += d / seeds;
+  for (double d : difference) variance += (d - mean) * (d - mean) / (seeds - 1);
+  const double standard_error = std::sqrt(variance / seeds);
+  EXPECT_GT(mean_delta, 0);
+  EXPECT_LT(standard_error, 0.2 * mean_delta);  // a meaningful check
+  EXPECT_LT(std::fabs(mean), 4 * standard_error);
 }
 
 TEST(Reproducibility, OneAndTwoThreadsGiveIdenticalResults) {

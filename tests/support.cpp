@@ -31,9 +31,11 @@ Scene make_scene(const std::vector<TestFace>& faces, bool require_emitter) {
   SceneInput input;
   input.name = "test scene";
   for (size_t i = 0; i < faces.size(); ++i) {
-    input.materials.push_back({std::string("m").append(std::to_string(i)), faces[i].reflectance, faces[i].emission, ""});
+    input.materials.push_back(
+        {std::string("m").append(std::to_string(i)), faces[i].reflectance, faces[i].emission, ""});
     const auto v = faces[i].shape.vertices();
-    input.faces.push_back({{v.begin(), v.end()}, static_cast<int>(i), 0, std::string("face ").append(std::to_string(i))});
+    input.faces.push_back(
+        {{v.begin(), v.end()}, static_cast<int>(i), 0, std::string("face ").append(std::to_string(i))});
   }
   SceneBuildOptions options;
   options.require_emitter = require_emitter;
@@ -43,9 +45,8 @@ Scene make_scene(const std::vector<TestFace>& faces, bool require_emitter) {
 Scene cornell_box() { return read_scene("cornell_box"); }
 
 std::vector<Polygon> cube_faces(double s) {
-  return {rectangle(0, 0, 0, s, 0, s), rectangle(0, s, 0, s, 0, s, true),
-          rectangle(1, 0, 0, s, 0, s), rectangle(1, s, 0, s, 0, s, true),
-          rectangle(2, 0, 0, s, 0, s), rectangle(2, s, 0, s, 0, s, true)};
+  return {rectangle(0, 0, 0, s, 0, s),       rectangle(0, s, 0, s, 0, s, true), rectangle(1, 0, 0, s, 0, s),
+          rectangle(1, s, 0, s, 0, s, true), rectangle(2, 0, 0, s, 0, s),       rectangle(2, s, 0, s, 0, s, true)};
 }
 
 TempDir::TempDir() {

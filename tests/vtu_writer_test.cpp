@@ -1,3 +1,5 @@
+#include "io/vtu_writer.h"
+
 #include <gtest/gtest.h>
 #include <vtkCellData.h>
 #include <vtkDataArray.h>
@@ -10,7 +12,6 @@
 #include <fstream>
 
 #include "io/scene_reader.h"
-#include "io/vtu_writer.h"
 #include "tests/support.h"
 
 namespace hrad {
