@@ -20,6 +20,7 @@ find_package(TBB REQUIRED)
 find_package(OpenMesh REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(ZLIB REQUIRED)
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 find_package(VTK REQUIRED COMPONENTS
   CommonCore CommonDataModel CommonExecutionModel IOXML IOImage
   RenderingCore RenderingOpenGL2 RenderingFreeType RenderingAnnotation InteractionStyle)

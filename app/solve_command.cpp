@@ -22,12 +22,13 @@ struct SolveCommandOptions {
   std::string scene = default_scene;
   std::string output = "out";
   int threads = 0;
+  bool links = false, write_passes = false, ascii = false;
   std::string form_factor = "point_to_polygon";
   SolveOptions solve;
 };
 
 std::vector<std::pair<std::string, std::string>> metadata(const SolveCommandOptions& o, const SolveStats& s,
-                                                          int threads) {
+                                                          int threads, const std::string& scene_sha256) {
   auto str = [](auto v) {
     std::ostringstream out;
     out.precision(10);
@@ -35,6 +36,7 @@ std::vector<std::pair<std::string, std::string>> metadata(const SolveCommandOpti
     return out.str();
   };
   return {{"scene", o.scene},
+          {"scene_sha256", scene_sha256},
           {"hrad_version", HRAD_VERSION},
           {"oracle", s.oracle},
           {"epsilon", str(s.eps)},
@@ -46,9 +48,14 @@ std::vector<std::pair<std::string, std::string>> metadata(const SolveCommandOpti
           {"log_base", str(log_base)},
           {"rays", str(s.rays)},
           {"leaves", str(s.leaves)},
+          {"elements", str(s.elements)},
           {"links", str(s.links)},
+          {"passes", str(s.passes)},
           {"refine_seconds", str(s.refine_seconds)},
           {"solve_seconds", str(s.solve_seconds)},
+          {"search_seconds", str(s.search_seconds)},
+          {"emitted_power", str(s.emitted.r) + " " + str(s.emitted.g) + " " + str(s.emitted.b)},
+          {"absorbed_power", str(s.absorbed.r) + " " + str(s.absorbed.g) + " " + str(s.absorbed.b)},
           {"row_correction", s.rows_corrected ? "yes" : "no"},
           {"min_area", str(o.solve.min_area)},
           {"H_dv", str(s.entropy)},
@@ -59,7 +66,9 @@ std::vector<std::pair<std::string, std::string>> metadata(const SolveCommandOpti
 }
 
 void run_solve(const SolveCommandOptions& o) {
-  require_writable_directory(o.output);  // before any work
+  namespace fs = std::filesystem;
+  const fs::path dir(o.output);
+  require_writable_directory(dir);  // before any work
   SolveOptions options = o.solve;
   options.form_factor =
       o.form_factor == "point_pairs" ? FormFactorMethod::point_pairs : FormFactorMethod::point_to_polygon;
@@ -67,11 +76,28 @@ void run_solve(const SolveCommandOptions& o) {
   tbb::global_control parallelism(tbb::global_control::max_allowed_parallelism, threads);
 
   Scene scene = read_scene(o.scene);
+  const std::string sha256 = scene_sha256(o.scene);
   RayCaster caster(scene);
   const bool terminal = ::isatty(STDERR_FILENO);
   Progress progress;
   if (terminal) progress = [](const std::string& stage) { std::cerr << "\r\033[K" << stage << std::flush; };
-  Solution solution = solve(scene, caster, options, progress);
+  auto vtu_options = [&](const SolveStats& stats) {
+    return VtuOptions{.ascii = o.ascii, .metadata = metadata(o, stats, threads, sha256)};
+  };
+
+  std::vector<CollectionEntry> passes;
+  PassObserver on_pass;
+  if (o.write_passes) {
+    fs::create_directories(dir / "passes");
+    on_pass = [&](const Solution& s) {
+      const int k = static_cast<int>(passes.size()) + 1;
+      const bool final = s.stats.rows_corrected || k > s.stats.passes;
+      const fs::path file = fs::path("passes") / ("pass_" + std::to_string(k) + ".vtu");
+      write_leaves_vtu(scene, s, dir / file, vtu_options(s.stats));
+      passes.push_back({final ? "final" : "pass " + std::to_string(k), file, static_cast<double>(k)});
+    };
+  }
+  Solution solution = solve(scene, caster, options, progress, on_pass);
   if (terminal) std::cerr << "\r\033[K";
 
   const std::string summary = "scene           " + o.scene + "\n" + describe(solution.stats);
@@ -79,11 +105,14 @@ void run_solve(const SolveCommandOptions& o) {
   if (!solution.stats.converged)
     std::cerr << "hrad: warning: the solution did not converge within " << options.max_iterations
               << " iterations (residual " << solution.stats.residual << ")\n";
-  const std::filesystem::path leaves = std::filesystem::path(o.output) / "leaves.vtu";
-  write_leaves_vtu(scene, solution, leaves, {.metadata = metadata(o, solution.stats, threads)});
-  write_atomically(std::filesystem::path(o.output) / "summary.txt",
-                   [&](const std::filesystem::path& tmp) { std::ofstream(tmp) << summary; });
-  std::cout << "wrote           " << leaves.string() << "\n";
+  const VtuOptions vtu = vtu_options(solution.stats);
+  std::vector<fs::path> written = {dir / "leaves.vtu", dir / "hierarchy.vtm"};
+  write_leaves_vtu(scene, solution, written[0], vtu);
+  write_hierarchy_vtm(scene, solution, written[1], vtu);
+  if (o.links) write_links_vtu(solution, written.emplace_back(dir / "links.vtu"), vtu);
+  if (o.write_passes) write_pvd(written.emplace_back(dir / "passes.pvd"), passes);
+  write_atomically(dir / "summary.txt", [&](const fs::path& tmp) { std::ofstream(tmp) << summary; });
+  for (const fs::path& f : written) std::cout << "wrote           " << f.string() << "\n";
 }
 
 }  // namespace
@@ -132,6 +161,9 @@ void add_solve_command(CLI::App& app) {
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   cmd->add_option("-o,--output", o->output, "Output directory")->capture_default_str();
+  cmd->add_flag("--links", o->links, "Also write the links as lines (links.vtu; can be large)");
+  cmd->add_flag("--write-passes", o->write_passes, "Also write each refinement pass (passes.pvd, a time series)");
+  cmd->add_flag("--ascii", o->ascii, "Write ASCII VTK files (for diffs) instead of compressed binary");
   cmd->callback([o] { run_solve(*o); });
 }
 

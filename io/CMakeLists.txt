@@ -17,10 +17,11 @@ add_library(io
   atomic_file.cpp
   vtu_writer.cpp
   solution_writer.cpp
+  sha256.cpp
   ${embedded_source}
 )
 add_library(hrad::io ALIAS io)
 target_include_directories(io PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(io
   PUBLIC hrad::solver VTK::CommonCore VTK::CommonDataModel
-  PRIVATE hrad_warnings OpenMeshCore VTK::IOXML)
+  PRIVATE hrad_warnings OpenMeshCore VTK::IOXML OpenSSL::Crypto)

@@ -10,6 +10,7 @@
 #include "io/embedded_scenes.h"
 #include "io/input_error.h"
 #include "io/obj_reader.h"
+#include "io/sha256.h"
 
 namespace hrad {
 
@@ -99,10 +100,22 @@ Camera read_camera(std::istream& in, const std::string& name) {
   return camera;
 }
 
+namespace {
+bool names_embedded_scene(const fs::path& path) {
+  return !fs::exists(path) && find_embedded_file(path.stem().string() + ".obj") &&
+         (path.extension().empty() || path.extension() == ".obj") && !path.has_parent_path();
+}
+}  // namespace
+
+std::string scene_sha256(const std::string& path_or_name) {
+  const fs::path path(path_or_name);
+  if (names_embedded_scene(path)) return sha256_hex(find_embedded_file(path.stem().string() + ".obj")->text);
+  return sha256_hex_of_file(path);
+}
+
 Scene read_scene(const std::string& path_or_name, const SceneBuildOptions& options) {
   fs::path path(path_or_name);
-  const bool embedded = !fs::exists(path) && find_embedded_file(path.stem().string() + ".obj") &&
-                        (path.extension().empty() || path.extension() == ".obj") && !path.has_parent_path();
+  const bool embedded = names_embedded_scene(path);
   const std::string stem = path.stem().string();
   const std::string shown = embedded ? stem + ".obj (embedded)" : path.string();
 

@@ -17,6 +17,9 @@ inline constexpr const char* default_scene = "cornell_box";
 
 Scene read_scene(const std::string& path_or_name, const SceneBuildOptions& options = {});
 
+// SHA-256 of the scene file (for an embedded scene, of its embedded .obj), hex.
+std::string scene_sha256(const std::string& path_or_name);
+
 // "eye x y z", "direction x y z", "up x y z", "fov degrees" (vertical), one per line.
 Camera read_camera(std::istream& in, const std::string& name);
 

@@ -1,79 +1,344 @@
 #include "io/solution_writer.h"
 
+#include <vtkCellArray.h>
 #include <vtkCellData.h>
 #include <vtkIntArray.h>
+#include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkUnstructuredGrid.h>
 
+#include <cmath>
+#include <fstream>
 #include <map>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
 #include <tuple>
+
+#include "io/atomic_file.h"
 
 namespace hrad {
 
-void write_leaves_vtu(const Scene& scene, const Solution& solution, const std::filesystem::path& path,
-                      const VtuOptions& options) {
-  const auto& elements = solution.hierarchy.elements;
+namespace {
+
+using PointKey = std::tuple<int, double, double, double>;  // (patch, x, y, z): shared within a patch
+
+// The element arrays of docs/output.md, filled one cell at a time.
+class ElementArrays {
+ public:
+  explicit ElementArrays(vtkIdType cells) {
+    for (vtkDoubleArray* a :
+         {radiosity_.Get(), luminance_.Get(), emission_.Get(), reflectance_.Get(), area_.Get(), entropy_.Get(),
+          mutual_information_.Get(), delta_.Get(), delta_density_.Get(), oracle_.Get()})
+      a->SetNumberOfTuples(cells);
+    radiosity_->SetComponentName(0, "R");
+    radiosity_->SetComponentName(1, "G");
+    radiosity_->SetComponentName(2, "B");
+    for (vtkIntArray* a : {level_.Get(), patch_id_.Get(), element_id_.Get(), parent_id_.Get(), n_links_.Get()})
+      a->SetNumberOfTuples(cells);
+    level_->SetName("level");
+    patch_id_->SetName("patch_id");
+    element_id_->SetName("element_id");
+    parent_id_->SetName("parent_id");
+    n_links_->SetName("n_links");
+  }
+
+  void set(vtkIdType c, const Scene& scene, const Solution& s, int e, int n_links) {
+    const Element& el = s.hierarchy.elements[e];
+    const Material& m = scene.material(scene.patches[el.surface.patch]);
+    const ElementFields& f = s.fields[e];
+    radiosity_->SetTuple3(c, el.radiosity.r, el.radiosity.g, el.radiosity.b);
+    luminance_->SetValue(c, luminance(el.radiosity));
+    emission_->SetTuple3(c, m.emission.r, m.emission.g, m.emission.b);
+    reflectance_->SetTuple3(c, m.reflectance.r, m.reflectance.g, m.reflectance.b);
+    area_->SetValue(c, el.surface.area);
+    level_->SetValue(c, el.level);
+    patch_id_->SetValue(c, el.surface.patch);
+    element_id_->SetValue(c, e);
+    parent_id_->SetValue(c, el.parent);
+    n_links_->SetValue(c, n_links);
+    entropy_->SetValue(c, f.entropy);
+    mutual_information_->SetValue(c, f.mutual_information);
+    delta_->SetValue(c, f.delta);
+    delta_density_->SetValue(c, f.delta / el.surface.area);
+    oracle_->SetValue(c, f.oracle);
+  }
+
+  void add_to(vtkUnstructuredGrid* grid) {
+    for (vtkAbstractArray* a : std::initializer_list<vtkAbstractArray*>{
+             radiosity_, luminance_, emission_, reflectance_, area_, level_, patch_id_, element_id_, parent_id_,
+             n_links_, entropy_, mutual_information_, delta_, delta_density_, oracle_})
+      grid->GetCellData()->AddArray(a);
+  }
+
+ private:
+  vtkNew<vtkDoubleArray> radiosity_ = make_array("radiosity", 3, 0), luminance_ = make_array("luminance", 1, 0);
+  vtkNew<vtkDoubleArray> emission_ = make_array("emission", 3, 0), reflectance_ = make_array("reflectance", 3, 0);
+  vtkNew<vtkDoubleArray> area_ = make_array("area", 1, 0), entropy_ = make_array("entropy", 1, 0);
+  vtkNew<vtkDoubleArray> mutual_information_ = make_array("mutual_information", 1, 0);
+  vtkNew<vtkDoubleArray> delta_ = make_array("delta", 1, 0), delta_density_ = make_array("delta_density", 1, 0);
+  vtkNew<vtkDoubleArray> oracle_ = make_array("oracle", 1, 0);
+  vtkNew<vtkIntArray> level_, patch_id_, element_id_, parent_id_, n_links_;
+};
+
+std::vector<int> links_per_receiver(const Solution& s) {
+  std::vector<int> n(s.hierarchy.elements.size(), 0);
+  for (const Link& l : s.links) ++n[l.receiver];
+  return n;
+}
+
+vtkSmartPointer<vtkUnstructuredGrid> elements_grid(const Scene& scene, const Solution& s, const std::vector<int>& ids) {
+  const auto cells = static_cast<vtkIdType>(ids.size());
+  auto grid = vtkSmartPointer<vtkUnstructuredGrid>::New();
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  std::map<PointKey, vtkIdType> point_id;
+  ElementArrays arrays(cells);
+  const std::vector<int> n_links = links_per_receiver(s);
+  grid->Allocate(cells);
+  for (vtkIdType c = 0; c < cells; ++c) {
+    const Element& el = s.hierarchy.elements[ids[c]];
+    vtkIdType vertex[4];
+    for (int k = 0; k < el.surface.shape.count; ++k) {
+      const Vec3& v = el.surface.shape.vertex[k];
+      auto [it, inserted] = point_id.emplace(PointKey{el.surface.patch, v.x, v.y, v.z}, points->GetNumberOfPoints());
+      if (inserted) points->InsertNextPoint(v.x, v.y, v.z);
+      vertex[k] = it->second;
+    }
+    grid->InsertNextCell(el.surface.shape.count == 3 ? VTK_TRIANGLE : VTK_QUAD, el.surface.shape.count, vertex);
+    arrays.set(c, scene, s, ids[c], n_links[ids[c]]);
+  }
+  grid->SetPoints(points);
+  arrays.add_to(grid);
+  return grid;
+}
+
+// Whether two patches are one smooth surface for shading: same material, same plane (within a
+// degree and a millionth of the scene), so that radiosity may be averaged across their seam.
+bool smooth_across(const Scene& scene, int p, int q) {
+  if (p == q) return true;
+  const Patch &a = scene.patches[p], &b = scene.patches[q];
+  if (a.material != b.material || dot(a.normal, b.normal) < std::cos(std::numbers::pi / 180)) return false;
+  const Vec3 size = scene.bounds.upper - scene.bounds.lower;
+  return std::fabs(dot(a.normal, b.centroid - a.centroid)) <= 1e-6 * length(size);
+}
+
+std::string xml_escaped(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
+void write_collection(const std::filesystem::path& path, const std::string& type, const std::string& body) {
+  write_atomically(path, [&](const std::filesystem::path& tmp) {
+    std::ofstream out(tmp);
+    out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"" << type
+        << "\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
+        << body << "</VTKFile>\n";
+    if (!out) throw std::runtime_error(path.string() + ": cannot write");
+  });
+}
+
+}  // namespace
+
+vtkSmartPointer<vtkUnstructuredGrid> leaves_grid(const Scene& scene, const Solution& s) {
+  const auto& elements = s.hierarchy.elements;
   std::vector<int> leaves;
   for (size_t e = 0; e < elements.size(); ++e)
     if (elements[e].is_leaf()) leaves.push_back(static_cast<int>(e));
   const auto cells = static_cast<vtkIdType>(leaves.size());
 
-  vtkNew<vtkUnstructuredGrid> grid;
   vtkNew<vtkPoints> points;
   points->SetDataTypeToDouble();
-  std::map<std::tuple<int, double, double, double>, vtkIdType> point_id;  // shared within a patch
-  auto radiosity = make_array("radiosity", 3, cells);
+  std::map<PointKey, vtkIdType> point_id;
+  std::vector<int> point_patch;
+  for (int e : leaves)
+    for (const Vec3& v : elements[e].surface.shape.vertices()) {
+      const int patch = elements[e].surface.patch;
+      if (point_id.emplace(PointKey{patch, v.x, v.y, v.z}, points->GetNumberOfPoints()).second) {
+        points->InsertNextPoint(v.x, v.y, v.z);
+        point_patch.push_back(patch);
+      }
+    }
+
+  // A finer neighbour's vertices on an edge are its recursive midpoints (subdivision is by
+  // midpoints, computed identically on both sides), so they are found exactly.
+  auto add_edge = [&](int patch, const Vec3& a, const Vec3& b, std::vector<vtkIdType>& loop, auto& self) -> void {
+    const Vec3 m = midpoint(a, b);
+    auto it = point_id.find(PointKey{patch, m.x, m.y, m.z});
+    if (it == point_id.end()) return;
+    self(patch, a, m, loop, self);
+    loop.push_back(it->second);
+    self(patch, m, b, loop, self);
+  };
+
+  auto grid = vtkSmartPointer<vtkUnstructuredGrid>::New();
+  grid->Allocate(cells);
+  ElementArrays arrays(cells);
+  const std::vector<int> n_links = links_per_receiver(s);
+  std::vector<double> weighted(3 * points->GetNumberOfPoints(), 0), weight(points->GetNumberOfPoints(), 0);
+  for (vtkIdType c = 0; c < cells; ++c) {
+    const Element& el = elements[leaves[c]];
+    const Polygon& shape = el.surface.shape;
+    const int patch = el.surface.patch;
+    std::vector<vtkIdType> loop;
+    for (int k = 0; k < shape.count; ++k) {
+      const Vec3 &a = shape.vertex[k], &b = shape.vertex[(k + 1) % shape.count];
+      loop.push_back(point_id.at(PointKey{patch, a.x, a.y, a.z}));
+      add_edge(patch, a, b, loop, add_edge);
+    }
+    const bool plain = static_cast<int>(loop.size()) == shape.count;
+    grid->InsertNextCell(plain ? (shape.count == 3 ? VTK_TRIANGLE : VTK_QUAD) : VTK_POLYGON,
+                         static_cast<vtkIdType>(loop.size()), loop.data());
+    arrays.set(c, scene, s, leaves[c], n_links[leaves[c]]);
+    for (vtkIdType p : loop) {
+      for (int k = 0; k < 3; ++k) weighted[3 * p + k] += el.surface.area * el.radiosity[k];
+      weight[p] += el.surface.area;
+    }
+  }
+
+  // Points at the same place on smoothly joined patches pool their sums.
+  std::map<std::tuple<double, double, double>, std::vector<vtkIdType>> coincident;
+  for (const auto& [key, id] : point_id)
+    coincident[{std::get<1>(key), std::get<2>(key), std::get<3>(key)}].push_back(id);
+  auto radiosity = make_array("radiosity", 3, points->GetNumberOfPoints());
   radiosity->SetComponentName(0, "R");
   radiosity->SetComponentName(1, "G");
   radiosity->SetComponentName(2, "B");
-  auto luminance = make_array("luminance", 1, cells);
-  auto emission = make_array("emission", 3, cells);
-  auto reflectance = make_array("reflectance", 3, cells);
-  auto area = make_array("area", 1, cells);
-  auto entropy = make_array("entropy", 1, cells);
-  auto mutual_information = make_array("mutual_information", 1, cells);
-  auto delta = make_array("delta", 1, cells);
-  auto oracle = make_array("oracle", 1, cells);
-  vtkNew<vtkIntArray> level, patch_id, element_id;
-  level->SetName("level");
-  patch_id->SetName("patch_id");
-  element_id->SetName("element_id");
+  for (const auto& [where, ids] : coincident)
+    for (vtkIdType p : ids) {
+      double sum[3] = {0, 0, 0}, total = 0;
+      for (vtkIdType q : ids)
+        if (smooth_across(scene, point_patch[p], point_patch[q])) {
+          for (int k = 0; k < 3; ++k) sum[k] += weighted[3 * q + k];
+          total += weight[q];
+        }
+      for (int k = 0; k < 3; ++k) radiosity->SetComponent(p, k, total > 0 ? sum[k] / total : 0);
+    }
 
+  grid->SetPoints(points);
+  arrays.add_to(grid);
+  grid->GetPointData()->AddArray(radiosity);
+  return grid;
+}
+
+vtkSmartPointer<vtkUnstructuredGrid> level_grid(const Scene& scene, const Solution& s, int level) {
+  std::vector<int> ids;
+  for (size_t e = 0; e < s.hierarchy.elements.size(); ++e)
+    if (s.hierarchy.elements[e].level == level) ids.push_back(static_cast<int>(e));
+  return elements_grid(scene, s, ids);
+}
+
+vtkSmartPointer<vtkUnstructuredGrid> links_grid(const Solution& s) {
+  const auto& elements = s.hierarchy.elements;
+  const auto cells = static_cast<vtkIdType>(s.links.size());
+  auto grid = vtkSmartPointer<vtkUnstructuredGrid>::New();
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  std::vector<vtkIdType> centroid_id(elements.size(), -1);
+  auto centroid = [&](int e) {
+    if (centroid_id[e] < 0) {
+      const Vec3& c = elements[e].surface.centroid;
+      centroid_id[e] = points->InsertNextPoint(c.x, c.y, c.z);
+    }
+    return centroid_id[e];
+  };
+  auto form_factor = make_array("form_factor", 1, cells), entropy = make_array("entropy", 1, cells);
+  auto mutual_information = make_array("mutual_information", 1, cells), delta = make_array("delta", 1, cells);
+  auto oracle = make_array("oracle", 1, cells);
+  vtkNew<vtkIntArray> receiver_id, source_id, receiver_level, source_level;
+  receiver_id->SetName("receiver_id");
+  source_id->SetName("source_id");
+  receiver_level->SetName("receiver_level");
+  source_level->SetName("source_level");
   grid->Allocate(cells);
   for (vtkIdType c = 0; c < cells; ++c) {
-    const int e = leaves[c];
-    const Element& el = elements[e];
-    const Polygon& shape = el.surface.shape;
-    vtkIdType ids[4];
-    for (int k = 0; k < shape.count; ++k) {
-      const Vec3& v = shape.vertex[k];
-      auto [it, inserted] = point_id.emplace(std::tuple{el.surface.patch, v.x, v.y, v.z}, points->GetNumberOfPoints());
-      if (inserted) points->InsertNextPoint(v.x, v.y, v.z);
-      ids[k] = it->second;
-    }
-    grid->InsertNextCell(shape.count == 3 ? VTK_TRIANGLE : VTK_QUAD, shape.count, ids);
-    radiosity->SetTuple3(c, el.radiosity.r, el.radiosity.g, el.radiosity.b);
-    luminance->SetValue(c, hrad::luminance(el.radiosity));
-    const Material& m = scene.material(scene.patches[el.surface.patch]);
-    emission->SetTuple3(c, m.emission.r, m.emission.g, m.emission.b);
-    reflectance->SetTuple3(c, m.reflectance.r, m.reflectance.g, m.reflectance.b);
-    area->SetValue(c, el.surface.area);
-    const ElementFields& f = solution.fields[e];
-    entropy->SetValue(c, f.entropy);
-    mutual_information->SetValue(c, f.mutual_information);
-    delta->SetValue(c, f.delta);
-    oracle->SetValue(c, f.oracle);
-    level->InsertNextValue(el.level);
-    patch_id->InsertNextValue(el.surface.patch);
-    element_id->InsertNextValue(e);
+    const Link& l = s.links[c];
+    const vtkIdType ends[2] = {centroid(l.receiver), centroid(l.source)};
+    grid->InsertNextCell(VTK_LINE, 2, ends);
+    form_factor->SetValue(c, l.form_factor);
+    entropy->SetValue(c, l.entropy);
+    mutual_information->SetValue(c, l.mutual_information);
+    delta->SetValue(c, l.delta);
+    oracle->SetValue(c, s.stats.eps > 0 ? l.oracle / s.stats.eps : 0);
+    receiver_id->InsertNextValue(l.receiver);
+    source_id->InsertNextValue(l.source);
+    receiver_level->InsertNextValue(elements[l.receiver].level);
+    source_level->InsertNextValue(elements[l.source].level);
   }
   grid->SetPoints(points);
   for (vtkAbstractArray* a :
-       std::initializer_list<vtkAbstractArray*>{radiosity, luminance, emission, reflectance, area, level, patch_id,
-                                                element_id, entropy, mutual_information, delta, oracle})
+       std::initializer_list<vtkAbstractArray*>{form_factor, entropy, mutual_information, delta, oracle, receiver_id,
+                                                source_id, receiver_level, source_level})
     grid->GetCellData()->AddArray(a);
+  return grid;
+}
+
+void write_leaves_vtu(const Scene& scene, const Solution& solution, const std::filesystem::path& path,
+                      const VtuOptions& options) {
+  auto grid = leaves_grid(scene, solution);
   add_metadata(grid->GetFieldData(), options);
   write_grid(grid, path, options);
+}
+
+void write_links_vtu(const Solution& solution, const std::filesystem::path& path, const VtuOptions& options) {
+  auto grid = links_grid(solution);
+  add_metadata(grid->GetFieldData(), options);
+  write_grid(grid, path, options);
+}
+
+void write_hierarchy_vtm(const Scene& scene, const Solution& solution, const std::filesystem::path& path,
+                         const VtuOptions& options) {
+  int deepest = 0;
+  for (const Element& e : solution.hierarchy.elements) deepest = std::max(deepest, e.level);
+  const std::filesystem::path dir = path.parent_path() / path.stem();
+  std::filesystem::create_directories(dir);
+  std::vector<CollectionEntry> blocks;
+  for (int level = 0; level <= deepest; ++level) {
+    const std::string file = "level_" + std::to_string(level) + ".vtu";
+    auto grid = level_grid(scene, solution, level);
+    add_metadata(grid->GetFieldData(), options);
+    write_grid(grid, dir / file, options);
+    blocks.push_back({"level " + std::to_string(level), path.stem() / file, static_cast<double>(level)});
+  }
+  write_bundle_vtm(path, blocks);
+}
+
+void write_pvd(const std::filesystem::path& path, const std::vector<CollectionEntry>& entries) {
+  std::string body = "  <Collection>\n";
+  for (const CollectionEntry& e : entries) {
+    std::ostringstream time;
+    time.precision(17);
+    time << e.time;
+    body += "    <DataSet timestep=\"" + time.str() + "\" group=\"\" part=\"0\" name=\"" + xml_escaped(e.name) +
+            "\" file=\"" + xml_escaped(e.file.generic_string()) + "\"/>\n";
+  }
+  write_collection(path, "Collection", body + "  </Collection>\n");
+}
+
+void write_bundle_vtm(const std::filesystem::path& path, const std::vector<CollectionEntry>& entries) {
+  std::string body = "  <vtkMultiBlockDataSet>\n";
+  for (size_t k = 0; k < entries.size(); ++k)
+    body += "    <DataSet index=\"" + std::to_string(k) + "\" name=\"" + xml_escaped(entries[k].name) + "\" file=\"" +
+            xml_escaped(entries[k].file.generic_string()) + "\"/>\n";
+  write_collection(path, "vtkMultiBlockDataSet", body + "  </vtkMultiBlockDataSet>\n");
 }
 
 }  // namespace hrad

@@ -7,11 +7,10 @@ packages=(
   build-essential cmake pkg-config git ca-certificates
   libembree-dev libtbb-dev
   libopenmesh-dev
-  libtinyobjloader-dev
   libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libvtk9-dev mpi-default-dev
-  zlib1g-dev
+  zlib1g-dev libssl-dev
   libx11-dev xvfb xauth
 )
 

@@ -375,10 +375,19 @@ void solve_links(const Scene& scene, Solution& s, const SolveOptions& options, C
   st.escaped = st.emitted - st.absorbed;
 }
 
+void complete_stats(const Scene& scene, const RayCaster& caster, Solution& s, std::uint64_t rays_before, double eps) {
+  SolveStats& st = s.stats;
+  st.leaves = count_leaves(s.hierarchy);
+  st.elements = static_cast<int>(s.hierarchy.elements.size());
+  st.links = static_cast<int>(s.links.size());
+  st.rays = caster.rays_cast() - rays_before;
+  compute_fields(scene, s, eps);
+}
+
 // Refine / solve / refine with plain hierarchical radiosity, as the paper's oracles assume;
 // the row corrections (rows.h), which do not change what is refined, are left to the end.
 Solution refine_and_solve(const Scene& scene, const RayCaster& caster, const SolveOptions& options, double eps,
-                          const Progress& progress) {
+                          const Progress& progress, const PassObserver& on_pass = {}) {
   const auto rays_before = caster.rays_cast();
   Refiner refiner(scene, caster, options);
   Solution s;
@@ -404,13 +413,13 @@ Solution refine_and_solve(const Scene& scene, const RayCaster& caster, const Sol
       progress("pass " + std::to_string(pass) + ": " + std::to_string(count_leaves(s.hierarchy)) + " leaves, " +
                std::to_string(s.links.size()) + " links; solving");
     solve_links(scene, s, options, Correction::none);
+    if (on_pass) {
+      complete_stats(scene, caster, s, rays_before, eps);
+      on_pass(s);
+    }
     if (!refiner.oracle()) break;
   }
-  st.leaves = count_leaves(s.hierarchy);
-  st.elements = static_cast<int>(s.hierarchy.elements.size());
-  st.links = static_cast<int>(s.links.size());
-  st.rays = caster.rays_cast() - rays_before;
-  compute_fields(scene, s, eps);
+  complete_stats(scene, caster, s, rays_before, eps);
   return s;
 }
 
@@ -431,14 +440,16 @@ void finish(const Scene& scene, const RayCaster& caster, Solution& s, const Solv
 
 }  // namespace
 
-Solution solve(const Scene& scene, const RayCaster& caster, const SolveOptions& options, const Progress& progress) {
+Solution solve(const Scene& scene, const RayCaster& caster, const SolveOptions& options, const Progress& progress,
+               const PassObserver& on_pass) {
   if (options.oracle != "uniform" && options.oracle != "none") make_oracle(options.oracle);  // validates the name
   const bool search = options.target_elements > 0 && options.oracle != "uniform" && options.oracle != "none";
   if (!search) {
     if (options.oracle != "uniform" && options.oracle != "none" && !(options.eps > 0))
       throw std::invalid_argument("give --eps > 0 or --target-elements for oracle " + options.oracle);
-    Solution s = refine_and_solve(scene, caster, options, options.eps, progress);
+    Solution s = refine_and_solve(scene, caster, options, options.eps, progress, on_pass);
     finish(scene, caster, s, options, progress);
+    if (on_pass) on_pass(s);
     return s;
   }
 
@@ -462,6 +473,7 @@ Solution solve(const Scene& scene, const RayCaster& caster, const SolveOptions& 
   };
   std::optional<Trial> above, below;  // leaves above and below the target
   Solution best;
+  SolveOptions best_options = options;
   double best_error = INFINITY;
   int searches = 0;
   for (; searches < 40; ++searches) {
@@ -494,7 +506,7 @@ Solution solve(const Scene& scene, const RayCaster& caster, const SolveOptions& 
         if (progress)
           progress("search " + std::to_string(searches + 1) + ": eps " + std::to_string(low) + " with a budget gives " +
                    std::to_string(s.stats.leaves) + " leaves");
-        if (capped_error < best_error) best_error = capped_error, best = std::move(s);
+        if (capped_error < best_error) best_error = capped_error, best = std::move(s), best_options = capped;
       }
       break;
     }
@@ -502,9 +514,14 @@ Solution solve(const Scene& scene, const RayCaster& caster, const SolveOptions& 
     const double f = std::clamp(t, 0.1, 0.9);  // keep a bisection's worst case
     eps = std::exp(std::log(below->eps) + f * (std::log(above->eps) - std::log(below->eps)));
   }
+  if (on_pass) {  // replay the chosen trial (deterministic) for its passes
+    const SolveStats trial = best.stats;
+    best = refine_and_solve(scene, caster, best_options, trial.eps, {}, on_pass);
+  }
   best.stats.searches = searches + 1;
   best.stats.search_seconds = seconds_since(start);
   finish(scene, caster, best, options, progress);
+  if (on_pass) on_pass(best);
   return best;
 }
 

@@ -75,7 +75,11 @@ struct Solution {
 };
 
 using Progress = std::function<void(const std::string& stage)>;
+// Called with the solution after each refine/solve pass, then once more with the final
+// (row-corrected) one; with --target-elements, for the chosen epsilon only.
+using PassObserver = std::function<void(const Solution& solution)>;
 
-Solution solve(const Scene& scene, const RayCaster& caster, const SolveOptions& options, const Progress& progress = {});
+Solution solve(const Scene& scene, const RayCaster& caster, const SolveOptions& options, const Progress& progress = {},
+               const PassObserver& on_pass = {});
 
 }  // namespace hrad

@@ -13,6 +13,7 @@ add_executable(hrad_tests
   display_test.cpp
   solver_test.cpp
   hard_cases_test.cpp
+  output_test.cpp
 )
 target_link_libraries(hrad_tests PRIVATE
   hrad::app GTest::gtest GTest::gmock GTest::gtest_main hrad_warnings
