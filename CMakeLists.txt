@@ -22,7 +22,7 @@ find_package(CLI11 REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 find_package(VTK REQUIRED COMPONENTS
-  CommonCore CommonDataModel CommonExecutionModel IOXML IOImage
+  CommonCore CommonDataModel CommonExecutionModel IOXML IOImage FiltersGeometry ImagingCore
   RenderingCore RenderingOpenGL2 RenderingFreeType RenderingAnnotation InteractionStyle)
 
 add_subdirectory(solver)

@@ -2,6 +2,9 @@
 add_library(app
   info_command.cpp
   solve_command.cpp
+  run_metadata.cpp
+  render_command.cpp
+  compare_command.cpp
 )
 add_library(hrad::app ALIAS app)
 target_include_directories(app PUBLIC ${PROJECT_SOURCE_DIR})

@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "app/commands.h"
+#include "app/run_metadata.h"
 #include "io/atomic_file.h"
 #include "io/scene_reader.h"
 #include "io/solution_writer.h"
@@ -27,44 +28,6 @@ struct SolveCommandOptions {
   SolveOptions solve;
 };
 
-std::vector<std::pair<std::string, std::string>> metadata(const SolveCommandOptions& o, const SolveStats& s,
-                                                          int threads, const std::string& scene_sha256) {
-  auto str = [](auto v) {
-    std::ostringstream out;
-    out.precision(10);
-    out << v;
-    return out.str();
-  };
-  return {{"scene", o.scene},
-          {"scene_sha256", scene_sha256},
-          {"hrad_version", HRAD_VERSION},
-          {"oracle", s.oracle},
-          {"epsilon", str(s.eps)},
-          {"samples", str(o.solve.samples)},
-          {"transport_samples", str(o.solve.transport_samples)},
-          {"form_factor", o.form_factor},
-          {"seed", str(o.solve.seed)},
-          {"threads", str(threads)},
-          {"log_base", str(log_base)},
-          {"rays", str(s.rays)},
-          {"leaves", str(s.leaves)},
-          {"elements", str(s.elements)},
-          {"links", str(s.links)},
-          {"passes", str(s.passes)},
-          {"refine_seconds", str(s.refine_seconds)},
-          {"solve_seconds", str(s.solve_seconds)},
-          {"search_seconds", str(s.search_seconds)},
-          {"emitted_power", str(s.emitted.r) + " " + str(s.emitted.g) + " " + str(s.emitted.b)},
-          {"absorbed_power", str(s.absorbed.r) + " " + str(s.absorbed.g) + " " + str(s.absorbed.b)},
-          {"row_correction", s.rows_corrected ? "yes" : "no"},
-          {"min_area", str(o.solve.min_area)},
-          {"H_dv", str(s.entropy)},
-          {"I_dv", str(s.mutual_information)},
-          {"I_v", str(s.continuous_mi)},
-          {"I_v_standard_error", str(s.continuous_mi_error)},
-          {"delta", str(s.delta)}};
-}
-
 void run_solve(const SolveCommandOptions& o) {
   namespace fs = std::filesystem;
   const fs::path dir(o.output);
@@ -82,7 +45,8 @@ void run_solve(const SolveCommandOptions& o) {
   Progress progress;
   if (terminal) progress = [](const std::string& stage) { std::cerr << "\r\033[K" << stage << std::flush; };
   auto vtu_options = [&](const SolveStats& stats) {
-    return VtuOptions{.ascii = o.ascii, .metadata = metadata(o, stats, threads, sha256)};
+    return VtuOptions{.ascii = o.ascii,
+                      .metadata = run_metadata({o.scene, sha256, o.form_factor, threads, o.solve, scene.camera}, stats)};
   };
 
   std::vector<CollectionEntry> passes;

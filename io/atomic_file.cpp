@@ -13,7 +13,9 @@ namespace fs = std::filesystem;
 namespace {
 fs::path temporary_for(const fs::path& path) {
   fs::path tmp = path;
-  tmp.replace_filename("." + path.filename().string() + ".partial-" + std::to_string(::getpid()));
+  std::string name = ".";  // appended, not "." + ...: GCC 12 warns falsely (-Wrestrict) on the latter
+  name.append(path.filename().string()).append(".partial-").append(std::to_string(::getpid()));
+  tmp.replace_filename(name);
   return tmp;
 }
 }  // namespace

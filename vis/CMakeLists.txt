@@ -2,11 +2,14 @@
 find_package(X11 REQUIRED)
 add_library(vis
   display.cpp
+  render.cpp
 )
 add_library(hrad::vis ALIAS vis)
 target_include_directories(vis PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(vis
-  PUBLIC hrad::solver
+  PUBLIC hrad::solver VTK::CommonCore VTK::CommonDataModel
   PRIVATE hrad_warnings X11::X11
-          VTK::RenderingCore VTK::RenderingOpenGL2 VTK::RenderingFreeType VTK::InteractionStyle)
+          VTK::FiltersGeometry VTK::ImagingCore VTK::IOImage VTK::IOXML
+          VTK::RenderingCore VTK::RenderingOpenGL2 VTK::RenderingFreeType VTK::RenderingAnnotation
+          VTK::InteractionStyle)
 vtk_module_autoinit(TARGETS vis MODULES VTK::RenderingOpenGL2 VTK::RenderingFreeType VTK::InteractionStyle)

@@ -1,0 +1,158 @@
+#include <tbb/global_control.h>
+
+#include <vtkFieldData.h>
+#include <vtkUnstructuredGrid.h>
+
+#include <algorithm>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+#include <thread>
+
+#include "app/commands.h"
+#include "app/run_metadata.h"
+#include "io/atomic_file.h"
+#include "io/scene_reader.h"
+#include "io/solution_writer.h"
+#include "solver/oracle.h"
+#include "solver/ray_caster.h"
+#include "vis/display.h"
+#include "vis/render.h"
+
+namespace hrad {
+
+namespace {
+
+struct CompareCommandOptions {
+  std::string scene = default_scene, output = "out/compare";
+  std::vector<std::string> oracles = {"tp", "ks", "rs", "ti", "is", "mi"};
+  int target_elements = 5000, threads = 0, panel = 480;
+  std::uint64_t seed = 1;
+};
+
+struct Entry {
+  std::string oracle;
+  SolveStats stats;
+  vtkSmartPointer<vtkDataSet> leaves;
+};
+
+// The paper's Fig. 1 order: rows TP|TI, KS|IS, RS|MI, each classic oracle left of its
+// information-theory counterpart; oracles not asked for are left out, others follow.
+std::vector<std::string> paper_order(const std::vector<std::string>& asked) {
+  std::vector<std::string> order;
+  for (const char* o : {"tp", "ti", "ks", "is", "rs", "mi"})
+    if (std::find(asked.begin(), asked.end(), o) != asked.end()) order.push_back(o);
+  for (const std::string& o : asked)
+    if (std::find(order.begin(), order.end(), o) == order.end()) order.push_back(o);
+  return order;
+}
+
+std::string upper(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  return s;
+}
+
+void run_compare(const CompareCommandOptions& o, const std::vector<std::string>& args) {
+  namespace fs = std::filesystem;
+  const fs::path dir(o.output);
+  require_writable_directory(dir);
+  ensure_display(args);  // before hours of solving, not after
+  const int threads = o.threads > 0 ? o.threads : static_cast<int>(std::thread::hardware_concurrency());
+  tbb::global_control parallelism(tbb::global_control::max_allowed_parallelism, threads);
+  Scene scene = read_scene(o.scene);
+  const std::string sha256 = scene_sha256(o.scene);
+  RayCaster caster(scene);
+
+  std::vector<Entry> entries;
+  std::vector<CollectionEntry> bundle;
+  for (const std::string& oracle : paper_order(o.oracles)) {
+    SolveOptions options;
+    options.oracle = oracle;
+    options.target_elements = o.target_elements;
+    options.seed = o.seed;
+    std::cerr << "hrad compare: " << oracle << "\n";
+    Solution s = solve(scene, caster, options);
+    const fs::path file = oracle + ".vtu";
+    VtuOptions vtu;
+    vtu.metadata = run_metadata({o.scene, sha256, "point_to_polygon", threads, options, scene.camera}, s.stats);
+    write_leaves_vtu(scene, s, dir / file, vtu);
+    bundle.push_back({oracle, file});
+    auto grid = leaves_grid(scene, s);
+    add_metadata(grid->GetFieldData(), vtu);  // the camera, for the figures
+    entries.push_back({oracle, s.stats, grid});
+  }
+  write_bundle_vtm(dir / "compare.vtm", bundle);
+
+  // One exposure and one colour range for all panels of a figure.
+  double exposure = 0;
+  int deepest = 0;
+  for (const Entry& e : entries) {
+    exposure += automatic_exposure(e.leaves) / static_cast<double>(entries.size());
+    deepest = std::max(deepest, static_cast<int>(field_range(e.leaves, "level", false).second));
+  }
+  OffscreenRenderer renderer;
+  auto figure = [&](const std::string& name, RenderOptions base) {
+    std::vector<vtkSmartPointer<vtkImageData>> panels;
+    for (const Entry& e : entries) {
+      RenderOptions r = base;
+      r.width = r.height = o.panel;
+      std::ostringstream label;
+      label << upper(e.oracle) << "  " << e.stats.leaves << " leaves  " << std::fixed << std::setprecision(2)
+            << e.stats.refine_seconds + e.stats.solve_seconds << " s";
+      r.label = label.str();
+      panels.push_back(renderer.render(e.leaves, r));
+    }
+    write_png(tile(panels, 2), dir / name);
+  };
+  RenderOptions shaded;
+  shaded.exposure = exposure;
+  figure("compare_shaded.png", shaded);
+  RenderOptions mesh = shaded;
+  mesh.edges = true;
+  figure("compare_mesh.png", mesh);
+  RenderOptions level;
+  level.field = "level";
+  level.range = std::pair<double, double>{0, std::max(1, deepest)};
+  figure("compare_level.png", level);
+
+  std::ostringstream csv, md;
+  csv << "oracle,leaves,links,rays,refine_seconds,solve_seconds,search_seconds,epsilon\n";
+  md << "| oracle | leaves | links | rays | refine s | solve s | search s | epsilon |\n|---|---|---|---|---|---|---|---|\n";
+  for (const Entry& e : entries) {
+    const SolveStats& s = e.stats;
+    csv << e.oracle << "," << s.leaves << "," << s.links << "," << s.rays << "," << s.refine_seconds << ","
+        << s.solve_seconds << "," << s.search_seconds << "," << s.eps << "\n";
+    md << "| " << e.oracle << " | " << s.leaves << " | " << s.links << " | " << s.rays << " | " << std::fixed
+       << std::setprecision(3) << s.refine_seconds << " | " << s.solve_seconds << " | " << s.search_seconds << " | "
+       << std::defaultfloat << s.eps << " |\n";
+  }
+  write_atomically(dir / "compare.csv", [&](const fs::path& tmp) { std::ofstream(tmp) << csv.str(); });
+  write_atomically(dir / "compare.md", [&](const fs::path& tmp) { std::ofstream(tmp) << md.str(); });
+  std::cout << md.str();
+  for (const char* f : {"compare.vtm", "compare_shaded.png", "compare_mesh.png", "compare_level.png", "compare.md",
+                        "compare.csv"})
+    std::cout << "wrote " << (dir / f).string() << "\n";
+}
+
+}  // namespace
+
+void add_compare_command(CLI::App& app, const std::vector<std::string>& args) {
+  auto o = std::make_shared<CompareCommandOptions>();
+  CLI::App* cmd = app.add_subcommand("compare", "Solve with several oracles at one element count and compare them");
+  cmd->add_option("scene", o->scene, "Scene file or embedded scene name")->capture_default_str();
+  cmd->add_option("--oracles", o->oracles, "Oracles, comma separated")
+      ->delimiter(',')
+      ->check(CLI::IsMember(oracle_names()))
+      ->capture_default_str();
+  cmd->add_option("--target-elements", o->target_elements, "Leaves per solution (within 3%)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--panel", o->panel, "Panel size in pixels (square)")->check(CLI::Range(64, 4096))->capture_default_str();
+  cmd->add_option("--seed", o->seed, "Random seed")->capture_default_str();
+  cmd->add_option("--threads", o->threads, "Worker threads (0: all cores)")->capture_default_str();
+  cmd->add_option("-o,--output", o->output, "Output directory")->capture_default_str();
+  cmd->callback([o, args] { run_compare(*o, args); });
+}
+
+}  // namespace hrad

@@ -1,0 +1,55 @@
+#include "app/run_metadata.h"
+
+#include <sstream>
+
+#include "solver/information.h"
+
+namespace hrad {
+
+std::vector<std::pair<std::string, std::string>> run_metadata(const RunDescription& run, const SolveStats& s) {
+  auto str = [](auto v) {
+    std::ostringstream out;
+    out.precision(10);
+    out << v;
+    return out.str();
+  };
+  auto vec = [&](const auto& v) { return str(v.x) + " " + str(v.y) + " " + str(v.z); };
+  std::vector<std::pair<std::string, std::string>> m = {
+      {"scene", run.scene},
+      {"scene_sha256", run.scene_sha256},
+      {"hrad_version", HRAD_VERSION},
+      {"oracle", s.oracle},
+      {"epsilon", str(s.eps)},
+      {"samples", str(run.options.samples)},
+      {"transport_samples", str(run.options.transport_samples)},
+      {"form_factor", run.form_factor},
+      {"min_area", str(run.options.min_area)},
+      {"seed", str(run.options.seed)},
+      {"threads", str(run.threads)},
+      {"log_base", str(log_base)},
+      {"rays", str(s.rays)},
+      {"leaves", str(s.leaves)},
+      {"elements", str(s.elements)},
+      {"links", str(s.links)},
+      {"passes", str(s.passes)},
+      {"refine_seconds", str(s.refine_seconds)},
+      {"solve_seconds", str(s.solve_seconds)},
+      {"search_seconds", str(s.search_seconds)},
+      {"row_correction", s.rows_corrected ? "yes" : "no"},
+      {"emitted_power", vec(Vec3{s.emitted.r, s.emitted.g, s.emitted.b})},
+      {"absorbed_power", vec(Vec3{s.absorbed.r, s.absorbed.g, s.absorbed.b})},
+      {"H_dv", str(s.entropy)},
+      {"I_dv", str(s.mutual_information)},
+      {"I_v", str(s.continuous_mi)},
+      {"I_v_standard_error", str(s.continuous_mi_error)},
+      {"delta", str(s.delta)}};
+  if (run.camera) {
+    m.push_back({"camera_eye", vec(run.camera->eye)});
+    m.push_back({"camera_direction", vec(run.camera->direction)});
+    m.push_back({"camera_up", vec(run.camera->up)});
+    m.push_back({"camera_fov", str(run.camera->vertical_fov_degrees)});
+  }
+  return m;
+}
+
+}  // namespace hrad
