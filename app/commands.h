@@ -9,8 +9,7 @@ namespace hrad {
 
 void add_info_command(CLI::App& app);
 void add_solve_command(CLI::App& app);
-// Commands that render take the process's arguments, to run again under Xvfb if need be.
-void add_render_command(CLI::App& app, const std::vector<std::string>& args);
-void add_compare_command(CLI::App& app, const std::vector<std::string>& args);
+void add_render_command(CLI::App& app);
+void add_compare_command(CLI::App& app);
 
 }  // namespace hrad

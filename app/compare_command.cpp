@@ -1,5 +1,4 @@
 #include <tbb/global_control.h>
-
 #include <vtkFieldData.h>
 #include <vtkUnstructuredGrid.h>
 
@@ -53,11 +52,11 @@ std::string upper(std::string s) {
   return s;
 }
 
-void run_compare(const CompareCommandOptions& o, const std::vector<std::string>& args) {
+void run_compare(const CompareCommandOptions& o) {
   namespace fs = std::filesystem;
   const fs::path dir(o.output);
   require_writable_directory(dir);
-  ensure_display(args);  // before hours of solving, not after
+  const auto x_server = ensure_display();  // before hours of solving, not after
   const int threads = o.threads > 0 ? o.threads : static_cast<int>(std::thread::hardware_concurrency());
   tbb::global_control parallelism(tbb::global_control::max_allowed_parallelism, threads);
   Scene scene = read_scene(o.scene);
@@ -118,7 +117,8 @@ void run_compare(const CompareCommandOptions& o, const std::vector<std::string>&
 
   std::ostringstream csv, md;
   csv << "oracle,leaves,links,rays,refine_seconds,solve_seconds,search_seconds,epsilon\n";
-  md << "| oracle | leaves | links | rays | refine s | solve s | search s | epsilon |\n|---|---|---|---|---|---|---|---|\n";
+  md << "| oracle | leaves | links | rays | refine s | solve s | search s | epsilon "
+        "|\n|---|---|---|---|---|---|---|---|\n";
   for (const Entry& e : entries) {
     const SolveStats& s = e.stats;
     csv << e.oracle << "," << s.leaves << "," << s.links << "," << s.rays << "," << s.refine_seconds << ","
@@ -130,14 +130,14 @@ void run_compare(const CompareCommandOptions& o, const std::vector<std::string>&
   write_atomically(dir / "compare.csv", [&](const fs::path& tmp) { std::ofstream(tmp) << csv.str(); });
   write_atomically(dir / "compare.md", [&](const fs::path& tmp) { std::ofstream(tmp) << md.str(); });
   std::cout << md.str();
-  for (const char* f : {"compare.vtm", "compare_shaded.png", "compare_mesh.png", "compare_level.png", "compare.md",
-                        "compare.csv"})
+  for (const char* f :
+       {"compare.vtm", "compare_shaded.png", "compare_mesh.png", "compare_level.png", "compare.md", "compare.csv"})
     std::cout << "wrote " << (dir / f).string() << "\n";
 }
 
 }  // namespace
 
-void add_compare_command(CLI::App& app, const std::vector<std::string>& args) {
+void add_compare_command(CLI::App& app) {
   auto o = std::make_shared<CompareCommandOptions>();
   CLI::App* cmd = app.add_subcommand("compare", "Solve with several oracles at one element count and compare them");
   cmd->add_option("scene", o->scene, "Scene file or embedded scene name")->capture_default_str();
@@ -148,11 +148,13 @@ void add_compare_command(CLI::App& app, const std::vector<std::string>& args) {
   cmd->add_option("--target-elements", o->target_elements, "Leaves per solution (within 3%)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  cmd->add_option("--panel", o->panel, "Panel size in pixels (square)")->check(CLI::Range(64, 4096))->capture_default_str();
+  cmd->add_option("--panel", o->panel, "Panel size in pixels (square)")
+      ->check(CLI::Range(64, 4096))
+      ->capture_default_str();
   cmd->add_option("--seed", o->seed, "Random seed")->capture_default_str();
   cmd->add_option("--threads", o->threads, "Worker threads (0: all cores)")->capture_default_str();
   cmd->add_option("-o,--output", o->output, "Output directory")->capture_default_str();
-  cmd->callback([o, args] { run_compare(*o, args); });
+  cmd->callback([o] { run_compare(*o); });
 }
 
 }  // namespace hrad

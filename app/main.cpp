@@ -12,9 +12,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   hrad::add_info_command(app);
   hrad::add_solve_command(app);
-  const std::vector<std::string> args(argv, argv + argc);
-  hrad::add_render_command(app, args);
-  hrad::add_compare_command(app, args);
+  hrad::add_render_command(app);
+  hrad::add_compare_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

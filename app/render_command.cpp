@@ -25,7 +25,7 @@ std::pair<int, int> parse_size(const std::string& text) {
   return {w, h};
 }
 
-void run_render(RenderCommandOptions o, const std::vector<std::string>& args) {
+void run_render(RenderCommandOptions o) {
   require_writable_directory(std::filesystem::absolute(o.output).parent_path());
   std::tie(o.render.width, o.render.height) = parse_size(o.size);
   if (!o.range.empty()) {
@@ -44,14 +44,14 @@ void run_render(RenderCommandOptions o, const std::vector<std::string>& args) {
   }
   auto leaves = read_leaves(o.input);
   if (o.render.field != "radiosity") field_range(leaves, o.render.field, false);  // fails before any X server
-  ensure_display(args);
+  const auto x_server = ensure_display();
   OffscreenRenderer renderer;
   write_png(renderer.render(leaves, o.render), o.output);
 }
 
 }  // namespace
 
-void add_render_command(CLI::App& app, const std::vector<std::string>& args) {
+void add_render_command(CLI::App& app) {
   auto o = std::make_shared<RenderCommandOptions>();
   CLI::App* cmd = app.add_subcommand("render", "Render a solution offscreen to a PNG");
   cmd->add_option("file", o->input, "A leaves .vtu, or a .vtm bundle (its first block)")->required();
@@ -70,7 +70,7 @@ void add_render_command(CLI::App& app, const std::vector<std::string>& args) {
   cmd->add_option("--up", o->up, "Camera up vector x y z")->expected(3);
   cmd->add_option("--fov", o->fov, "Vertical field of view, degrees")->check(CLI::Range(1.0, 179.0));
   cmd->add_option("--label", o->render.label, "Text in the top left corner");
-  cmd->callback([o, args] { run_render(*o, args); });
+  cmd->callback([o] { run_render(*o); });
 }
 
 }  // namespace hrad

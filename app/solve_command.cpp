@@ -45,8 +45,9 @@ void run_solve(const SolveCommandOptions& o) {
   Progress progress;
   if (terminal) progress = [](const std::string& stage) { std::cerr << "\r\033[K" << stage << std::flush; };
   auto vtu_options = [&](const SolveStats& stats) {
-    return VtuOptions{.ascii = o.ascii,
-                      .metadata = run_metadata({o.scene, sha256, o.form_factor, threads, o.solve, scene.camera}, stats)};
+    return VtuOptions{
+        .ascii = o.ascii,
+        .metadata = run_metadata({o.scene, sha256, o.form_factor, threads, o.solve, scene.camera}, stats)};
   };
 
   std::vector<CollectionEntry> passes;

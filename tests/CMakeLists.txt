@@ -14,10 +14,11 @@ add_executable(hrad_tests
   solver_test.cpp
   hard_cases_test.cpp
   output_test.cpp
+  vis_test.cpp
 )
 target_link_libraries(hrad_tests PRIVATE
   hrad::app GTest::gtest GTest::gmock GTest::gtest_main hrad_warnings
-  VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
+  VTK::CommonCore VTK::CommonDataModel VTK::IOXML VTK::IOImage VTK::ImagingCore)
 target_compile_definitions(hrad_tests PRIVATE
   HRAD_EXECUTABLE="$<TARGET_FILE:hrad>"
   HRAD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

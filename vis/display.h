@@ -1,19 +1,36 @@
 #pragma once
 // Debian's VTK renders only through X (no OSMesa, no EGL), so every offscreen figure needs an
-// X server: a real one, or Xvfb started by `xvfb-run -a`.
+// X server: the one in DISPLAY, or a private Xvfb started for the command.
 
+#include <sys/types.h>
+
+#include <memory>
 #include <optional>
 #include <string>
-#include <vector>
 
 namespace hrad {
 
 // Why no X display can be opened, with what to do about it; nullopt when one can.
 std::optional<std::string> display_problem();
 
-// Makes sure this process can render: returns if an X display opens; otherwise, once, runs the
-// same command again under `xvfb-run -a` (never returns if it can); otherwise throws with what
-// to install. args is the process's argv.
-void ensure_display(const std::vector<std::string>& args);
+// A private Xvfb, stopped when this is destroyed.
+class Xvfb {
+ public:
+  Xvfb(pid_t pid, std::string display) : pid_(pid), display_(std::move(display)) {}
+  ~Xvfb();
+  Xvfb(const Xvfb&) = delete;
+  Xvfb& operator=(const Xvfb&) = delete;
+  const std::string& display() const { return display_; }
+  void forget() { pid_ = -1; }  // it has exited and been reaped
+
+ private:
+  pid_t pid_;
+  std::string display_;
+};
+
+// Makes sure this process can render: returns null if DISPLAY opens; otherwise starts Xvfb on
+// a free display, points DISPLAY at it and returns it, to keep alive while rendering; otherwise
+// throws saying what to install.
+std::unique_ptr<Xvfb> ensure_display();
 
 }  // namespace hrad

@@ -1,5 +1,6 @@
 #include "vis/render.h"
 
+#include <unistd.h>
 #include <vtkActor.h>
 #include <vtkActor2DCollection.h>
 #include <vtkCamera.h>
@@ -36,7 +37,6 @@
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
-#include <unistd.h>
 
 #include "vis/display.h"
 
@@ -54,14 +54,14 @@ unsigned char byte(double unit) { return static_cast<unsigned char>(std::lround(
 
 // Viridis (van der Walt and Smith, matplotlib), sampled at nine points.
 constexpr std::array<std::array<double, 3>, 9> viridis = {{{0.267, 0.005, 0.329},
-                                                          {0.279, 0.175, 0.483},
-                                                          {0.230, 0.322, 0.546},
-                                                          {0.173, 0.449, 0.558},
-                                                          {0.128, 0.567, 0.551},
-                                                          {0.158, 0.684, 0.502},
-                                                          {0.369, 0.789, 0.383},
-                                                          {0.678, 0.864, 0.190},
-                                                          {0.993, 0.906, 0.144}}};
+                                                           {0.279, 0.175, 0.483},
+                                                           {0.230, 0.322, 0.546},
+                                                           {0.173, 0.449, 0.558},
+                                                           {0.128, 0.567, 0.551},
+                                                           {0.158, 0.684, 0.502},
+                                                           {0.369, 0.789, 0.383},
+                                                           {0.678, 0.864, 0.190},
+                                                           {0.993, 0.906, 0.144}}};
 
 vtkNew<vtkLookupTable> viridis_table(std::pair<double, double> range, bool log_scale) {
   vtkNew<vtkLookupTable> table;
@@ -82,9 +82,9 @@ vtkNew<vtkLookupTable> viridis_table(std::pair<double, double> range, bool log_s
 
 std::string unit_of(const std::string& field) {
   static const std::map<std::string, std::string> units = {
-      {"luminance", "W/unit^2"},         {"area", "unit^2"},  {"entropy", "bits"},
-      {"mutual_information", "bits"},    {"delta", "bits"},   {"delta_density", "bits/unit^2"},
-      {"oracle", "value / epsilon"},     {"level", "depth"},  {"n_links", "links"}};
+      {"luminance", "W/unit^2"},      {"area", "unit^2"}, {"entropy", "bits"},
+      {"mutual_information", "bits"}, {"delta", "bits"},  {"delta_density", "bits/unit^2"},
+      {"oracle", "value / epsilon"},  {"level", "depth"}, {"n_links", "links"}};
   const auto it = units.find(field);
   return it == units.end() ? "" : it->second;
 }
@@ -196,7 +196,8 @@ vtkSmartPointer<vtkImageData> OffscreenRenderer::render(vtkDataSet* leaves, cons
       for (vtkIdType c = 0; c < cells; ++c) colour(cell_b->GetTuple3(c), display->GetPointer(3 * c));
     } else {
       display->SetNumberOfTuples(poly->GetNumberOfPoints());
-      for (vtkIdType p = 0; p < poly->GetNumberOfPoints(); ++p) colour(point_b->GetTuple3(p), display->GetPointer(3 * p));
+      for (vtkIdType p = 0; p < poly->GetNumberOfPoints(); ++p)
+        colour(point_b->GetTuple3(p), display->GetPointer(3 * p));
     }
     // Emitters are clipped to white, whatever the exposure.
     for (vtkIdType c = 0; c < cells; ++c) {
@@ -215,8 +216,10 @@ vtkSmartPointer<vtkImageData> OffscreenRenderer::render(vtkDataSet* leaves, cons
     mapper->SetScalarModeToDefault();
     mapper->SetColorModeToDirectScalars();
     mapper->ScalarVisibilityOn();
-    if (o.flat) mapper->SetScalarModeToUseCellData();
-    else mapper->SetScalarModeToUsePointData();
+    if (o.flat)
+      mapper->SetScalarModeToUseCellData();
+    else
+      mapper->SetScalarModeToUsePointData();
   } else {
     const auto range = o.range.value_or(field_range(leaves, o.field, o.log_scale));
     auto table = viridis_table(range, o.log_scale);

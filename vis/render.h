@@ -20,14 +20,14 @@ namespace hrad {
 struct RenderOptions {
   std::string field = "radiosity";  // or any scalar cell array: luminance, level, entropy, delta_density, ...
   int width = 800, height = 800;
-  bool flat = false;        // radiosity: cell colours instead of Gouraud from the point data
-  bool edges = false;       // overlay the elements' edges
-  bool log_scale = false;   // heat maps: logarithmic colour scale
-  bool scalar_bar = true;   // heat maps: a labelled colour bar
-  std::optional<double> exposure;                 // radiosity: multiplies B / pi; default automatic
+  bool flat = false;                               // radiosity: cell colours instead of Gouraud from the point data
+  bool edges = false;                              // overlay the elements' edges
+  bool log_scale = false;                          // heat maps: logarithmic colour scale
+  bool scalar_bar = true;                          // heat maps: a labelled colour bar
+  std::optional<double> exposure;                  // radiosity: multiplies B / pi; default automatic
   std::optional<std::pair<double, double>> range;  // heat maps: default the field's range
-  std::optional<Camera> camera;                   // default: the file's camera, else a view of its bounds
-  std::string label;                              // drawn in the top left corner
+  std::optional<Camera> camera;                    // default: the file's camera, else a view of its bounds
+  std::string label;                               // drawn in the top left corner
 };
 
 // The automatic exposure: maps the area-weighted mean radiance B/pi (luminance) of the

@@ -1,0 +1,203 @@
+// Offscreen figures, rendered headless (hrad starts its own Xvfb when there is no display) and
+// checked as images: size, where the light is, that heat maps tell oracles apart, stored
+// baselines, determinism, and clear failures.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <vtkImageData.h>
+#include <vtkImageDifference.h>
+#include <vtkNew.h>
+#include <vtkPNGReader.h>
+#include <vtkSmartPointer.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include "tests/support.h"
+
+namespace hrad {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::HasSubstr;
+
+vtkSmartPointer<vtkImageData> read_png(const fs::path& path) {
+  vtkNew<vtkPNGReader> reader;
+  reader->SetFileName(path.c_str());
+  reader->Update();
+  auto image = vtkSmartPointer<vtkImageData>::New();
+  image->DeepCopy(reader->GetOutput());
+  return image;
+}
+
+std::string bytes_of(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Two small Cornell box solutions, by a classic oracle and an information-theory one.
+class Figures : public testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new test::TempDir;
+    for (const char* oracle : {"ks", "mi"}) {
+      auto r = test::run_hrad({"solve", "--oracle", oracle, "--target-elements", "400", "--threads", "2", "-o",
+                               (dir_->path() / oracle).string()});
+      ASSERT_EQ(r.exit_code, 0) << r.err;
+    }
+  }
+  static void TearDownTestSuite() { delete dir_; }
+
+  static fs::path leaves(const char* oracle) { return dir_->path() / oracle / "leaves.vtu"; }
+  static fs::path render(const char* oracle, std::vector<std::string> options, const std::string& name) {
+    const fs::path out = dir_->path() / name;
+    std::vector<std::string> args = {"render", leaves(oracle).string(), "-o", out.string()};
+    args.insert(args.end(), options.begin(), options.end());
+    auto r = test::run_hrad(args);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return out;
+  }
+  static test::TempDir* dir_;
+};
+test::TempDir* Figures::dir_ = nullptr;
+
+TEST_F(Figures, SizeIsAsAskedAndTheLightIsTheBrightestRegion) {
+  auto image = read_png(render("mi", {"--size", "240x160"}, "shaded.png"));
+  int dims[3];
+  image->GetDimensions(dims);
+  ASSERT_EQ(dims[0], 240);
+  ASSERT_EQ(dims[1], 160);
+  // The light, seen from the box's camera, projects to the top centre: rows 8-22% from the top,
+  // columns 35-65% for a square view, narrower here (the horizontal field is wider).
+  int white = 0;
+  for (int y = 0; y < dims[1]; ++y)
+    for (int x = 0; x < dims[0]; ++x) {
+      auto* p = static_cast<unsigned char*>(image->GetScalarPointer(x, y, 0));
+      if (p[0] < 250 || p[1] < 250 || p[2] < 250) continue;
+      ++white;
+      const double from_top = 1 - (y + 0.5) / dims[1], across = (x + 0.5) / dims[0];
+      ASSERT_GT(from_top, 0.05) << x << "," << y;
+      ASSERT_LT(from_top, 0.25) << x << "," << y;
+      ASSERT_GT(across, 0.35) << x << "," << y;
+      ASSERT_LT(across, 0.65) << x << "," << y;
+    }
+  EXPECT_GT(white, 20);
+}
+
+TEST_F(Figures, LevelHeatMapsDifferBetweenOracles) {
+  auto ks = read_png(render("ks", {"--field", "level", "--range", "0,8", "--size", "200x200"}, "ks_level.png"));
+  auto mi = read_png(render("mi", {"--field", "level", "--range", "0,8", "--size", "200x200"}, "mi_level.png"));
+  int differ = 0;
+  for (int y = 0; y < 200; ++y)
+    for (int x = 0; x < 200; ++x) {
+      auto* a = static_cast<unsigned char*>(ks->GetScalarPointer(x, y, 0));
+      auto* b = static_cast<unsigned char*>(mi->GetScalarPointer(x, y, 0));
+      differ += a[0] != b[0] || a[1] != b[1] || a[2] != b[2];
+    }
+  EXPECT_GT(differ, 200 * 200 / 20);
+}
+
+TEST_F(Figures, RenderingIsDeterministic) {
+  const auto first = bytes_of(render("mi", {"--edges", "--size", "160x160"}, "once.png"));
+  const auto second = bytes_of(render("mi", {"--edges", "--size", "160x160"}, "twice.png"));
+  EXPECT_FALSE(first.empty());
+  EXPECT_EQ(first, second);
+}
+
+// Against images stored in tests/baselines (regenerate: HRAD_UPDATE_BASELINES=1), with VTK's
+// image comparison: a pixel's shift by one tolerated, colour differences below 16 of 255 ignored.
+// Measured: identical images 0, Gouraud against flat shading with edges 149.
+TEST_F(Figures, MatchStoredBaselines) {
+  const bool update = std::getenv("HRAD_UPDATE_BASELINES") != nullptr;
+  const std::vector<std::pair<std::string, std::vector<std::string>>> figures = {
+      {"shaded", {}}, {"flat_edges", {"--flat", "--edges"}}, {"level", {"--field", "level", "--range", "0,8"}}};
+  for (const auto& [name, options] : figures) {
+    std::vector<std::string> args = options;
+    args.insert(args.end(), {"--size", "200x200", "--exposure", "0.1"});
+    const fs::path image = render("mi", args, name + ".png");
+    const fs::path baseline = fs::path(HRAD_SOURCE_DIR) / "tests" / "baselines" / (name + ".png");
+    if (update) fs::copy_file(image, baseline, fs::copy_options::overwrite_existing);
+    ASSERT_TRUE(fs::exists(baseline)) << baseline;
+    vtkNew<vtkImageDifference> difference;
+    difference->AllowShiftOn();
+    difference->AveragingOff();
+    difference->SetThreshold(16);
+    difference->SetInputData(read_png(image));
+    difference->SetImageData(read_png(baseline));
+    difference->Update();
+    EXPECT_LT(difference->GetThresholdedError(), 1.0) << name;
+  }
+}
+
+TEST_F(Figures, AFieldThatDoesNotExistFailsClearly) {
+  const fs::path out = dir_->path() / "none.png";
+  auto r = test::run_hrad({"render", leaves("mi").string(), "--field", "no_such_field", "-o", out.string()});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_THAT(r.err, HasSubstr("no cell array 'no_such_field'"));
+  EXPECT_THAT(r.err, HasSubstr("delta_density"));  // it says what there is
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST_F(Figures, NoDisplayAndNoXvfbIsAClearMessage) {
+  // No DISPLAY and no Xvfb on the PATH: hrad must give up with a message, not crash or hang.
+  const fs::path out = dir_->path() / "nodisplay.png";
+  const std::string command = "env -u DISPLAY PATH=/nonexistent '" + std::string(HRAD_EXECUTABLE) + "' render '" +
+                              leaves("mi").string() + "' -o '" + out.string() + "' 2> '" +
+                              (dir_->path() / "nodisplay.err").string() + "'";
+  const int status = std::system(command.c_str());
+  EXPECT_EQ(WEXITSTATUS(status), 1);
+  EXPECT_THAT(bytes_of(dir_->path() / "nodisplay.err"), HasSubstr("Xvfb could not be started"));
+  EXPECT_THAT(bytes_of(dir_->path() / "nodisplay.err"), HasSubstr("Debian package xvfb"));
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(Compare, GridsTablesAndBundle) {
+  test::TempDir dir;
+  auto r = test::run_hrad({"compare", "--oracles", "tp,ks,ti,is", "--target-elements", "200", "--panel", "120",
+                           "--threads", "2", "-o", dir.path().string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* name : {"compare_shaded.png", "compare_mesh.png", "compare_level.png"}) {
+    auto image = read_png(dir.path() / name);
+    int dims[3];
+    image->GetDimensions(dims);
+    EXPECT_EQ(dims[0], 240) << name;  // two columns: classic | information theory
+    EXPECT_EQ(dims[1], 240) << name;  // rows TP|TI, KS|IS
+  }
+  std::ifstream csv(dir.path() / "compare.csv");
+  std::string header, line;
+  std::getline(csv, header);
+  EXPECT_THAT(header, HasSubstr("oracle,leaves,links,rays"));
+  std::vector<std::string> order;
+  while (std::getline(csv, line)) order.push_back(line.substr(0, line.find(',')));
+  EXPECT_EQ(order, (std::vector<std::string>{"tp", "ti", "ks", "is"}));
+  EXPECT_TRUE(fs::exists(dir.path() / "compare.md"));
+  EXPECT_TRUE(fs::exists(dir.path() / "compare.vtm"));
+  for (const char* oracle : {"tp", "ks", "ti", "is"})
+    EXPECT_TRUE(fs::exists(dir.path() / (std::string(oracle) + ".vtu")));
+}
+
+TEST(Compare, ParaViewScriptDrawsTheBundle) {
+  if (std::system("command -v pvbatch > /dev/null 2>&1 && dpkg-query -W -f='${Status}' python3-paraview 2>/dev/null |"
+                  " grep -q 'install ok installed'") != 0)
+    GTEST_SKIP() << "ParaView (pvbatch with python3-paraview) is not installed";
+  test::TempDir dir;
+  auto r = test::run_hrad(
+      {"compare", "--oracles", "ks,is", "--target-elements", "200", "--panel", "120", "-o", dir.path().string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const fs::path script = fs::path(HRAD_SOURCE_DIR) / "vis" / "paraview" / "compare_oracles.py";
+  const fs::path png = dir.path() / "paraview.png";
+  const std::string command = "xvfb-run -a pvbatch '" + script.string() + "' '" +
+                              (dir.path() / "compare.vtm").string() + "' '" + png.string() + "' > '" +
+                              (dir.path() / "log").string() + "' 2>&1";
+  ASSERT_EQ(std::system(command.c_str()), 0) << bytes_of(dir.path() / "log");
+  auto image = read_png(png);
+  double range[2];
+  image->GetScalarRange(range);
+  EXPECT_GT(range[1], range[0]) << "blank image";
+}
+
+}  // namespace
+}  // namespace hrad
