@@ -11,5 +11,6 @@ void add_info_command(CLI::App& app);
 void add_solve_command(CLI::App& app);
 void add_render_command(CLI::App& app);
 void add_compare_command(CLI::App& app);
+void add_reference_commands(CLI::App& app);  // reference, error
 
 }  // namespace hrad

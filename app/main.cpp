@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   hrad::add_solve_command(app);
   hrad::add_render_command(app);
   hrad::add_compare_command(app);
+  hrad::add_reference_commands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

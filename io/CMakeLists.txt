@@ -18,6 +18,8 @@ add_library(io
   vtu_writer.cpp
   solution_writer.cpp
   sha256.cpp
+  reference_io.cpp
+  solution_error.cpp
   ${embedded_source}
 )
 add_library(hrad::io ALIAS io)

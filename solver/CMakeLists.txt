@@ -16,6 +16,7 @@ add_library(solver
   oracles/mutual_information.cpp
   rows.cpp
   solver.cpp
+  reference.cpp
 )
 add_library(hrad::solver ALIAS solver)
 target_include_directories(solver PUBLIC ${PROJECT_SOURCE_DIR})

@@ -15,6 +15,7 @@ add_executable(hrad_tests
   hard_cases_test.cpp
   output_test.cpp
   vis_test.cpp
+  reference_test.cpp
 )
 target_link_libraries(hrad_tests PRIVATE
   hrad::app GTest::gtest GTest::gmock GTest::gtest_main hrad_warnings

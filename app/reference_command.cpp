@@ -1,0 +1,96 @@
+#include <tbb/global_control.h>
+#include <vtkXMLUnstructuredGridReader.h>
+
+#include <iomanip>
+#include <iostream>
+#include <thread>
+
+#include "app/commands.h"
+#include "io/atomic_file.h"
+#include "io/reference_io.h"
+#include "io/scene_reader.h"
+#include "io/solution_error.h"
+#include "solver/ray_caster.h"
+
+namespace hrad {
+
+namespace {
+
+struct ReferenceCommandOptions {
+  std::string scene = default_scene, output = "reference.vtp";
+  int threads = 0;
+  ReferenceOptions reference;
+};
+
+void run_reference(const ReferenceCommandOptions& o) {
+  require_writable_directory(std::filesystem::absolute(o.output).parent_path());
+  const int threads = o.threads > 0 ? o.threads : static_cast<int>(std::thread::hardware_concurrency());
+  tbb::global_control parallelism(tbb::global_control::max_allowed_parallelism, threads);
+  Scene scene = read_scene(o.scene);
+  RayCaster caster(scene);
+  const auto points = reference_radiosity(scene, caster, o.reference);
+  double relative = 0;
+  for (const ReferencePoint& p : points)
+    if (luminance(p.radiosity) > 0) relative += luminance(p.standard_error) / luminance(p.radiosity) / points.size();
+  write_reference_vtp(points, o.output,
+                      {.metadata = {{"scene", o.scene},
+                                    {"scene_sha256", scene_sha256(o.scene)},
+                                    {"points", std::to_string(o.reference.points)},
+                                    {"paths", std::to_string(o.reference.paths)},
+                                    {"seed", std::to_string(o.reference.seed)},
+                                    {"hrad_version", HRAD_VERSION}}});
+  std::cout << "points          " << points.size() << "\n"
+            << "paths per point " << o.reference.paths << "\n"
+            << "mean relative standard error " << relative << "\n"
+            << "wrote           " << o.output << "\n";
+}
+
+struct ErrorCommandOptions {
+  std::string solution, reference;
+};
+
+void print(const char* what, const ErrorMeasures& m) {
+  std::cout << std::left << std::setw(22) << what << std::right << std::fixed << std::setprecision(4) << " rms "
+            << std::setw(8) << m.rms << "  bias " << std::setw(8) << std::showpos << m.bias << std::noshowpos << "\n";
+}
+
+void run_error(const ErrorCommandOptions& o) {
+  if (!std::filesystem::exists(o.solution)) throw std::runtime_error(o.solution + ": no such file");
+  vtkNew<vtkXMLUnstructuredGridReader> reader;
+  reader->SetFileName(o.solution.c_str());
+  reader->Update();
+  if (reader->GetErrorCode() != 0 || reader->GetOutput()->GetNumberOfCells() == 0)
+    throw std::runtime_error(o.solution + ": not a leaves .vtu");
+  const SolutionError e = solution_error(reader->GetOutput(), read_reference_vtp(o.reference));
+  std::cout << "reference points " << e.points << " (" << e.located << " located in their patch's leaves)\n"
+            << "relative error of luminance, the reference's noise removed:\n";
+  print("flat", e.flat);
+  print("gouraud", e.gouraud);
+  const char* channel[3] = {"flat R", "flat G", "flat B"};
+  for (int c = 0; c < 3; ++c) print(channel[c], e.flat_channels[c]);
+  for (const auto& [patch, m] : e.flat_by_patch) print(("flat, patch " + std::to_string(patch)).c_str(), m);
+}
+
+}  // namespace
+
+void add_reference_commands(CLI::App& app) {
+  auto r = std::make_shared<ReferenceCommandOptions>();
+  CLI::App* cmd = app.add_subcommand("reference", "Path-traced radiosity at surface points, independent of any mesh");
+  cmd->add_option("scene", r->scene, "Scene file or embedded scene name")->capture_default_str();
+  cmd->add_option("--points", r->reference.points, "Stratified surface points")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--paths", r->reference.paths, "Paths per point")->check(CLI::PositiveNumber)->capture_default_str();
+  cmd->add_option("--seed", r->reference.seed, "Random seed")->capture_default_str();
+  cmd->add_option("--threads", r->threads, "Worker threads (0: all cores)")->capture_default_str();
+  cmd->add_option("-o,--output", r->output, ".vtp to write")->capture_default_str();
+  cmd->callback([r] { run_reference(*r); });
+
+  auto e = std::make_shared<ErrorCommandOptions>();
+  CLI::App* err = app.add_subcommand("error", "A solution's error against a reference");
+  err->add_option("solution", e->solution, "Leaves .vtu (hrad solve)")->required();
+  err->add_option("reference", e->reference, "Reference .vtp (hrad reference)")->required();
+  err->callback([e] { run_error(*e); });
+}
+
+}  // namespace hrad

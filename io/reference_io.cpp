@@ -1,0 +1,82 @@
+#include "io/reference_io.h"
+
+#include <vtkCellArray.h>
+#include <vtkIntArray.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkXMLPolyDataReader.h>
+#include <vtkXMLPolyDataWriter.h>
+
+#include <stdexcept>
+
+#include "io/atomic_file.h"
+
+namespace hrad {
+
+void write_reference_vtp(const std::vector<ReferencePoint>& points, const std::filesystem::path& path,
+                         const VtuOptions& options) {
+  const auto n = static_cast<vtkIdType>(points.size());
+  vtkNew<vtkPolyData> poly;
+  vtkNew<vtkPoints> positions;
+  positions->SetDataTypeToDouble();
+  vtkNew<vtkCellArray> vertices;
+  auto radiosity = make_array("radiosity", 3, n), standard_error = make_array("stderr", 3, n);
+  auto normal = make_array("normal", 3, n);
+  vtkNew<vtkIntArray> patch;
+  patch->SetName("patch_id");
+  for (vtkIdType k = 0; k < n; ++k) {
+    const ReferencePoint& p = points[k];
+    const vtkIdType id = positions->InsertNextPoint(p.position.x, p.position.y, p.position.z);
+    vertices->InsertNextCell(1, &id);
+    radiosity->SetTuple3(k, p.radiosity.r, p.radiosity.g, p.radiosity.b);
+    standard_error->SetTuple3(k, p.standard_error.r, p.standard_error.g, p.standard_error.b);
+    normal->SetTuple3(k, p.normal.x, p.normal.y, p.normal.z);
+    patch->InsertNextValue(p.patch);
+  }
+  poly->SetPoints(positions);
+  poly->SetVerts(vertices);
+  for (vtkAbstractArray* a : std::initializer_list<vtkAbstractArray*>{radiosity, standard_error, patch, normal})
+    poly->GetPointData()->AddArray(a);
+  add_metadata(poly->GetFieldData(), options);
+  write_atomically(path, [&](const std::filesystem::path& tmp) {
+    vtkNew<vtkXMLPolyDataWriter> writer;
+    writer->SetFileName(tmp.c_str());
+    writer->SetInputData(poly);
+    if (options.ascii)
+      writer->SetDataModeToAscii();
+    else
+      writer->SetCompressorTypeToZLib();
+    if (writer->Write() != 1) throw std::runtime_error(path.string() + ": cannot write VTK file");
+  });
+}
+
+std::vector<ReferencePoint> read_reference_vtp(const std::filesystem::path& path) {
+  if (!std::filesystem::exists(path)) throw std::runtime_error(path.string() + ": no such file");
+  vtkNew<vtkXMLPolyDataReader> reader;
+  reader->SetFileName(path.c_str());
+  reader->Update();
+  vtkPolyData* poly = reader->GetOutput();
+  vtkPointData* pd = poly->GetPointData();
+  vtkDataArray *radiosity = pd->GetArray("radiosity"), *standard_error = pd->GetArray("stderr");
+  vtkDataArray *patch = pd->GetArray("patch_id"), *normal = pd->GetArray("normal");
+  if (reader->GetErrorCode() != 0 || !radiosity || !standard_error || !patch || !normal)
+    throw std::runtime_error(path.string() + ": not an hrad reference (.vtp with radiosity, stderr, patch_id, normal)");
+  std::vector<ReferencePoint> points(poly->GetNumberOfPoints());
+  for (vtkIdType k = 0; k < poly->GetNumberOfPoints(); ++k) {
+    ReferencePoint& p = points[k];
+    double x[3];
+    poly->GetPoint(k, x);
+    p.position = {x[0], x[1], x[2]};
+    const double* n = normal->GetTuple3(k);
+    p.normal = {n[0], n[1], n[2]};
+    const double* b = radiosity->GetTuple3(k);
+    p.radiosity = {b[0], b[1], b[2]};
+    const double* s = standard_error->GetTuple3(k);
+    p.standard_error = {s[0], s[1], s[2]};
+    p.patch = static_cast<int>(patch->GetComponent(k, 0));
+  }
+  return points;
+}
+
+}  // namespace hrad

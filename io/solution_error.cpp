@@ -1,0 +1,108 @@
+#include "io/solution_error.h"
+
+#include <vtkCell.h>
+#include <vtkCellData.h>
+#include <vtkDataArray.h>
+#include <vtkGenericCell.h>
+#include <vtkPointData.h>
+
+#include <cmath>
+#include <stdexcept>
+
+namespace hrad {
+
+namespace {
+
+struct Samples {
+  std::vector<double> solution, reference, noise_variance;
+};
+
+ErrorMeasures measures(const Samples& s) {
+  ErrorMeasures m;
+  const double n = static_cast<double>(s.reference.size());
+  if (n == 0) return m;
+  double mean_ref = 0, mean_diff = 0, mean_sq = 0, mean_noise = 0;
+  for (size_t k = 0; k < s.reference.size(); ++k) {
+    const double d = s.solution[k] - s.reference[k];
+    mean_ref += s.reference[k] / n, mean_diff += d / n, mean_sq += d * d / n, mean_noise += s.noise_variance[k] / n;
+  }
+  if (!(mean_ref > 0)) return m;
+  m.rms = std::sqrt(std::max(0.0, mean_sq - mean_noise)) / mean_ref;
+  m.bias = mean_diff / mean_ref;
+  return m;
+}
+
+void add(Samples& s, double solution, double reference, double standard_error) {
+  s.solution.push_back(solution);
+  s.reference.push_back(reference);
+  s.noise_variance.push_back(standard_error * standard_error);
+}
+
+}  // namespace
+
+SolutionError solution_error(vtkUnstructuredGrid* leaves, const std::vector<ReferencePoint>& reference) {
+  vtkDataArray* patch_id = leaves->GetCellData()->GetArray("patch_id");
+  vtkDataArray* cell_b = leaves->GetCellData()->GetArray("radiosity");
+  vtkDataArray* point_b = leaves->GetPointData()->GetArray("radiosity");
+  if (!patch_id || !cell_b || !point_b)
+    throw std::runtime_error("the solution has no patch_id and radiosity (cell and point) arrays");
+  std::map<int, std::vector<vtkIdType>> cells_of_patch;
+  for (vtkIdType c = 0; c < leaves->GetNumberOfCells(); ++c)
+    cells_of_patch[static_cast<int>(patch_id->GetComponent(c, 0))].push_back(c);
+
+  SolutionError e;
+  e.points = static_cast<int>(reference.size());
+  Samples flat, gouraud;
+  std::array<Samples, 3> flat_channel, gouraud_channel;
+  std::map<int, Samples> by_patch;
+  vtkNew<vtkGenericCell> cell;
+  std::vector<double> weights(64);
+  for (const ReferencePoint& p : reference) {
+    const auto it = cells_of_patch.find(p.patch);
+    if (it == cells_of_patch.end()) continue;
+    double x[3] = {p.position.x, p.position.y, p.position.z}, closest[3], pcoords[3], dist2 = 0;
+    int sub = 0;
+    vtkIdType best = -1;
+    double best_distance = INFINITY;
+    std::vector<double> best_weights;
+    for (vtkIdType c : it->second) {
+      leaves->GetCell(c, cell);
+      if (static_cast<size_t>(cell->GetNumberOfPoints()) > weights.size()) weights.resize(cell->GetNumberOfPoints());
+      const int inside = cell->EvaluatePosition(x, closest, sub, pcoords, dist2, weights.data());
+      // Inside the cell's polygon first; the nearest cell of the patch for a point on an edge.
+      const double distance = inside == 1 ? -1 : (inside == 0 ? dist2 : INFINITY);
+      if (distance < best_distance) {
+        best_distance = distance, best = c;
+        best_weights.assign(weights.begin(), weights.begin() + cell->GetNumberOfPoints());
+      }
+      if (inside == 1) break;
+    }
+    if (best < 0) continue;
+    ++e.located;
+    leaves->GetCell(best, cell);
+    const double* b = cell_b->GetTuple3(best);
+    const Rgb flat_b{b[0], b[1], b[2]};
+    Rgb smooth_b;
+    for (vtkIdType k = 0; k < cell->GetNumberOfPoints(); ++k) {
+      const double* v = point_b->GetTuple3(cell->GetPointId(k));
+      smooth_b += Rgb{v[0], v[1], v[2]} * best_weights[k];
+    }
+    // The reference's channels come from the same paths: their errors add linearly.
+    const double se_luminance = luminance(p.standard_error);
+    add(flat, luminance(flat_b), luminance(p.radiosity), se_luminance);
+    add(gouraud, luminance(smooth_b), luminance(p.radiosity), se_luminance);
+    add(by_patch[p.patch], luminance(flat_b), luminance(p.radiosity), se_luminance);
+    for (int c = 0; c < 3; ++c) {
+      add(flat_channel[c], flat_b[c], p.radiosity[c], p.standard_error[c]);
+      add(gouraud_channel[c], smooth_b[c], p.radiosity[c], p.standard_error[c]);
+    }
+  }
+  e.flat = measures(flat);
+  e.gouraud = measures(gouraud);
+  for (int c = 0; c < 3; ++c)
+    e.flat_channels[c] = measures(flat_channel[c]), e.gouraud_channels[c] = measures(gouraud_channel[c]);
+  for (const auto& [patch, samples] : by_patch) e.flat_by_patch[patch] = measures(samples);
+  return e;
+}
+
+}  // namespace hrad

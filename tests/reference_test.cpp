@@ -1,0 +1,159 @@
+// The path-traced reference against closed forms, with honest standard errors; the error
+// metric against solutions whose error is known.
+
+#include "solver/reference.h"
+
+#include <gtest/gtest.h>
+#include <vtkCellData.h>
+#include <vtkDataArray.h>
+#include <vtkPointData.h>
+
+#include <cmath>
+
+#include "io/reference_io.h"
+#include "io/solution_error.h"
+#include "io/solution_writer.h"
+#include "solver/form_factor.h"
+#include "solver/ray_caster.h"
+#include "tests/support.h"
+
+namespace hrad {
+namespace {
+
+// Every point within 4 standard errors of the exact value, and between 90% and 99% of them
+// within 2 (a Gaussian puts 95.4% there): the errors are neither too small nor too large.
+template <typename Exact>
+void expect_honest(const std::vector<ReferencePoint>& points, Exact exact) {
+  int within_two = 0, counted = 0;
+  for (const ReferencePoint& p : points) {
+    const double value = exact(p), se = p.standard_error.g;
+    ASSERT_GT(se, 0);
+    ASSERT_LT(std::fabs(p.radiosity.g - value), 4 * se) << "at patch " << p.patch;
+    within_two += std::fabs(p.radiosity.g - value) < 2 * se;
+    ++counted;
+  }
+  const double fraction = static_cast<double>(within_two) / counted;
+  EXPECT_GT(fraction, 0.90);
+  EXPECT_LT(fraction, 0.99);
+}
+
+TEST(Reference, FurnaceGivesEOverOneMinusRho) {
+  std::vector<test::TestFace> faces;
+  for (const Polygon& p : test::cube_faces(1)) faces.push_back({p, {0.6, 0.6, 0.6}, {1, 1, 1}});
+  Scene scene = test::make_scene(faces, true);
+  RayCaster caster(scene);
+  const auto points = reference_radiosity(scene, caster, {.points = 400, .paths = 512, .seed = 3});
+  ASSERT_EQ(points.size(), 400u);
+  expect_honest(points, [](const ReferencePoint&) { return 1 / (1 - 0.6); });
+}
+
+TEST(Reference, SquareEmitterOverAFloor) {
+  // Floor rho 0.5 under a unit emitter at height 1, nothing else reflecting: B = 0.5 E F(x, light).
+  Scene scene = test::make_scene({{test::rectangle(2, 0, -2, 2, -2, 2), {0.5, 0.5, 0.5}, {}},
+                                  {test::rectangle(2, 1, -0.5, 0.5, -0.5, 0.5, true), {}, {1, 1, 1}}},
+                                 true);
+  RayCaster caster(scene);
+  auto points = reference_radiosity(scene, caster, {.points = 600, .paths = 1024, .seed = 5});
+  std::erase_if(points, [](const ReferencePoint& p) { return p.patch != 0; });
+  ASSERT_GT(points.size(), 400u);
+  const Surface& light = scene.patches[1];
+  expect_honest(points, [&](const ReferencePoint& p) { return 0.5 * point_to_polygon(p.position, p.normal, light); });
+}
+
+TEST(Reference, ReproducibleForASeed) {
+  Scene scene = test::cornell_box();
+  RayCaster caster(scene);
+  const auto a = reference_radiosity(scene, caster, {.points = 50, .paths = 8, .seed = 9});
+  const auto b = reference_radiosity(scene, caster, {.points = 50, .paths = 8, .seed = 9});
+  for (size_t k = 0; k < a.size(); ++k) ASSERT_EQ(a[k].radiosity.g, b[k].radiosity.g);
+}
+
+}  // namespace
+}  // namespace hrad
+
+namespace hrad {
+namespace {
+
+// A solution whose error is known: its leaves' radiosity is 1.1 everywhere, the reference's 1.
+class KnownError : public testing::Test {
+ protected:
+  void SetUp() override {
+    scene_ = test::make_scene({{test::rectangle(2, 0, 0, 1, 0, 1), {0.5, 0.5, 0.5}, {}},
+                               {test::rectangle(2, 0, 1, 2, 0, 1), {0.3, 0.3, 0.3}, {}},
+                               {test::rectangle(2, 1, 0, 2, 0, 1, true), {}, {1, 1, 1}}},
+                              true);
+    RayCaster caster(scene_);
+    SolveOptions o;
+    o.oracle = "uniform";
+    o.target_elements = 64;
+    solution_ = solve(scene_, caster, o);
+    leaves_ = leaves_grid(scene_, solution_);
+    for (vtkDataArray* b :
+         {leaves_->GetCellData()->GetArray("radiosity"), leaves_->GetPointData()->GetArray("radiosity")})
+      for (vtkIdType k = 0; k < b->GetNumberOfTuples(); ++k) b->SetTuple3(k, 1.1, 1.1, 1.1);
+  }
+  // Reference points at the centroids of patch 0 and 1 leaves, radiosity 1 plus alternately
+  // +noise and -noise, with that standard error.
+  std::vector<ReferencePoint> reference(double noise) const {
+    std::vector<ReferencePoint> points;
+    vtkDataArray* patch = leaves_->GetCellData()->GetArray("patch_id");
+    for (vtkIdType c = 0; c < leaves_->GetNumberOfCells(); ++c) {
+      const int p = static_cast<int>(patch->GetComponent(c, 0));
+      if (p > 1) continue;
+      for (int sign : {1, -1}) {
+        ReferencePoint r;
+        r.patch = p;
+        const Element& el =
+            solution_.hierarchy
+                .elements[static_cast<int>(leaves_->GetCellData()->GetArray("element_id")->GetComponent(c, 0))];
+        r.position = el.surface.centroid;
+        r.normal = el.surface.normal;
+        const double n = sign * noise;
+        r.radiosity = Rgb{1 + n, 1 + n, 1 + n};
+        r.standard_error = Rgb{noise, noise, noise};
+        points.push_back(r);
+      }
+    }
+    return points;
+  }
+  Scene scene_;
+  Solution solution_;
+  vtkSmartPointer<vtkUnstructuredGrid> leaves_;
+};
+
+TEST_F(KnownError, TenPercentTooBrightIsTenPercentBiasAndRms) {
+  const SolutionError e = solution_error(leaves_, reference(0));
+  EXPECT_EQ(e.located, e.points);
+  EXPECT_NEAR(e.flat.bias, 0.1, 1e-9);
+  EXPECT_NEAR(e.flat.rms, 0.1, 1e-9);
+  EXPECT_NEAR(e.gouraud.rms, 0.1, 1e-9);
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(e.flat_channels[c].rms, 0.1, 1e-9);
+  ASSERT_EQ(e.flat_by_patch.size(), 2u);
+  EXPECT_NEAR(e.flat_by_patch.at(1).bias, 0.1, 1e-9);
+}
+
+TEST_F(KnownError, TheReferencesNoiseIsSubtracted) {
+  const double noise = 0.002;
+  const SolutionError e = solution_error(leaves_, reference(noise));
+  EXPECT_NEAR(e.flat.rms, 0.1, 1e-9);  // noise^2 removed: the error is the solution's, not the reference's
+  EXPECT_NEAR(e.flat.bias, 0.1, 1e-9);
+}
+
+TEST(ReferenceFile, RoundTrip) {
+  Scene scene = test::cornell_box();
+  RayCaster caster(scene);
+  const auto points = reference_radiosity(scene, caster, {.points = 30, .paths = 4, .seed = 2});
+  test::TempDir dir;
+  write_reference_vtp(points, dir.path() / "ref.vtp");
+  const auto back = read_reference_vtp(dir.path() / "ref.vtp");
+  ASSERT_EQ(back.size(), points.size());
+  for (size_t k = 0; k < points.size(); ++k) {
+    EXPECT_EQ(back[k].patch, points[k].patch);
+    EXPECT_EQ(back[k].radiosity.b, points[k].radiosity.b);
+    EXPECT_EQ(back[k].standard_error.g, points[k].standard_error.g);
+    EXPECT_EQ(back[k].position.x, points[k].position.x);
+  }
+}
+
+}  // namespace
+}  // namespace hrad
