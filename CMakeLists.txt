@@ -29,6 +29,7 @@ add_subdirectory(solver)
 add_subdirectory(io)
 add_subdirectory(vis)
 add_subdirectory(app)
+add_subdirectory(bench)
 
 include(CTest)
 if(BUILD_TESTING)
