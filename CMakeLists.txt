@@ -21,8 +21,9 @@ find_package(OpenMesh REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+find_package(nlohmann_json 3 REQUIRED)
 find_package(VTK REQUIRED COMPONENTS
-  CommonCore CommonDataModel CommonExecutionModel IOXML IOImage FiltersGeometry ImagingCore
+  CommonCore CommonDataModel CommonExecutionModel IOXML IOImage FiltersGeometry ImagingCore ChartsCore ViewsContext2D RenderingContext2D RenderingContextOpenGL2
   RenderingCore RenderingOpenGL2 RenderingFreeType RenderingAnnotation InteractionStyle)
 
 add_subdirectory(solver)

@@ -6,11 +6,12 @@ add_library(app
   render_command.cpp
   compare_command.cpp
   reference_command.cpp
+  bench_command.cpp
 )
 add_library(hrad::app ALIAS app)
 target_include_directories(app PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(app PUBLIC HRAD_VERSION="${PROJECT_VERSION}")
-target_link_libraries(app PUBLIC hrad::solver hrad::io hrad::vis CLI11::CLI11 PRIVATE hrad_warnings VTK::IOXML)
+target_link_libraries(app PUBLIC hrad::solver hrad::io hrad::vis CLI11::CLI11 PRIVATE hrad_warnings VTK::IOXML nlohmann_json::nlohmann_json)
 
 add_executable(hrad main.cpp)
 target_link_libraries(hrad PRIVATE hrad::app hrad_warnings)

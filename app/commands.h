@@ -12,5 +12,6 @@ void add_solve_command(CLI::App& app);
 void add_render_command(CLI::App& app);
 void add_compare_command(CLI::App& app);
 void add_reference_commands(CLI::App& app);  // reference, error
+void add_bench_command(CLI::App& app);
 
 }  // namespace hrad

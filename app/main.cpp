@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   hrad::add_render_command(app);
   hrad::add_compare_command(app);
   hrad::add_reference_commands(app);
+  hrad::add_bench_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -19,24 +19,10 @@ const Scene& cornell_box() {
   return scene;
 }
 
-// Random segments between surface points of different patches, as the solver casts them.
-std::vector<Segment> random_segments(const Scene& scene, int count, std::uint64_t seed) {
-  RandomStream rng(seed);
-  std::vector<Segment> segments;
-  while (static_cast<int>(segments.size()) < count) {
-    const int a = rng.below(static_cast<std::uint32_t>(scene.patches.size()));
-    const int b = rng.below(static_cast<std::uint32_t>(scene.patches.size()));
-    if (a == b) continue;
-    segments.push_back({sample_point(scene.patches[a].shape, rng.next(), rng.next()),
-                        sample_point(scene.patches[b].shape, rng.next(), rng.next()), a, b});
-  }
-  return segments;
-}
-
 void VisibilitySegments(benchmark::State& state) {
   tbb::global_control threads(tbb::global_control::max_allowed_parallelism, state.range(0));
   const RayCaster caster(cornell_box());
-  const auto segments = random_segments(cornell_box(), 1 << 16, 7);
+  const auto segments = random_surface_segments(cornell_box(), 1 << 16, 7);
   std::vector<std::uint8_t> blocked(segments.size());
   for (auto _ : state) {
     caster.occluded(segments, blocked);

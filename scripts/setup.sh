@@ -7,7 +7,7 @@ packages=(
   build-essential cmake pkg-config git ca-certificates
   libembree-dev libtbb-dev
   libopenmesh-dev
-  libcli11-dev
+  libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libvtk9-dev mpi-default-dev
   zlib1g-dev libssl-dev

@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "random.h"
+
 namespace hrad {
 
 namespace {
@@ -164,6 +166,20 @@ void RayCaster::occluded(std::span<const Segment> segments, std::span<std::uint8
     for (size_t k = 0; k < n; ++k) blocked[start + k] = rays[k].tfar < 0;
   }
   rays_.local() += segments.size();
+}
+
+std::vector<Segment> random_surface_segments(const Scene& scene, int count, std::uint64_t seed) {
+  RandomStream rng(seed);
+  std::vector<Segment> segments;
+  segments.reserve(count);
+  const auto patches = static_cast<std::uint32_t>(scene.patches.size());
+  while (patches > 1 && static_cast<int>(segments.size()) < count) {
+    const int a = static_cast<int>(rng.below(patches)), b = static_cast<int>(rng.below(patches));
+    if (a == b) continue;
+    segments.push_back({sample_point(scene.patches[a].shape, rng.next(), rng.next()),
+                        sample_point(scene.patches[b].shape, rng.next(), rng.next()), a, b});
+  }
+  return segments;
 }
 
 }  // namespace hrad

@@ -28,6 +28,10 @@ struct Segment {
   int from_patch = -1, to_patch = -1;
 };
 
+// Random segments between surface points of two different patches (uniform over each patch's
+// area, patches uniformly): the pattern of the solver's visibility rays, for throughput tests.
+std::vector<Segment> random_surface_segments(const Scene& scene, int count, std::uint64_t seed);
+
 class RayCaster {
  public:
   explicit RayCaster(const Scene& scene);

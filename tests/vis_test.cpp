@@ -201,3 +201,30 @@ TEST(Compare, ParaViewScriptDrawsTheBundle) {
 
 }  // namespace
 }  // namespace hrad
+
+namespace hrad {
+namespace {
+
+TEST(Bench, WritesTablesAndPlots) {
+  test::TempDir dir;
+  auto r = test::run_hrad({"bench", "--oracles", "ks,is", "--elements", "150,300", "--reference-points", "300",
+                           "--reference-paths", "64", "--threads", "2", "-o", dir.path().string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::ifstream csv(dir.path() / "bench.csv");
+  std::string header, line;
+  std::getline(csv, header);
+  EXPECT_THAT(header, HasSubstr("rays_per_second,raw_rays_per_second,rms_flat,rms_gouraud"));
+  int rows = 0;
+  while (std::getline(csv, line)) ++rows;
+  EXPECT_EQ(rows, 6);  // two oracles and the uniform baseline, at two budgets
+  EXPECT_THAT(bytes_of(dir.path() / "bench.json"), HasSubstr("\"raw_rays_per_second\""));
+  for (const char* plot : {"error_vs_time.png", "error_vs_leaves.png"}) {
+    auto image = read_png(dir.path() / plot);
+    double range[2];
+    image->GetScalarRange(range);
+    EXPECT_GT(range[1], range[0]) << plot << " is blank";
+  }
+}
+
+}  // namespace
+}  // namespace hrad

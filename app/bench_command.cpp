@@ -1,0 +1,207 @@
+#include <tbb/global_control.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+
+#include "app/commands.h"
+#include "io/atomic_file.h"
+#include "io/scene_reader.h"
+#include "io/solution_error.h"
+#include "io/solution_writer.h"
+#include "solver/oracle.h"
+#include "solver/ray_caster.h"
+#include "solver/reference.h"
+#include "vis/display.h"
+#include "vis/plot.h"
+
+namespace hrad {
+
+namespace {
+
+struct BenchOptions {
+  std::string scene = default_scene, output = "out/bench";
+  std::vector<std::string> oracles = {"all"};
+  std::vector<int> elements = {500, 1000, 2000, 5000, 10000, 20000};
+  int threads = 0, reference_points = 4000, reference_paths = 1024;
+  std::uint64_t seed = 1;
+};
+
+struct Row {
+  std::string oracle;
+  int budget = 0;
+  SolveStats stats;
+  double wall_seconds = 0, peak_bytes = 0, rays_per_second = 0;
+  SolutionError error;
+};
+
+// Linux's peak resident set, which writing 5 to clear_refs resets, so each run has its own.
+double status_kib(const char* field) {
+  std::ifstream in("/proc/self/status");
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind(field, 0) == 0) return std::stod(line.substr(std::string(field).size()));
+  return 0;
+}
+void reset_peak() { std::ofstream("/proc/self/clear_refs") << "5"; }
+
+double raw_rays_per_second(const Scene& scene, const RayCaster& caster) {
+  const auto segments = random_surface_segments(scene, 1 << 18, 11);
+  std::vector<std::uint8_t> blocked(segments.size());
+  caster.occluded(segments, blocked);  // warm up
+  const auto start = std::chrono::steady_clock::now();
+  int rounds = 0;
+  double seconds = 0;
+  while (seconds < 1) {
+    caster.occluded(segments, blocked);
+    ++rounds;
+    seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
+  return rounds * static_cast<double>(segments.size()) / seconds;
+}
+
+bool classic(const std::string& oracle) { return oracle == "tp" || oracle == "ks" || oracle == "rs"; }
+
+void run_bench(BenchOptions o) {
+  namespace fs = std::filesystem;
+  const fs::path dir(o.output);
+  require_writable_directory(dir);
+  const auto x_server = ensure_display();  // for the plots: fail now, not after the runs
+  if (o.oracles == std::vector<std::string>{"all"}) o.oracles = oracle_names();
+  o.oracles.push_back("uniform");
+  const int threads = o.threads > 0 ? o.threads : static_cast<int>(std::thread::hardware_concurrency());
+  tbb::global_control parallelism(tbb::global_control::max_allowed_parallelism, threads);
+  Scene scene = read_scene(o.scene);
+  RayCaster caster(scene);
+  const bool terminal = ::isatty(STDERR_FILENO);
+
+  std::cerr << "hrad bench: reference (" << o.reference_points << " points x " << o.reference_paths << " paths)\n";
+  const auto reference = reference_radiosity(scene, caster, {o.reference_points, o.reference_paths, o.seed + 1});
+  const double raw = raw_rays_per_second(scene, caster);
+
+  std::vector<Row> rows;
+  const size_t total = o.oracles.size() * o.elements.size();
+  for (const std::string& oracle : o.oracles)
+    for (int budget : o.elements) {
+      const size_t done = rows.size();
+      if (terminal) {
+        const int filled = static_cast<int>(30 * done / total);
+        std::cerr << "\r\033[K[" << std::string(filled, '#') << std::string(30 - filled, '.') << "] " << done << "/"
+                  << total << "  " << oracle << " at " << budget << std::flush;
+      }
+      SolveOptions options;
+      options.oracle = oracle;
+      options.target_elements = budget;
+      options.seed = o.seed;
+      reset_peak();
+      const double before = status_kib("VmRSS:");
+      const auto start = std::chrono::steady_clock::now();
+      Solution s = solve(scene, caster, options);
+      Row row;
+      row.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      row.peak_bytes = 1024 * (status_kib("VmHWM:") - before);
+      row.oracle = oracle;
+      row.budget = budget;
+      row.stats = s.stats;
+      row.rays_per_second = s.stats.refine_seconds > 0 ? s.stats.rays / s.stats.refine_seconds : 0;
+      row.error = solution_error(leaves_grid(scene, s), reference);
+      rows.push_back(row);
+    }
+  if (terminal) std::cerr << "\r\033[K";
+
+  std::ostringstream csv, md;
+  csv << "oracle,budget,leaves,links,rays,refine_seconds,solve_seconds,search_seconds,wall_seconds,peak_bytes,"
+         "memory_budget_bytes,rays_per_second,raw_rays_per_second,rms_flat,rms_gouraud,bias\n";
+  md << "| oracle | budget | leaves | links | rays | refine + solve s | wall s | peak MiB (budget) | rays/s vs raw | "
+        "RMS flat | RMS Gouraud | bias |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  nlohmann::json json;
+  json["machine"] = {{"threads", threads}, {"hardware_concurrency", std::thread::hardware_concurrency()}};
+  json["seed"] = o.seed;
+  json["hrad_version"] = HRAD_VERSION;
+  json["scene"] = o.scene;
+  json["scene_sha256"] = scene_sha256(o.scene);
+  json["reference"] = {{"points", o.reference_points}, {"paths", o.reference_paths}};
+  json["raw_rays_per_second"] = raw;
+  for (const Row& r : rows) {
+    const SolveStats& s = r.stats;
+    const double memory_budget = 1024.0 * s.leaves + 256.0 * s.links;
+    csv << r.oracle << "," << r.budget << "," << s.leaves << "," << s.links << "," << s.rays << "," << s.refine_seconds
+        << "," << s.solve_seconds << "," << s.search_seconds << "," << r.wall_seconds << "," << r.peak_bytes << ","
+        << memory_budget << "," << r.rays_per_second << "," << raw << "," << r.error.flat.rms << ","
+        << r.error.gouraud.rms << "," << r.error.flat.bias << "\n";
+    md << std::fixed << "| " << r.oracle << " | " << r.budget << " | " << s.leaves << " | " << s.links << " | "
+       << s.rays << " | " << std::setprecision(3) << s.refine_seconds + s.solve_seconds << " | " << std::setprecision(1)
+       << r.wall_seconds << " | " << r.peak_bytes / 1048576 << " (" << memory_budget / 1048576 << ") | "
+       << std::setprecision(0) << 100 * r.rays_per_second / raw << "% | " << std::setprecision(2)
+       << 100 * r.error.flat.rms << "% | " << 100 * r.error.gouraud.rms << "% | " << 100 * r.error.flat.bias << "% |\n";
+    json["runs"].push_back({{"oracle", r.oracle},
+                            {"budget", r.budget},
+                            {"leaves", s.leaves},
+                            {"links", s.links},
+                            {"rays", s.rays},
+                            {"refine_seconds", s.refine_seconds},
+                            {"solve_seconds", s.solve_seconds},
+                            {"search_seconds", s.search_seconds},
+                            {"wall_seconds", r.wall_seconds},
+                            {"peak_bytes", r.peak_bytes},
+                            {"memory_budget_bytes", memory_budget},
+                            {"rays_per_second", r.rays_per_second},
+                            {"rms_flat", r.error.flat.rms},
+                            {"rms_gouraud", r.error.gouraud.rms},
+                            {"bias", r.error.flat.bias}});
+  }
+  md << "\nRaw Embree rate on this scene: " << std::setprecision(1) << raw / 1e6 << " M segments/s with " << threads
+     << " threads.\n";
+  write_atomically(dir / "bench.csv", [&](const fs::path& tmp) { std::ofstream(tmp) << csv.str(); });
+  write_atomically(dir / "bench.md", [&](const fs::path& tmp) { std::ofstream(tmp) << md.str(); });
+  write_atomically(dir / "bench.json", [&](const fs::path& tmp) { std::ofstream(tmp) << json.dump(2) << "\n"; });
+
+  // Error against cost: classic oracles dashed, their information-theory counterparts solid.
+  auto series = [&](auto x_of) {
+    std::vector<PlotSeries> all;
+    for (const std::string& oracle : o.oracles) {
+      PlotSeries line{oracle, {}, {}, classic(oracle)};
+      for (const Row& r : rows)
+        if (r.oracle == oracle && r.error.gouraud.rms > 0)
+          line.x.push_back(x_of(r)), line.y.push_back(r.error.gouraud.rms);
+      all.push_back(line);
+    }
+    return all;
+  };
+  write_line_plot(series([](const Row& r) { return r.stats.refine_seconds + r.stats.solve_seconds; }),
+                  {"Error against time", "refine + solve time (s)", "relative RMS error (Gouraud)"},
+                  dir / "error_vs_time.png");
+  write_line_plot(series([](const Row& r) { return static_cast<double>(r.stats.leaves); }),
+                  {"Error against leaves", "leaves", "relative RMS error (Gouraud)"}, dir / "error_vs_leaves.png");
+  std::cout << md.str();
+  for (const char* f : {"bench.csv", "bench.json", "bench.md", "error_vs_time.png", "error_vs_leaves.png"})
+    std::cout << "wrote " << (dir / f).string() << "\n";
+}
+
+}  // namespace
+
+void add_bench_command(CLI::App& app) {
+  auto o = std::make_shared<BenchOptions>();
+  CLI::App* cmd = app.add_subcommand("bench", "Error against cost for each oracle over leaf budgets");
+  cmd->add_option("scene", o->scene, "Scene file or embedded scene name")->capture_default_str();
+  cmd->add_option("--oracles", o->oracles, "Oracles, comma separated, or all (the uniform baseline is added)")
+      ->delimiter(',')
+      ->capture_default_str();
+  cmd->add_option("--elements", o->elements, "Leaf budgets, comma separated")->delimiter(',')->capture_default_str();
+  cmd->add_option("--reference-points", o->reference_points, "Reference points")->capture_default_str();
+  cmd->add_option("--reference-paths", o->reference_paths, "Paths per reference point")->capture_default_str();
+  cmd->add_option("--seed", o->seed, "Random seed")->capture_default_str();
+  cmd->add_option("--threads", o->threads, "Worker threads (0: all cores)")->capture_default_str();
+  cmd->add_option("-o,--output", o->output, "Output directory")->capture_default_str();
+  cmd->callback([o] {
+    for (const std::string& oracle : o->oracles)
+      if (oracle != "all" && !make_oracle(oracle)) throw std::runtime_error("unknown oracle " + oracle);
+    run_bench(*o);
+  });
+}
+
+}  // namespace hrad

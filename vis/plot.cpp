@@ -1,0 +1,73 @@
+#include "vis/plot.h"
+
+#include <vtkAxis.h>
+#include <vtkChartLegend.h>
+#include <vtkChartXY.h>
+#include <vtkContextScene.h>
+#include <vtkContextView.h>
+#include <vtkDoubleArray.h>
+#include <vtkImageData.h>
+#include <vtkNew.h>
+#include <vtkPen.h>
+#include <vtkPlot.h>
+#include <vtkRenderWindow.h>
+#include <vtkRenderer.h>
+#include <vtkTable.h>
+#include <vtkTextProperty.h>
+#include <vtkWindowToImageFilter.h>
+
+#include <array>
+#include <stdexcept>
+
+#include "vis/display.h"
+#include "vis/render.h"
+
+namespace hrad {
+
+void write_line_plot(const std::vector<PlotSeries>& series, const PlotOptions& o, const std::filesystem::path& path) {
+  if (auto problem = display_problem()) throw std::runtime_error(*problem);
+  // Okabe-Ito colours, distinguishable by colour-blind readers.
+  constexpr std::array<std::array<unsigned char, 3>, 7> colours = {
+      {{0, 114, 178}, {213, 94, 0}, {0, 158, 115}, {204, 121, 167}, {230, 159, 0}, {86, 180, 233}, {0, 0, 0}}};
+  vtkNew<vtkContextView> view;
+  view->GetRenderer()->SetBackground(1, 1, 1);
+  view->GetRenderWindow()->SetOffScreenRendering(1);
+  view->GetRenderWindow()->SetSize(o.width, o.height);
+  vtkNew<vtkChartXY> chart;
+  view->GetScene()->AddItem(chart);
+  chart->SetTitle(o.title);
+  chart->SetShowLegend(true);
+  chart->GetLegend()->SetHorizontalAlignment(vtkChartLegend::RIGHT);
+  chart->GetLegend()->SetVerticalAlignment(vtkChartLegend::TOP);
+  chart->GetAxis(vtkAxis::BOTTOM)->SetTitle(o.x_title);
+  chart->GetAxis(vtkAxis::LEFT)->SetTitle(o.y_title);
+  chart->GetAxis(vtkAxis::BOTTOM)->SetLogScale(o.log_x);
+  chart->GetAxis(vtkAxis::LEFT)->SetLogScale(o.log_y);
+  std::vector<vtkSmartPointer<vtkTable>> tables;
+  for (size_t k = 0; k < series.size(); ++k) {
+    const PlotSeries& s = series[k];
+    auto table = vtkSmartPointer<vtkTable>::New();
+    vtkNew<vtkDoubleArray> x, y;
+    x->SetName("x");
+    y->SetName(s.name.c_str());
+    for (size_t i = 0; i < s.x.size(); ++i) x->InsertNextValue(s.x[i]), y->InsertNextValue(s.y[i]);
+    table->AddColumn(x);
+    table->AddColumn(y);
+    tables.push_back(table);
+    vtkPlot* line = chart->AddPlot(vtkChart::LINE);
+    line->SetInputData(table, 0, 1);
+    const auto& c = colours[k % colours.size()];
+    line->SetColor(c[0], c[1], c[2], 255);
+    line->SetWidth(2);
+    line->GetPen()->SetLineType(s.dashed ? vtkPen::DASH_LINE : vtkPen::SOLID_LINE);
+  }
+  view->GetRenderWindow()->Render();
+  vtkNew<vtkWindowToImageFilter> capture;
+  capture->SetInput(view->GetRenderWindow());
+  capture->SetInputBufferTypeToRGB();
+  capture->ReadFrontBufferOff();
+  capture->Update();
+  write_png(capture->GetOutput(), path);
+}
+
+}  // namespace hrad
