@@ -75,10 +75,10 @@ void run_compare(const CompareCommandOptions& o) {
     const fs::path file = oracle + ".vtu";
     VtuOptions vtu;
     vtu.metadata = run_metadata({o.scene, sha256, "point_to_polygon", threads, options, scene.camera}, s.stats);
-    write_leaves_vtu(scene, s, dir / file, vtu);
-    bundle.push_back({oracle, file});
     auto grid = leaves_grid(scene, s);
-    add_metadata(grid->GetFieldData(), vtu);  // the camera, for the figures
+    add_metadata(grid->GetFieldData(), vtu);  // the camera too, for the figures
+    write_grid(grid, dir / file, vtu);
+    bundle.push_back({oracle, file});
     entries.push_back({oracle, s.stats, grid});
   }
   write_bundle_vtm(dir / "compare.vtm", bundle);
