@@ -51,7 +51,6 @@ LinkSamples sample_link(const Surface& receiver, int receiver_id, const Surface&
   s.lines_per_point = lines_per_point;
   const int n = points * lines_per_point;
   s.kernel.assign(n, 0);
-  s.point_to_polygon.assign(n, 0);
   s.point_to_source.assign(points, 0);
 
   RandomStream source_rng(stream_key(seed, receiver_id, source_id + 1));
@@ -59,7 +58,7 @@ LinkSamples sample_link(const Surface& receiver, int receiver_id, const Surface&
   const auto paired = latin_hypercube(lines_per_point == 1 ? points : 0, source_rng);
   const std::vector<Vec3> x = stratified_points(receiver, points, stream_key(seed, receiver_id));
   std::vector<Segment> segments;
-  std::vector<int> line_of_segment;
+  std::vector<int> line_of_segment, point_of_segment;
   segments.reserve(n);
   std::vector<double> pp(points);
   double unoccluded = 0;
@@ -74,9 +73,9 @@ LinkSamples sample_link(const Surface& receiver, int receiver_id, const Surface&
       if (f == 0 && pp[p] == 0) continue;  // facing away: no ray
       const int line = p * lines_per_point + l;
       s.kernel[line] = f;
-      s.point_to_polygon[line] = pp[p];
       segments.push_back({x[p], y, receiver.patch, source.patch});
       line_of_segment.push_back(line);
+      point_of_segment.push_back(p);
     }
   }
   std::vector<std::uint8_t> blocked(segments.size());
@@ -84,10 +83,13 @@ LinkSamples sample_link(const Surface& receiver, int receiver_id, const Surface&
   s.rays = static_cast<int>(segments.size());
   double kernel_sum = 0, visible_kernel = 0, visible = 0;
   for (double f : s.kernel) kernel_sum += f;
-  for (size_t k = 0; k < segments.size(); ++k)
-    if (blocked[k]) s.kernel[line_of_segment[k]] = s.point_to_polygon[line_of_segment[k]] = 0;
+  for (size_t k = 0; k < segments.size(); ++k) {
+    if (blocked[k])
+      s.kernel[line_of_segment[k]] = 0;
+    else
+      visible += pp[point_of_segment[k]];
+  }
   for (double f : s.kernel) visible_kernel += f;
-  for (double v : s.point_to_polygon) visible += v;
   // F_ij / F_ij(unoccluded) is the kernel-weighted visible fraction: the ratio of the lines'
   // kernel sums estimates it consistently, within [0, 1] even where the kernel is unbounded.
   // Where no line has a positive kernel, weight by the inner integral instead.

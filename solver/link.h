@@ -29,12 +29,11 @@ struct Link {
 // joined to `lines_per_point` stratified points on the source.
 struct LinkSamples {
   int points = 0, lines_per_point = 0;
-  std::vector<double> kernel;            // F(x,y) V(x,y) per line, 1/unit^2 (eq. 2)
-  std::vector<double> point_to_polygon;  // F(x_p, S_j) V(x,y) per line: the inner integral exact
-  std::vector<double> point_to_source;   // F_j(x_p) = A_j * mean over x_p's lines of kernel
-  double visibility = 1;                 // sum over the lines of F(x, y) V over the sum of F(x, y)
-  double unoccluded_form_factor = 0;     // F_ij without visibility, by adaptive cubature
-  int rays = 0;                          // visibility rays cast
+  std::vector<double> kernel;           // F(x,y) V(x,y) per line, 1/unit^2 (eq. 2)
+  std::vector<double> point_to_source;  // F_j(x_p) = A_j * mean over x_p's lines of kernel
+  double visibility = 1;                // sum over the lines of F(x, y) V over the sum of F(x, y)
+  double unoccluded_form_factor = 0;    // F_ij without visibility, by adaptive cubature
+  int rays = 0;                         // visibility rays cast
 };
 
 // The extremes and mean of a set of sample values (KS, IS and RS look at all three).

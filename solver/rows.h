@@ -46,7 +46,7 @@ struct RowScales {
 };
 
 // With correct = false every factor is 1 except on rows above 1, scaled to 1 (which keeps the
-// iteration a contraction); with correct = true the factors are as above, with form factors
+// iteration a contraction), and by_source is not read; with correct = true the factors are as above, with form factors
 // integrated to `tolerance`.
 RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, const LinksByElement& by_receiver,
                      const LinksByElement& by_source, bool correct, double tolerance);

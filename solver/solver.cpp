@@ -170,11 +170,11 @@ class Refiner {
     };
     // The count falls as the largest allowed area grows: bisect on its logarithm.
     double low = std::log(total_area_ * 1e-12), high = std::log(total_area_), best = high;
+    double best_error = std::fabs(count_for(std::exp(best)) - leaves);
     for (int step = 0; step < 60; ++step) {
-      const double middle = 0.5 * (low + high);
-      (count_for(std::exp(middle)) > leaves ? low : high) = middle;
-      if (std::fabs(count_for(std::exp(middle)) - leaves) < std::fabs(count_for(std::exp(best)) - leaves))
-        best = middle;
+      const double middle = 0.5 * (low + high), count = count_for(std::exp(middle));
+      (count > leaves ? low : high) = middle;
+      if (std::fabs(count - leaves) < best_error) best = middle, best_error = std::fabs(count - leaves);
     }
     const double largest = std::exp(best);
     for (int e = 0; e < static_cast<int>(h.elements.size()); ++e)
@@ -356,7 +356,9 @@ void solve_links(const Scene& scene, Solution& s, const SolveOptions& options, C
   const auto t = Clock::now();
   SolveStats& st = s.stats;
   const LinksByElement by_receiver = group_by_receiver(s.hierarchy, s.links);
-  const LinksByElement by_source = group_by_source(s.hierarchy, s.links);
+  // Only the corrections read the links by source.
+  const LinksByElement by_source =
+      correction == Correction::none ? LinksByElement{} : group_by_source(s.hierarchy, s.links);
   const RowScales rows = correction == Correction::patch_sources
                              ? patch_source_scales(s.hierarchy, s.links, by_receiver, by_source)
                              : row_scales(s.hierarchy, s.links, by_receiver, by_source, correction == Correction::full,
