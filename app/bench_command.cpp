@@ -1,3 +1,4 @@
+#include <malloc.h>
 #include <tbb/global_control.h>
 #include <unistd.h>
 
@@ -40,24 +41,28 @@ struct Row {
   SolutionError error;
 };
 
-// Linux's peak resident set, which writing 5 to clear_refs resets, so each run has its own.
+// Linux's peak resident set, which writing 5 to clear_refs resets, so each run has its own;
+// what the last run freed is first handed back to the system, or this run would reuse it unseen.
 double status_kib(const char* field) {
   std::ifstream in("/proc/self/status");
   for (std::string line; std::getline(in, line);)
     if (line.rfind(field, 0) == 0) return std::stod(line.substr(std::string(field).size()));
   return 0;
 }
-void reset_peak() { std::ofstream("/proc/self/clear_refs") << "5"; }
+void reset_peak() {
+  ::malloc_trim(0);
+  std::ofstream("/proc/self/clear_refs") << "5";
+}
 
 double raw_rays_per_second(const Scene& scene, const RayCaster& caster) {
   const auto segments = random_surface_segments(scene, 1 << 18, 11);
   std::vector<std::uint8_t> blocked(segments.size());
-  caster.occluded(segments, blocked);  // warm up
+  occluded_in_parallel(caster, segments, blocked);  // warm up
   const auto start = std::chrono::steady_clock::now();
   int rounds = 0;
   double seconds = 0;
   while (seconds < 1) {
-    caster.occluded(segments, blocked);
+    occluded_in_parallel(caster, segments, blocked);
     ++rounds;
     seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }

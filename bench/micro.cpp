@@ -25,7 +25,7 @@ void VisibilitySegments(benchmark::State& state) {
   const auto segments = random_surface_segments(cornell_box(), 1 << 16, 7);
   std::vector<std::uint8_t> blocked(segments.size());
   for (auto _ : state) {
-    caster.occluded(segments, blocked);
+    occluded_in_parallel(caster, segments, blocked);
     benchmark::DoNotOptimize(blocked.data());
   }
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(segments.size()));

@@ -39,7 +39,8 @@ std::vector<Vec3> stratified_points(const Surface& surface, int count, std::uint
   RandomStream rng(key);
   std::vector<Vec3> x;
   x.reserve(count);
-  for (auto [u, v] : latin_hypercube(count, rng)) x.push_back(sample_point(surface.shape, u, v));
+  const AreaMap map = make_area_map(surface.shape);
+  for (auto [u, v] : latin_hypercube(count, rng)) x.push_back(sample_point(map, u, v));
   return x;
 }
 }  // namespace
@@ -57,19 +58,21 @@ LinkSamples sample_link(const Surface& receiver, int receiver_id, const Surface&
   // One line per point: the source points are stratified across the lines; several: per point.
   const auto paired = latin_hypercube(lines_per_point == 1 ? points : 0, source_rng);
   const std::vector<Vec3> x = stratified_points(receiver, points, stream_key(seed, receiver_id));
+  const AreaMap on_source = make_area_map(source.shape);
   std::vector<Segment> segments;
   std::vector<int> line_of_segment, point_of_segment;
   segments.reserve(n);
-  std::vector<double> pp(points);
-  double unoccluded = 0;
+  // The inner integral F(x_p, S_j) weighs the lines only where no line has a positive kernel
+  // (see below), and then every point's is needed: it is evaluated for points with such a line.
+  constexpr double not_evaluated = -1;
+  std::vector<double> pp(points, not_evaluated);
   for (int p = 0; p < points; ++p) {
-    pp[p] = point_to_polygon(x[p], receiver.normal, source);
-    unoccluded += pp[p] * lines_per_point;
     const auto own = latin_hypercube(lines_per_point == 1 ? 0 : lines_per_point, source_rng);
     for (int l = 0; l < lines_per_point; ++l) {
       const auto [u, v] = lines_per_point == 1 ? paired[p] : own[l];
-      const Vec3 y = sample_point(source.shape, u, v);
+      const Vec3 y = sample_point(on_source, u, v);
       const double f = point_kernel(x[p], receiver.normal, y, source.normal);
+      if (f == 0 && pp[p] == not_evaluated) pp[p] = point_to_polygon(x[p], receiver.normal, source);
       if (f == 0 && pp[p] == 0) continue;  // facing away: no ray
       const int line = p * lines_per_point + l;
       s.kernel[line] = f;
@@ -81,22 +84,23 @@ LinkSamples sample_link(const Surface& receiver, int receiver_id, const Surface&
   std::vector<std::uint8_t> blocked(segments.size());
   caster.occluded(segments, blocked);
   s.rays = static_cast<int>(segments.size());
-  double kernel_sum = 0, visible_kernel = 0, visible = 0;
+  double kernel_sum = 0, visible_kernel = 0;
   for (double f : s.kernel) kernel_sum += f;
-  for (size_t k = 0; k < segments.size(); ++k) {
-    if (blocked[k])
-      s.kernel[line_of_segment[k]] = 0;
-    else
-      visible += pp[point_of_segment[k]];
-  }
+  for (size_t k = 0; k < segments.size(); ++k)
+    if (blocked[k]) s.kernel[line_of_segment[k]] = 0;
   for (double f : s.kernel) visible_kernel += f;
   // F_ij / F_ij(unoccluded) is the kernel-weighted visible fraction: the ratio of the lines'
   // kernel sums estimates it consistently, within [0, 1] even where the kernel is unbounded.
   // Where no line has a positive kernel, weight by the inner integral instead.
-  if (kernel_sum > 0)
+  if (kernel_sum > 0) {
     s.visibility = visible_kernel / kernel_sum;
-  else if (unoccluded > 0)
-    s.visibility = visible / unoccluded;
+  } else {
+    double unoccluded = 0, visible = 0;
+    for (int p = 0; p < points; ++p) unoccluded += pp[p] * lines_per_point;
+    for (size_t k = 0; k < segments.size(); ++k)
+      if (!blocked[k]) visible += pp[point_of_segment[k]];
+    if (unoccluded > 0) s.visibility = visible / unoccluded;
+  }
   s.unoccluded_form_factor = unoccluded_form_factor(receiver, source, quadrature_tolerance).value;
   for (int p = 0; p < points; ++p) {
     double sum = 0;

@@ -45,19 +45,24 @@ double invert_linear_density(double f0, double f1, double t) {
 }
 }  // namespace
 
-Vec3 sample_point(const Polygon& p, double u, double v) {
+AreaMap make_area_map(const Polygon& p) {
   // The bilinear patch (1-v)[(1-u)a + ub] + v[(1-u)d + uc], a triangle being the quad with
   // d = c. Its area element J(u, v) is bilinear in (u, v) with corner values j_uv; inverting
   // the marginal in v, then the conditional in u, makes the density 1/area.
-  const Vec3 &a = p.vertex[0], &b = p.vertex[1], &c = p.vertex[2];
-  const Vec3& d = p.count == 3 ? c : p.vertex[3];
+  AreaMap m{p.vertex[0], p.vertex[1], p.vertex[2], p.count == 3 ? p.vertex[2] : p.vertex[3]};
   const Vec3 n = newell_normal(p.vertices());
-  const double j00 = dot(n, cross(b - a, d - a)), j10 = dot(n, cross(b - a, c - b));
-  const double j01 = dot(n, cross(c - d, d - a)), j11 = dot(n, cross(c - d, c - b));
-  const double y = invert_linear_density(j00 + j10, j01 + j11, v);
-  const double x = invert_linear_density((1 - y) * j00 + y * j01, (1 - y) * j10 + y * j11, u);
-  return ((a * (1 - x) + b * x) * (1 - y)) + ((d * (1 - x) + c * x) * y);
+  m.j00 = dot(n, cross(m.b - m.a, m.d - m.a)), m.j10 = dot(n, cross(m.b - m.a, m.c - m.b));
+  m.j01 = dot(n, cross(m.c - m.d, m.d - m.a)), m.j11 = dot(n, cross(m.c - m.d, m.c - m.b));
+  return m;
 }
+
+Vec3 sample_point(const AreaMap& m, double u, double v) {
+  const double y = invert_linear_density(m.j00 + m.j10, m.j01 + m.j11, v);
+  const double x = invert_linear_density((1 - y) * m.j00 + y * m.j01, (1 - y) * m.j10 + y * m.j11, u);
+  return ((m.a * (1 - x) + m.b * x) * (1 - y)) + ((m.d * (1 - x) + m.c * x) * y);
+}
+
+Vec3 sample_point(const Polygon& p, double u, double v) { return sample_point(make_area_map(p), u, v); }
 
 std::array<Polygon, 4> subdivide(const Polygon& p) {
   const auto& v = p.vertex;

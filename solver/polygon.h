@@ -42,6 +42,14 @@ Vec3 centroid(const Polygon& p);  // area centroid
 // polygon (a triangle is a quad with its last two vertices equal).
 Vec3 sample_point(const Polygon& p, double u, double v);
 
+// The same map with what depends on the polygon alone computed once, for many points.
+struct AreaMap {
+  Vec3 a, b, c, d;                            // the corners of the bilinear patch (d = c for a triangle)
+  double j00 = 0, j10 = 0, j01 = 0, j11 = 0;  // its area element at the corners
+};
+AreaMap make_area_map(const Polygon& p);
+Vec3 sample_point(const AreaMap& map, double u, double v);
+
 // Regular subdivision into 4 by the edge midpoints (a quad also by its centre): the children
 // keep the parent's orientation and tile it exactly.
 std::array<Polygon, 4> subdivide(const Polygon& p);

@@ -1,5 +1,7 @@
 #include "ray_caster.h"
 
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <array>
 #include <stdexcept>
@@ -180,6 +182,15 @@ std::vector<Segment> random_surface_segments(const Scene& scene, int count, std:
                         sample_point(scene.patches[b].shape, rng.next(), rng.next()), a, b});
   }
   return segments;
+}
+
+void occluded_in_parallel(const RayCaster& caster, std::span<const Segment> segments, std::span<std::uint8_t> blocked) {
+  if (blocked.size() < segments.size()) throw std::invalid_argument("occluded_in_parallel: result span too small");
+  constexpr size_t chunk = 1024;
+  tbb::parallel_for(size_t{0}, (segments.size() + chunk - 1) / chunk, [&](size_t c) {
+    const size_t start = c * chunk, n = std::min(chunk, segments.size() - start);
+    caster.occluded(segments.subspan(start, n), blocked.subspan(start, n));
+  });
 }
 
 }  // namespace hrad

@@ -32,6 +32,12 @@ struct Segment {
 // area, patches uniformly): the pattern of the solver's visibility rays, for throughput tests.
 std::vector<Segment> random_surface_segments(const Scene& scene, int count, std::uint64_t seed);
 
+class RayCaster;
+
+// The stream query on every worker thread, a chunk of segments per task: the raw rate the
+// solver's visibility is compared with.
+void occluded_in_parallel(const RayCaster& caster, std::span<const Segment> segments, std::span<std::uint8_t> blocked);
+
 class RayCaster {
  public:
   explicit RayCaster(const Scene& scene);

@@ -31,58 +31,95 @@ LinksByElement group_by_source(const Hierarchy& h, const std::vector<Link>& link
 
 RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, const LinksByElement& by_receiver,
                      const LinksByElement& by_source, bool correct, double tolerance) {
+  const int n = static_cast<int>(h.elements.size());
   RowScales rows;
-  rows.first.assign(h.elements.size(), -1);
+  rows.first.assign(n, -1);
   int size = 0;
-  for (size_t e = 0; e < h.elements.size(); ++e)
+  for (int e = 0; e < n; ++e)
     if (h.elements[e].is_leaf()) rows.first[e] = size, size += h.elements[e].level + 1;
+  // Per leaf and level: what the ancestor's links deliver integrated over the leaf, and what
+  // the leaf would send along the links the ancestor is the source of. The slot of a level is
+  // filled by the one ancestor at that level, so ancestors can fill theirs in parallel.
+  std::vector<double> seen(size, 0), sends(size, 0);
+  std::vector<double> linked(n, 0), sent(n, 0);  // per element, as its links have it
+  auto parallel_over = [](int count, auto body) {
+    tbb::parallel_for(tbb::blocked_range<int>(0, count), [&](const tbb::blocked_range<int>& r) {
+      for (int i = r.begin(); i != r.end(); ++i) body(i);
+    });
+  };
+  parallel_over(n, [&](int e) {
+    const Element& el = h.elements[e];
+    for (int k = by_receiver.offset[e]; k < by_receiver.offset[e + 1]; ++k)
+      linked[e] += links[by_receiver.order[k]].form_factor;
+    if (!correct) return;
+    struct End {
+      const Surface* surface;
+      double visibility;
+    };
+    std::vector<End> sources, receivers;
+    for (int k = by_receiver.offset[e]; k < by_receiver.offset[e + 1]; ++k) {
+      const Link& l = links[by_receiver.order[k]];
+      sources.push_back({&h.elements[l.source].surface, l.visibility});
+    }
+    for (int k = by_source.offset[e]; k < by_source.offset[e + 1]; ++k) {
+      const Link& l = links[by_source.order[k]];
+      receivers.push_back({&h.elements[l.receiver].surface, l.visibility});
+      sent[e] += h.elements[l.receiver].surface.area * l.form_factor / el.surface.area;
+    }
+    if (sources.empty() && receivers.empty()) return;
+    std::vector<int> leaves, open{e};
+    while (!open.empty()) {
+      const int d = open.back();
+      open.pop_back();
+      if (h.elements[d].is_leaf())
+        leaves.push_back(d);
+      else
+        for (int c = h.elements[d].first_child; c < h.elements[d].first_child + 4; ++c) open.push_back(c);
+    }
+    parallel_over(static_cast<int>(leaves.size()), [&](int i) {
+      const int leaf = leaves[i];
+      const Surface& x = h.elements[leaf].surface;
+      const int slot = rows.first[leaf] + el.level;
+      // A leaf's own links were integrated over the leaf already.
+      if (leaf == e) {
+        seen[slot] = linked[e];
+      } else {
+        for (const End& s : sources)
+          seen[slot] += s.visibility * unoccluded_form_factor(x, *s.surface, tolerance).value;
+      }
+      for (const End& r : receivers)
+        sends[slot] += r.visibility * unoccluded_form_factor(x, *r.surface, tolerance).value;
+    });
+  });
+
   rows.receive.assign(size, 1);
   rows.send.assign(size, 1);
-
   std::atomic<int> clamped = 0;
-  tbb::parallel_for(
-      tbb::blocked_range<int>(0, static_cast<int>(h.elements.size())), [&](const tbb::blocked_range<int>& r) {
-        for (int leaf = r.begin(); leaf != r.end(); ++leaf) {
-          const Element& el = h.elements[leaf];
-          if (!el.is_leaf()) continue;
-          double* receive = &rows.receive[rows.first[leaf]];
-          double* send = &rows.send[rows.first[leaf]];
-          double row = 0, column = 0;  // what the leaf sees, and what its light reaches
-          for (int e = leaf; e >= 0; e = h.elements[e].parent) {
-            const int level = h.elements[e].level;
-            double linked = 0, seen = 0;
-            for (int k = by_receiver.offset[e]; k < by_receiver.offset[e + 1]; ++k) {
-              const Link& l = links[by_receiver.order[k]];
-              linked += l.form_factor;
-              // A leaf's own links were integrated over the leaf already.
-              if (correct && e != leaf)
-                seen +=
-                    l.visibility * unoccluded_form_factor(el.surface, h.elements[l.source].surface, tolerance).value;
-            }
-            if (!correct || e == leaf) seen = linked;
-            if (linked > 0) receive[level] = seen / linked;
-            row += seen;
-            if (!correct) continue;
-            double sent = 0, sends = 0;  // as linked from the ancestor, and from the leaf
-            for (int k = by_source.offset[e]; k < by_source.offset[e + 1]; ++k) {
-              const Link& l = links[by_source.order[k]];
-              const Surface& receiver = h.elements[l.receiver].surface;
-              sent += receiver.area * l.form_factor / h.elements[e].surface.area;
-              sends += l.visibility * unoccluded_form_factor(el.surface, receiver, tolerance).value;
-            }
-            if (sent > 0) send[level] = sends / sent;
-            column += sends;
-          }
-          // Neither can exceed 1 but by quadrature or Monte Carlo error, which a reflectance near 1
-          // would amplify into created power.
-          if (row > 1) {
-            for (int level = 0; level <= el.level; ++level) receive[level] /= row;
-            ++clamped;
-          }
-          if (column > 1)
-            for (int level = 0; level <= el.level; ++level) send[level] /= column;
-        }
-      });
+  parallel_over(n, [&](int leaf) {
+    const Element& el = h.elements[leaf];
+    if (!el.is_leaf()) return;
+    const int first = rows.first[leaf];
+    double row = 0, column = 0;  // what the leaf sees, and what its light reaches
+    for (int e = leaf; e >= 0; e = h.elements[e].parent) {
+      const int slot = first + h.elements[e].level;
+      if (!correct) {
+        row += linked[e];
+        continue;
+      }
+      if (linked[e] > 0) rows.receive[slot] = seen[slot] / linked[e];
+      row += seen[slot];
+      if (sent[e] > 0) rows.send[slot] = sends[slot] / sent[e];
+      column += sends[slot];
+    }
+    // Neither can exceed 1 but by quadrature or Monte Carlo error, which a reflectance near 1
+    // would amplify into created power.
+    if (row > 1) {
+      for (int level = 0; level <= el.level; ++level) rows.receive[first + level] /= row;
+      ++clamped;
+    }
+    if (column > 1)
+      for (int level = 0; level <= el.level; ++level) rows.send[first + level] /= column;
+  });
   rows.clamped = clamped;
   return rows;
 }

@@ -4,9 +4,11 @@
 #include <tbb/parallel_reduce.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <memory>
+#include <numeric>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
@@ -99,59 +101,72 @@ class Refiner {
     return links;
   }
 
-  // Refines with the current radiosities until no link asks for more; returns the links refined.
+  // Refines with the current radiosities until no link asks for more; returns the links refined,
+  // or -1 as soon as the leaves exceed leaf_limit (> 0), leaving h and links mid-refinement.
   // With a leaf budget (max_leaves > 0) the links that ask most are granted first.
-  int refine(Hierarchy& h, std::vector<Link>& links, double eps) const {
+  int refine(Hierarchy& h, std::vector<Link>& links, double eps, int leaf_limit = 0) const {
     int refined = 0, leaves = count_leaves(h);
-    for (;;) {
-      std::vector<int> split_of(links.size());
-      parallel_for_index(links.size(), [&](size_t k) {
-        Link& l = links[k];
+    // The radiosities do not change within a pass, so a link that does not ask now never will
+    // (nor will one the budget refused, as the budget only fills): only new links are looked at again.
+    std::vector<int> active(links.size());
+    std::iota(active.begin(), active.end(), 0);
+    constexpr int replaced = -1;  // receiver of a link whose children replace it
+    while (!active.empty()) {
+      std::vector<int> split_of(active.size());
+      parallel_for_index(active.size(), [&](size_t a) {
+        Link& l = links[active[a]];
         l.oracle = l.oracle_factor * max_channel(reflectance(h, l.receiver) * h.elements[l.source].radiosity);
-        split_of[k] = element_to_split(h, l, eps);
+        split_of[a] = element_to_split(h, l, eps);
       });
       std::vector<int> asking;
-      for (size_t k = 0; k < links.size(); ++k)
-        if (split_of[k] >= 0) asking.push_back(static_cast<int>(k));
+      for (size_t a = 0; a < active.size(); ++a)
+        if (split_of[a] >= 0) asking.push_back(static_cast<int>(a));
       if (options_.max_leaves > 0)
-        std::stable_sort(asking.begin(), asking.end(), [&](int a, int b) { return links[a].oracle > links[b].oracle; });
+        std::stable_sort(asking.begin(), asking.end(),
+                         [&](int a, int b) { return links[active[a]].oracle > links[active[b]].oracle; });
       // Split serially, in link order or by the budget's order, so that ids do not depend on threads.
-      int granted = 0;
-      for (int k : asking) {
-        const int e = split_of[k];
+      std::vector<int> granted;
+      for (int a : asking) {
+        const int e = split_of[a];
         if (h.elements[e].is_leaf()) {
-          if (options_.max_leaves > 0 && leaves + 3 > options_.max_leaves) {
-            split_of[k] = -1;
-            continue;
-          }
+          if (options_.max_leaves > 0 && leaves + 3 > options_.max_leaves) continue;
           split(h, e);
           leaves += 3;
+          if (leaf_limit > 0 && leaves > leaf_limit) return -1;
         }
-        ++granted;
+        granted.push_back(a);
       }
-      if (granted == 0) return refined;
-      refined += granted;
+      if (granted.empty()) break;
+      refined += static_cast<int>(granted.size());
 
-      std::vector<std::vector<Link>> children(links.size());
-      parallel_for_index(links.size(), [&](size_t k) {
-        const int e = split_of[k];
-        if (e < 0) return;
-        const Link& l = links[k];
+      // The children of each granted link that can interact, appended in the granted order.
+      struct Children {
+        std::array<std::pair<int, int>, 4> pairs;
+        int count = 0;
+      };
+      std::vector<Children> children(granted.size());
+      parallel_for_index(granted.size(), [&](size_t g) {
+        const int e = split_of[granted[g]];
+        const Link& l = links[active[granted[g]]];
         for (int c = h.elements[e].first_child; c < h.elements[e].first_child + 4; ++c) {
           const int r = e == l.receiver ? c : l.receiver, s = e == l.source ? c : l.source;
-          if (can_interact(h.elements[r].surface, h.elements[s].surface)) children[k].push_back(make_link(h, r, s));
+          if (can_interact(h.elements[r].surface, h.elements[s].surface))
+            children[g].pairs[children[g].count++] = {r, s};
         }
       });
-      std::vector<Link> next;
-      next.reserve(links.size() * 2);
-      for (size_t k = 0; k < links.size(); ++k) {
-        if (split_of[k] < 0)
-          next.push_back(links[k]);
-        else
-          next.insert(next.end(), children[k].begin(), children[k].end());
-      }
-      links.swap(next);
+      std::vector<size_t> first(granted.size() + 1, links.size());
+      for (size_t g = 0; g < granted.size(); ++g) first[g + 1] = first[g] + children[g].count;
+      for (int a : granted) links[active[a]].receiver = replaced;
+      links.resize(first.back());
+      parallel_for_index(granted.size(), [&](size_t g) {
+        for (int c = 0; c < children[g].count; ++c)
+          links[first[g] + c] = make_link(h, children[g].pairs[c].first, children[g].pairs[c].second);
+      });
+      active.resize(first.back() - first.front());
+      std::iota(active.begin(), active.end(), static_cast<int>(first.front()));
     }
+    std::erase_if(links, [](const Link& l) { return l.receiver == replaced; });
+    return refined;
   }
 
   // The uniform baseline: every patch split regularly to the element area that brings the leaf
@@ -388,8 +403,10 @@ void complete_stats(const Scene& scene, const RayCaster& caster, Solution& s, st
 
 // Refine / solve / refine with plain hierarchical radiosity, as the paper's oracles assume;
 // the row corrections (rows.h), which do not change what is refined, are left to the end.
-Solution refine_and_solve(const Scene& scene, const RayCaster& caster, const SolveOptions& options, double eps,
-                          const Progress& progress, const PassObserver& on_pass = {}) {
+// With leaf_limit > 0, gives up (nullopt) as soon as the leaves exceed it.
+std::optional<Solution> refine_and_solve(const Scene& scene, const RayCaster& caster, const SolveOptions& options,
+                                         double eps, const Progress& progress, const PassObserver& on_pass = {},
+                                         int leaf_limit = 0) {
   const auto rays_before = caster.rays_cast();
   Refiner refiner(scene, caster, options);
   Solution s;
@@ -406,7 +423,8 @@ Solution refine_and_solve(const Scene& scene, const RayCaster& caster, const Sol
   }
   for (int pass = 1; pass <= options.max_passes; ++pass) {
     const auto t = Clock::now();
-    const int refined = refiner.oracle() ? refiner.refine(s.hierarchy, s.links, eps) : 0;
+    const int refined = refiner.oracle() ? refiner.refine(s.hierarchy, s.links, eps, leaf_limit) : 0;
+    if (refined < 0) return std::nullopt;
     if (pass > 1 && refined == 0) break;
     refiner.complete_transport(s.hierarchy, s.links);
     st.refine_seconds += seconds_since(t);
@@ -449,17 +467,20 @@ Solution solve(const Scene& scene, const RayCaster& caster, const SolveOptions& 
   if (!search) {
     if (options.oracle != "uniform" && options.oracle != "none" && !(options.eps > 0))
       throw std::invalid_argument("give --eps > 0 or --target-elements for oracle " + options.oracle);
-    Solution s = refine_and_solve(scene, caster, options, options.eps, progress, on_pass);
+    Solution s = *refine_and_solve(scene, caster, options, options.eps, progress, on_pass);
     finish(scene, caster, s, options, progress);
     if (on_pass) on_pass(s);
     return s;
   }
 
   // Leaves fall as epsilon grows, roughly as a power of it. Start where nothing is refined (the
-  // largest oracle value on the initial links) and come down a decade at a time, so that no
-  // trial over-refines by much; then interpolate log(leaves) against log(epsilon) in the bracket.
+  // largest oracle value on the initial links) and come down along the power law fitted to the
+  // last two trials (a decade at first), at most three decades a step; then interpolate
+  // log(leaves) against log(epsilon) in the bracket. A trial gives up once its leaves pass
+  // 1.5 x the target, so that overshooting costs no more than the target does.
   const auto start = Clock::now();
   const double target = options.target_elements;
+  const int leaf_limit = static_cast<int>(1.5 * target);
   double eps = 0;
   {
     Refiner refiner(scene, caster, options);
@@ -473,23 +494,30 @@ Solution solve(const Scene& scene, const RayCaster& caster, const SolveOptions& 
   struct Trial {
     double eps, leaves;
   };
-  std::optional<Trial> above, below;  // leaves above and below the target
+  std::optional<Trial> above, below, previous;  // leaves above and below the target; the trial before the last
   Solution best;
   SolveOptions best_options = options;
   double best_error = INFINITY;
   int searches = 0;
   for (; searches < 40; ++searches) {
-    Solution s = refine_and_solve(scene, caster, options, eps, {});
-    const double leaves = s.stats.leaves;
+    std::optional<Solution> s = refine_and_solve(scene, caster, options, eps, {}, {}, leaf_limit);
+    const double leaves = s ? s->stats.leaves : leaf_limit;  // at least, when it gave up
     const double error = std::fabs(leaves - target) / target;
     if (progress)
       progress("search " + std::to_string(searches + 1) + ": eps " + std::to_string(eps) + " gives " +
-               std::to_string(s.stats.leaves) + " leaves");
-    if (error < best_error) best_error = error, best = std::move(s);
+               (s ? std::to_string(s->stats.leaves) : "over " + std::to_string(leaf_limit)) + " leaves");
+    if (s && error < best_error) best_error = error, best = std::move(*s);
     if (error <= 0.03) break;
-    (leaves > target ? above : below) = Trial{eps, leaves};
+    const Trial trial{eps, leaves};
+    (leaves > target ? above : below) = trial;
     if (!above) {
-      eps /= 10;
+      double decades = 1;
+      if (previous && previous->leaves < leaves) {
+        const double slope = std::log10(leaves / previous->leaves) / std::log10(previous->eps / eps);
+        decades = std::clamp(std::log10(target / leaves) / slope, 0.05, 3.0);
+      }
+      previous = trial;
+      eps /= std::pow(10, decades);
       continue;
     }
     if (!below) {
@@ -503,12 +531,12 @@ Solution solve(const Scene& scene, const RayCaster& caster, const SolveOptions& 
       SolveOptions capped = options;
       capped.max_leaves = options.target_elements;
       for (double low = above->eps; best_error > 0.03 && searches < 40; low /= 2, ++searches) {
-        Solution s = refine_and_solve(scene, caster, capped, low, {});
-        const double capped_error = std::fabs(s.stats.leaves - target) / target;
+        Solution c = *refine_and_solve(scene, caster, capped, low, {});
+        const double capped_error = std::fabs(c.stats.leaves - target) / target;
         if (progress)
           progress("search " + std::to_string(searches + 1) + ": eps " + std::to_string(low) + " with a budget gives " +
-                   std::to_string(s.stats.leaves) + " leaves");
-        if (capped_error < best_error) best_error = capped_error, best = std::move(s), best_options = capped;
+                   std::to_string(c.stats.leaves) + " leaves");
+        if (capped_error < best_error) best_error = capped_error, best = std::move(c), best_options = capped;
       }
       break;
     }
@@ -516,9 +544,11 @@ Solution solve(const Scene& scene, const RayCaster& caster, const SolveOptions& 
     const double f = std::clamp(t, 0.1, 0.9);  // keep a bisection's worst case
     eps = std::exp(std::log(below->eps) + f * (std::log(above->eps) - std::log(below->eps)));
   }
+  if (best.hierarchy.elements.empty())  // every trial near the target gave up: take the closest above
+    best = *refine_and_solve(scene, caster, options, above->eps, {});
   if (on_pass) {  // replay the chosen trial (deterministic) for its passes
     const SolveStats trial = best.stats;
-    best = refine_and_solve(scene, caster, best_options, trial.eps, {}, on_pass);
+    best = *refine_and_solve(scene, caster, best_options, trial.eps, {}, on_pass);
   }
   best.stats.searches = searches + 1;
   best.stats.search_seconds = seconds_since(start);

@@ -63,16 +63,19 @@ TEST(RayCaster, StreamQueriesAgreeWithSingleOnesOnAnyThreadCount) {
     s = {sample_point(a.shape, rng.next(), rng.next()), sample_point(b.shape, rng.next(), rng.next()), a.patch,
          b.patch};
   }
-  std::vector<std::uint8_t> single(segments.size()), stream(segments.size()), parallel(segments.size());
+  std::vector<std::uint8_t> single(segments.size()), stream(segments.size()), parallel(segments.size()),
+      chunked(segments.size());
   for (size_t k = 0; k < segments.size(); ++k) single[k] = caster.occluded(segments[k]);
   caster.occluded(segments, stream);
   {
     tbb::global_control two(tbb::global_control::max_allowed_parallelism, 2);
     tbb::parallel_for(size_t(0), segments.size(), [&](size_t k) { parallel[k] = caster.occluded(segments[k]); });
+    occluded_in_parallel(caster, segments, chunked);
   }
   EXPECT_EQ(single, stream);
   EXPECT_EQ(single, parallel);
-  EXPECT_EQ(caster.rays_cast(), 3 * segments.size());
+  EXPECT_EQ(single, chunked);
+  EXPECT_EQ(caster.rays_cast(), 4 * segments.size());
   auto blocked = std::count(single.begin(), single.end(), 1);
   EXPECT_GT(blocked, 0);  // the sample means something: both outcomes occur
   EXPECT_LT(blocked, static_cast<long>(segments.size()));
