@@ -55,24 +55,55 @@ UnoccludedFormFactor unoccluded_form_factor(const Surface& receiver, const Surfa
     int depth;
   };
   UnoccludedFormFactor result;
-  // Far from the source, relative to the receiver's size r, F(x, S_j) is smooth: the midpoint
-  // rule's relative error is of order (r / distance)^2, here below 0.25%.
   auto radius = [](const Surface& s) {
     double r2 = 0;
     for (const Vec3& v : s.shape.vertices()) r2 = std::max(r2, dot(v - s.centroid, v - s.centroid));
     return std::sqrt(r2);
   };
+  const double on_plane = 1e-9 * radius(source);  // rounding: vertices this close lie on the plane
+  auto height = [&](const Vec3& v) { return dot(source.normal, v - source.centroid); };
+  bool front = false, behind = false, touches = false;
+  for (const Vec3& v : receiver.shape.vertices()) {
+    const double h = height(v);
+    front |= h > on_plane, behind |= h < -on_plane, touches |= std::fabs(h) <= on_plane;
+  }
+  if (front && behind) {
+    // Cut by the source's plane, F(x, S_j) falls to 0 along the cut, which samples spread over
+    // the whole receiver may all miss: integrate over the part in front, as triangles.
+    std::vector<Vec3> part;
+    const auto vertices = receiver.shape.vertices();
+    for (size_t k = 0; k < vertices.size(); ++k) {
+      const Vec3 &a = vertices[k], &b = vertices[(k + 1) % vertices.size()];
+      const double ha = height(a), hb = height(b);
+      if (ha >= 0) part.push_back(a);
+      if ((ha < 0) != (hb < 0)) part.push_back(a + (b - a) * (ha / (ha - hb)));
+    }
+    for (size_t k = 1; k + 1 < part.size(); ++k) {
+      Surface piece = make_surface(make_triangle(part[0], part[k], part[k + 1]), receiver.patch);
+      if (!(piece.area > 0)) continue;
+      piece.normal = receiver.normal;
+      const UnoccludedFormFactor f = unoccluded_form_factor(piece, source, tolerance, max_depth);
+      result.value += f.value * piece.area / receiver.area;
+      result.evaluations += f.evaluations;
+    }
+    return result;
+  }
+  // Far from the source, relative to the receiver's size r, F(x, S_j) is smooth: the midpoint
+  // rule's relative error is of order (r / distance)^2, here below 0.25%.
   if (length(source.centroid - receiver.centroid) - radius(source) > 20 * radius(receiver)) {
     result.evaluations = 1;
     result.value = point_to_polygon(receiver.centroid, receiver.normal, source);
     return result;
   }
+  // Touching the source's plane, as along a shared edge, F(x, S_j) varies fastest at the edge:
+  // there one and four samples can agree by chance, so the first comparison is of four and 16.
+  const int min_depth = touches ? 2 : 1;
   auto cell = [&](const Polygon& shape, int depth) {
     ++result.evaluations;
     return Cell{shape, area(shape), point_to_polygon(centroid(shape), receiver.normal, source), depth};
   };
   std::vector<Cell> open{cell(receiver.shape, 0)};
-  double allowed = -1;  // error allowed per unit area of the receiver
+  double allowed = 0;   // error allowed per unit area of the receiver, from the first estimate that is not 0
   double integral = 0;  // of F(x, S_j) over the receiver
   while (!open.empty()) {
     const Cell parent = open.back();
@@ -82,9 +113,10 @@ UnoccludedFormFactor unoccluded_form_factor(const Surface& receiver, const Surfa
     double fine = 0;
     for (int k = 0; k < 4; ++k)
       children[k] = cell(shapes[k], parent.depth + 1), fine += children[k].area * children[k].value;
-    if (allowed < 0) allowed = tolerance * fine / receiver.area;
+    if (allowed == 0) allowed = tolerance * fine / receiver.area;
     const double coarse = parent.area * parent.value;
-    if (parent.depth + 1 >= max_depth || std::fabs(fine - coarse) <= allowed * parent.area) {
+    const bool agree = parent.depth + 1 >= min_depth && std::fabs(fine - coarse) <= allowed * parent.area;
+    if (parent.depth + 1 >= max_depth || agree) {
       integral += fine + (fine - coarse) / 3;  // Richardson: the midpoint rule's error is O(h^2)
       continue;
     }

@@ -166,6 +166,7 @@ class Refiner {
       std::iota(active.begin(), active.end(), static_cast<int>(first.front()));
     }
     std::erase_if(links, [](const Link& l) { return l.receiver == replaced; });
+    links.shrink_to_fit();
     return refined;
   }
 
@@ -477,10 +478,10 @@ Solution solve(const Scene& scene, const RayCaster& caster, const SolveOptions& 
   // largest oracle value on the initial links) and come down along the power law fitted to the
   // last two trials (a decade at first), at most three decades a step; then interpolate
   // log(leaves) against log(epsilon) in the bracket. A trial gives up once its leaves pass
-  // 1.5 x the target, so that overshooting costs no more than the target does.
+  // 1.2 x the target, so that overshooting costs little more than the target does.
   const auto start = Clock::now();
   const double target = options.target_elements;
-  const int leaf_limit = static_cast<int>(1.5 * target);
+  const int leaf_limit = static_cast<int>(1.2 * target);
   double eps = 0;
   {
     Refiner refiner(scene, caster, options);
@@ -495,18 +496,26 @@ Solution solve(const Scene& scene, const RayCaster& caster, const SolveOptions& 
     double eps, leaves;
   };
   std::optional<Trial> above, below, previous;  // leaves above and below the target; the trial before the last
-  Solution best;
+  // Only the last trial is kept, so that the search needs the memory of one solve; the best is
+  // solved again (deterministically) if it was not the last.
+  std::optional<Solution> last;
   SolveOptions best_options = options;
-  double best_error = INFINITY;
+  double best_error = INFINITY, best_eps = eps;
+  auto keep = [&](std::optional<Solution> s, const SolveOptions& o, double error) {
+    const bool better = s && error < best_error;
+    if (better) best_error = error, best_eps = s->stats.eps, best_options = o;
+    last = better ? std::move(s) : std::nullopt;
+  };
   int searches = 0;
   for (; searches < 40; ++searches) {
+    last.reset();
     std::optional<Solution> s = refine_and_solve(scene, caster, options, eps, {}, {}, leaf_limit);
     const double leaves = s ? s->stats.leaves : leaf_limit;  // at least, when it gave up
     const double error = std::fabs(leaves - target) / target;
     if (progress)
       progress("search " + std::to_string(searches + 1) + ": eps " + std::to_string(eps) + " gives " +
                (s ? std::to_string(s->stats.leaves) : "over " + std::to_string(leaf_limit)) + " leaves");
-    if (s && error < best_error) best_error = error, best = std::move(*s);
+    keep(std::move(s), options, error);
     if (error <= 0.03) break;
     const Trial trial{eps, leaves};
     (leaves > target ? above : below) = trial;
@@ -531,12 +540,13 @@ Solution solve(const Scene& scene, const RayCaster& caster, const SolveOptions& 
       SolveOptions capped = options;
       capped.max_leaves = options.target_elements;
       for (double low = above->eps; best_error > 0.03 && searches < 40; low /= 2, ++searches) {
-        Solution c = *refine_and_solve(scene, caster, capped, low, {});
-        const double capped_error = std::fabs(c.stats.leaves - target) / target;
+        last.reset();
+        std::optional<Solution> c = refine_and_solve(scene, caster, capped, low, {});
+        const int leaves = c->stats.leaves;
         if (progress)
           progress("search " + std::to_string(searches + 1) + ": eps " + std::to_string(low) + " with a budget gives " +
-                   std::to_string(c.stats.leaves) + " leaves");
-        if (capped_error < best_error) best_error = capped_error, best = std::move(c), best_options = capped;
+                   std::to_string(leaves) + " leaves");
+        keep(std::move(c), capped, std::fabs(leaves - target) / target);
       }
       break;
     }
@@ -544,12 +554,9 @@ Solution solve(const Scene& scene, const RayCaster& caster, const SolveOptions& 
     const double f = std::clamp(t, 0.1, 0.9);  // keep a bisection's worst case
     eps = std::exp(std::log(below->eps) + f * (std::log(above->eps) - std::log(below->eps)));
   }
-  if (best.hierarchy.elements.empty())  // every trial near the target gave up: take the closest above
-    best = *refine_and_solve(scene, caster, options, above->eps, {});
-  if (on_pass) {  // replay the chosen trial (deterministic) for its passes
-    const SolveStats trial = best.stats;
-    best = *refine_and_solve(scene, caster, best_options, trial.eps, {}, on_pass);
-  }
+  // Replayed with the observer, if any, for its passes.
+  Solution best =
+      last && !on_pass ? std::move(*last) : *refine_and_solve(scene, caster, best_options, best_eps, {}, on_pass);
   best.stats.searches = searches + 1;
   best.stats.search_seconds = seconds_since(start);
   finish(scene, caster, best, options, progress);

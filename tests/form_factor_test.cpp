@@ -104,6 +104,26 @@ TEST_P(FormFactorMonteCarlo, PerpendicularRectanglesSharingAnEdge) {
   expect_within_4_sigma(e, perpendicular_rectangles(w, h, l), pairs ? 0.04 : 0.02);
 }
 
+TEST(UnoccludedFormFactor, PerpendicularRectanglesSharingAnEdge) {
+  const double w = 1, h = 2, l = 1.5;
+  const Surface floor = make_surface(rectangle(2, 0, 0, w, 0, l));
+  const Surface wall = make_surface(rectangle(0, 0, 0, l, 0, h));
+  const double exact = perpendicular_rectangles(w, h, l);
+  EXPECT_NEAR(unoccluded_form_factor(floor, wall, 1e-3).value, exact, 1e-3 * exact);
+  EXPECT_NEAR(unoccluded_form_factor(floor, wall, 1e-2).value, exact, 1e-2 * exact);
+}
+
+// A floor reaching under the wall: only x in [0, w] sees it, and the first three levels of
+// cells all have their centres behind the wall's plane (x < 0), which must not read as 0.
+TEST(UnoccludedFormFactor, ReceiverCutByTheSourcesPlane) {
+  const double w = 0.1, h = 2, l = 1.5;
+  const Surface floor = make_surface(rectangle(2, 0, -1, w, 0, l));
+  const Surface wall = make_surface(rectangle(0, 0, 0, l, 0, h));
+  const double exact = perpendicular_rectangles(w, h, l) * w / (1 + w);  // F_ij is per unit area of the receiver
+  const auto f = unoccluded_form_factor(floor, wall, 1e-2);
+  EXPECT_NEAR(f.value, exact, 1e-2 * exact) << f.evaluations << " evaluations";  // measured 0.13%
+}
+
 TEST_P(FormFactorMonteCarlo, Reciprocity) {
   Surface a = make_surface(rectangle(2, 0, 0, 2, 0, 1));
   Surface b = make_surface(make_triangle({0.5, 0.2, 1.5}, {2.5, 1.0, 0.8}, {0.0, 1.5, 0.9}));

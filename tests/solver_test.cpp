@@ -108,6 +108,31 @@ TEST_P(EveryOracle, CornellBoxAtTheIssuesBudget) {
     EXPECT_GT(s.stats.escaped[c], 0);
     EXPECT_LT(s.stats.absorbed[c], s.stats.emitted[c]);
   }
+  if (GetParam() == "none" || GetParam() == "uniform") return;
+  // The row corrections (rows.h) rest on the unoccluded form factor of an element being the
+  // area average of its leaves': a cubature that misses the part of an element in front of a
+  // source (all its samples behind the source's plane) breaks that, and with it the leaves'
+  // shares of what the element gathers.
+  const Hierarchy& h = s.hierarchy;
+  double worst = 0;
+  for (const Link& l : s.links) {
+    if (h.elements[l.receiver].is_leaf()) continue;
+    const Surface& source = h.elements[l.source].surface;
+    const Surface& element = h.elements[l.receiver].surface;
+    double leaves = 0;
+    for (std::vector<int> open{l.receiver}; !open.empty();) {
+      const int e = open.back();
+      open.pop_back();
+      const Element& el = h.elements[e];
+      if (el.is_leaf())
+        leaves += unoccluded_form_factor(el.surface, source, 1e-2).value * el.surface.area / element.area;
+      else
+        for (int c = el.first_child; c < el.first_child + 4; ++c) open.push_back(c);
+    }
+    const double own = unoccluded_form_factor(element, source, 1e-2).value;
+    worst = std::max(worst, std::fabs(leaves - own) / std::max(own, 1e-3));
+  }
+  EXPECT_LT(worst, 0.05);  // the cubature's tolerance is 1%; measured 2-4% (before the fix: 0.1 to 190)
 }
 
 INSTANTIATE_TEST_SUITE_P(Oracles, EveryOracle, testing::ValuesIn(all_oracles),
