@@ -166,7 +166,6 @@ class Refiner {
       std::iota(active.begin(), active.end(), static_cast<int>(first.front()));
     }
     std::erase_if(links, [](const Link& l) { return l.receiver == replaced; });
-    links.shrink_to_fit();
     return refined;
   }
 
@@ -476,7 +475,8 @@ Solution solve(const Scene& scene, const RayCaster& caster, const SolveOptions& 
 
   // Leaves fall as epsilon grows, roughly as a power of it. Start where nothing is refined (the
   // largest oracle value on the initial links) and come down along the power law fitted to the
-  // last two trials (a decade at first), at most three decades a step; then interpolate
+  // last two trials, at most a decade a step (a trial far below the target gives a poor fit,
+  // and a smaller epsilon makes more links per leaf as well as more leaves); then interpolate
   // log(leaves) against log(epsilon) in the bracket. A trial gives up once its leaves pass
   // 1.2 x the target, so that overshooting costs little more than the target does.
   const auto start = Clock::now();
@@ -523,7 +523,7 @@ Solution solve(const Scene& scene, const RayCaster& caster, const SolveOptions& 
       double decades = 1;
       if (previous && previous->leaves < leaves) {
         const double slope = std::log10(leaves / previous->leaves) / std::log10(previous->eps / eps);
-        decades = std::clamp(std::log10(target / leaves) / slope, 0.05, 3.0);
+        decades = std::clamp(std::log10(target / leaves) / slope, 0.05, 1.0);
       }
       previous = trial;
       eps /= std::pow(10, decades);
