@@ -2,7 +2,9 @@
 #include <tbb/global_control.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
@@ -71,6 +73,61 @@ double raw_rays_per_second(const Scene& scene, const RayCaster& caster) {
 
 bool classic(const std::string& oracle) { return oracle == "tp" || oracle == "ks" || oracle == "rs"; }
 
+double memory_budget_bytes(const SolveStats& s) { return 1024.0 * s.leaves + 256.0 * s.links; }
+
+// The targets, each with what this run measured and whether it is met.
+std::string targets(const std::vector<Row>& rows, double raw, double bench_seconds) {
+  std::vector<std::string> oracles;
+  for (const Row& r : rows)
+    if (std::find(oracles.begin(), oracles.end(), r.oracle) == oracles.end()) oracles.push_back(r.oracle);
+  std::ostringstream md;
+  md << std::fixed << "\n## Targets\n\n";
+  md << "Visibility rays per second at least 50% of the raw rate (refinement's rays over its time):\n";
+  for (const std::string& oracle : oracles) {
+    double low = INFINITY, high = 0;
+    int met = 0, runs = 0;
+    for (const Row& r : rows)
+      if (r.oracle == oracle) {
+        const double ratio = r.rays_per_second / raw;
+        low = std::min(low, ratio), high = std::max(high, ratio), met += ratio >= 0.5, ++runs;
+      }
+    md << "- " << oracle << ": " << std::setprecision(0) << 100 * low << "-" << 100 * high << "%, met at " << met
+       << " of " << runs << " budgets\n";
+  }
+  md << "\nPeak memory at most 1 KiB per leaf + 256 B per link, at the budget nearest 20,000 leaves:\n";
+  for (const std::string& oracle : oracles) {
+    const Row* nearest = nullptr;
+    for (const Row& r : rows)
+      if (r.oracle == oracle && (!nearest || std::abs(r.budget - 20000) < std::abs(nearest->budget - 20000))) nearest = &r;
+    const double budget = memory_budget_bytes(nearest->stats);
+    md << "- " << oracle << " at " << nearest->stats.leaves << " leaves: " << std::setprecision(1)
+       << nearest->peak_bytes / 1048576 << " MiB against " << budget / 1048576 << " MiB, "
+       << (nearest->peak_bytes <= budget ? "met" : "not met") << "\n";
+  }
+  md << "\nThe whole bench in under 10 minutes: " << std::setprecision(1) << bench_seconds / 60 << " minutes, "
+     << (bench_seconds < 600 ? "met" : "not met") << "\n";
+  // The orientation: a RenderPark-lineage Galerkin solver's error (image space, grey
+  // box) and time; hrad aims at each error in a tenth of the time. Ours is surface-point error.
+  md << "\nAgainst a RenderPark-lineage solver's (error, one-core time) - hrad aims at a tenth of the time; "
+        "its error is per surface point, theirs in image space, so this is orientation only:\n";
+  for (auto [error, seconds] : {std::pair{0.023, 0.16}, {0.014, 1.9}, {0.011, 19.0}}) {
+    const Row* fastest = nullptr;
+    for (const Row& r : rows) {
+      const double t = r.stats.refine_seconds + r.stats.solve_seconds;
+      if (r.error.gouraud.rms <= error &&
+          (!fastest || t < fastest->stats.refine_seconds + fastest->stats.solve_seconds))
+        fastest = &r;
+    }
+    md << "- " << std::setprecision(1) << 100 * error << "% in " << std::setprecision(2) << seconds << " s: ";
+    if (fastest)
+      md << fastest->oracle << " at " << fastest->budget << " reaches " << 100 * fastest->error.gouraud.rms << "% in "
+         << fastest->stats.refine_seconds + fastest->stats.solve_seconds << " s\n";
+    else
+      md << "not reached at these budgets\n";
+  }
+  return md.str();
+}
+
 void run_bench(BenchOptions o) {
   namespace fs = std::filesystem;
   const fs::path dir(o.output);
@@ -80,6 +137,7 @@ void run_bench(BenchOptions o) {
   o.oracles.push_back("uniform");
   const int threads = o.threads > 0 ? o.threads : static_cast<int>(std::thread::hardware_concurrency());
   tbb::global_control parallelism(tbb::global_control::max_allowed_parallelism, threads);
+  const auto bench_start = std::chrono::steady_clock::now();
   Scene scene = read_scene(o.scene);
   RayCaster caster(scene);
   const bool terminal = ::isatty(STDERR_FILENO);
@@ -133,7 +191,7 @@ void run_bench(BenchOptions o) {
   json["raw_rays_per_second"] = raw;
   for (const Row& r : rows) {
     const SolveStats& s = r.stats;
-    const double memory_budget = 1024.0 * s.leaves + 256.0 * s.links;
+    const double memory_budget = memory_budget_bytes(s);
     csv << r.oracle << "," << r.budget << "," << s.leaves << "," << s.links << "," << s.rays << "," << s.refine_seconds
         << "," << s.solve_seconds << "," << s.search_seconds << "," << r.wall_seconds << "," << r.peak_bytes << ","
         << memory_budget << "," << r.rays_per_second << "," << raw << "," << r.error.flat.rms << ","
@@ -161,6 +219,10 @@ void run_bench(BenchOptions o) {
   }
   md << "\nRaw Embree rate on this scene: " << std::setprecision(1) << raw / 1e6 << " M segments/s with " << threads
      << " threads.\n";
+  const double bench_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - bench_start).count();
+  md << targets(rows, raw, bench_seconds);
+  json["bench_seconds"] = bench_seconds;
   write_atomically(dir / "bench.csv", [&](const fs::path& tmp) { std::ofstream(tmp) << csv.str(); });
   write_atomically(dir / "bench.md", [&](const fs::path& tmp) { std::ofstream(tmp) << md.str(); });
   write_atomically(dir / "bench.json", [&](const fs::path& tmp) { std::ofstream(tmp) << json.dump(2) << "\n"; });
