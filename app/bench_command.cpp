@@ -98,7 +98,8 @@ std::string targets(const std::vector<Row>& rows, double raw, double bench_secon
   for (const std::string& oracle : oracles) {
     const Row* nearest = nullptr;
     for (const Row& r : rows)
-      if (r.oracle == oracle && (!nearest || std::abs(r.budget - 20000) < std::abs(nearest->budget - 20000))) nearest = &r;
+      if (r.oracle == oracle && (!nearest || std::abs(r.budget - 20000) < std::abs(nearest->budget - 20000)))
+        nearest = &r;
     const double budget = memory_budget_bytes(nearest->stats);
     md << "- " << oracle << " at " << nearest->stats.leaves << " leaves: " << std::setprecision(1)
        << nearest->peak_bytes / 1048576 << " MiB against " << budget / 1048576 << " MiB, "
@@ -111,8 +112,9 @@ std::string targets(const std::vector<Row>& rows, double raw, double bench_secon
   md << "\nAgainst a RenderPark-lineage solver's (error, one-core time) - hrad aims at a tenth of the time; "
         "its error is per surface point, theirs in image space, so this is orientation only:\n";
   for (auto [error, seconds] : {std::pair{0.023, 0.16}, {0.014, 1.9}, {0.011, 19.0}}) {
-    const Row* fastest = nullptr;
+    const Row *fastest = nullptr, *best = &rows.front();
     for (const Row& r : rows) {
+      if (r.error.gouraud.rms < best->error.gouraud.rms) best = &r;
       const double t = r.stats.refine_seconds + r.stats.solve_seconds;
       if (r.error.gouraud.rms <= error &&
           (!fastest || t < fastest->stats.refine_seconds + fastest->stats.solve_seconds))
@@ -123,7 +125,9 @@ std::string targets(const std::vector<Row>& rows, double raw, double bench_secon
       md << fastest->oracle << " at " << fastest->budget << " reaches " << 100 * fastest->error.gouraud.rms << "% in "
          << fastest->stats.refine_seconds + fastest->stats.solve_seconds << " s\n";
     else
-      md << "not reached at these budgets\n";
+      md << "not reached at these budgets (the least error: " << best->oracle << " at " << best->budget << ", "
+         << 100 * best->error.gouraud.rms << "% in " << best->stats.refine_seconds + best->stats.solve_seconds
+         << " s)\n";
   }
   return md.str();
 }
@@ -219,8 +223,7 @@ void run_bench(BenchOptions o) {
   }
   md << "\nRaw Embree rate on this scene: " << std::setprecision(1) << raw / 1e6 << " M segments/s with " << threads
      << " threads.\n";
-  const double bench_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - bench_start).count();
+  const double bench_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - bench_start).count();
   md << targets(rows, raw, bench_seconds);
   json["bench_seconds"] = bench_seconds;
   write_atomically(dir / "bench.csv", [&](const fs::path& tmp) { std::ofstream(tmp) << csv.str(); });

@@ -218,6 +218,14 @@ TEST(Bench, WritesTablesAndPlots) {
   while (std::getline(csv, line)) ++rows;
   EXPECT_EQ(rows, 6);  // two oracles and the uniform baseline, at two budgets
   EXPECT_THAT(bytes_of(dir.path() / "bench.json"), HasSubstr("\"raw_rays_per_second\""));
+  // Every target with its measured value, met or not: one line per oracle and baseline for the
+  // ray rate and the memory, the bench's duration, and the three orientation errors.
+  const std::string md = bytes_of(dir.path() / "bench.md");
+  EXPECT_THAT(md, HasSubstr("## Targets"));
+  EXPECT_THAT(md, HasSubstr("- ks: "));
+  EXPECT_THAT(md, HasSubstr("- uniform at "));
+  EXPECT_THAT(md, HasSubstr("The whole bench in under 10 minutes: "));
+  EXPECT_THAT(md, HasSubstr("- 1.1% in 19.00 s: "));
   for (const char* plot : {"error_vs_time.png", "error_vs_leaves.png"}) {
     auto image = read_png(dir.path() / plot);
     double range[2];
