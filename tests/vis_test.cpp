@@ -12,6 +12,7 @@
 
 #include <cstdlib>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "tests/support.h"
@@ -207,7 +208,7 @@ namespace {
 
 TEST(Bench, WritesTablesAndPlots) {
   test::TempDir dir;
-  auto r = test::run_hrad({"bench", "--oracles", "ks,is", "--elements", "150,300", "--reference-points", "300",
+  auto r = test::run_hrad({"bench", "--oracles", "ks,is", "--elements", "150,3000", "--reference-points", "1000",
                            "--reference-paths", "64", "--threads", "2", "-o", dir.path().string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::ifstream csv(dir.path() / "bench.csv");
@@ -215,8 +216,19 @@ TEST(Bench, WritesTablesAndPlots) {
   std::getline(csv, header);
   EXPECT_THAT(header, HasSubstr("rays_per_second,raw_rays_per_second,rms_flat,rms_gouraud"));
   int rows = 0;
-  while (std::getline(csv, line)) ++rows;
+  std::map<std::string, std::vector<double>> gouraud;  // per oracle, in budget order
+  while (std::getline(csv, line)) {
+    ++rows;
+    std::vector<std::string> fields;
+    std::stringstream in(line);
+    for (std::string field; std::getline(in, field, ',');) fields.push_back(field);
+    gouraud[fields.front()].push_back(std::stod(fields[fields.size() - 2]));
+  }
   EXPECT_EQ(rows, 6);  // two oracles and the uniform baseline, at two budgets
+  for (const auto& [oracle, errors] : gouraud) {
+    ASSERT_EQ(errors.size(), 2u) << oracle;
+    EXPECT_LT(errors[1], errors[0]) << oracle << ": more leaves, less error";
+  }
   EXPECT_THAT(bytes_of(dir.path() / "bench.json"), HasSubstr("\"raw_rays_per_second\""));
   // Every target with its measured value, met or not: one line per oracle and baseline for the
   // ray rate and the memory, the bench's duration, and the three orientation errors.
