@@ -48,8 +48,8 @@ void OracleEvaluation(benchmark::State& state, const char* name) {
     for (auto [i, j] : pairs) {
       LinkSamples samples;
       if (sampling.points > 0)
-        samples = sample_link(scene.patches[i], i, scene.patches[j], j, sampling.points, sampling.lines_per_point, 1e-2,
-                              seed, caster);
+        samples = sample_link(scene.patches[i], i, scene.patches[j], j, sampling.points, sampling.lines_per_point, seed,
+                              caster);
       benchmark::DoNotOptimize(
           oracle->geometric_factor({scene.patches[i], scene.patches[j], scene.total_area, samples}));
     }

@@ -46,7 +46,7 @@ std::vector<Vec3> stratified_points(const Surface& surface, int count, std::uint
 }  // namespace
 
 LinkSamples sample_link(const Surface& receiver, int receiver_id, const Surface& source, int source_id, int points,
-                        int lines_per_point, double quadrature_tolerance, std::uint64_t seed, const RayCaster& caster) {
+                        int lines_per_point, std::uint64_t seed, const RayCaster& caster) {
   LinkSamples s;
   s.points = points;
   s.lines_per_point = lines_per_point;
@@ -101,7 +101,6 @@ LinkSamples sample_link(const Surface& receiver, int receiver_id, const Surface&
       if (!blocked[k]) visible += pp[point_of_segment[k]];
     if (unoccluded > 0) s.visibility = visible / unoccluded;
   }
-  s.unoccluded_form_factor = unoccluded_form_factor(receiver, source, quadrature_tolerance).value;
   for (int p = 0; p < points; ++p) {
     double sum = 0;
     for (int l = 0; l < lines_per_point; ++l) sum += s.kernel[p * lines_per_point + l];
@@ -117,12 +116,13 @@ double cheap_form_factor(const Surface& receiver, const Surface& source) {
 }
 
 void set_transport(Link& link, const LinkSamples& samples, const Surface& receiver, const Surface& source,
-                   double total_area, FormFactorMethod method) {
-  double f = samples.unoccluded_form_factor * samples.visibility;
+                   double total_area, FormFactorMethod method, double quadrature_tolerance) {
+  double f = 0;
   if (method == FormFactorMethod::point_pairs) {
-    double sum = 0;
-    for (double v : samples.kernel) sum += v;
-    f = source.area * sum / static_cast<double>(samples.kernel.size());
+    for (double v : samples.kernel) f += v;
+    f *= source.area / static_cast<double>(samples.kernel.size());
+  } else {
+    f = unoccluded_form_factor(receiver, source, quadrature_tolerance).value * samples.visibility;
   }
   link.form_factor = f;
   link.visibility = samples.visibility;

@@ -32,7 +32,6 @@ struct LinkSamples {
   std::vector<double> kernel;           // F(x,y) V(x,y) per line, 1/unit^2 (eq. 2)
   std::vector<double> point_to_source;  // F_j(x_p) = A_j * mean over x_p's lines of kernel
   double visibility = 1;                // sum over the lines of F(x, y) V over the sum of F(x, y)
-  double unoccluded_form_factor = 0;    // F_ij without visibility, by adaptive cubature
   int rays = 0;                         // visibility rays cast
 };
 
@@ -49,15 +48,16 @@ bool can_interact(const Surface& receiver, const Surface& source);
 // The lines' receiver points are keyed by (seed, receiver) alone, so all links of one receiver
 // see the same points; source points by (seed, receiver, source).
 LinkSamples sample_link(const Surface& receiver, int receiver_id, const Surface& source, int source_id, int points,
-                        int lines_per_point, double quadrature_tolerance, std::uint64_t seed, const RayCaster& caster);
+                        int lines_per_point, std::uint64_t seed, const RayCaster& caster);
 
 // A form factor estimate with one point and no rays: the exact inner integral F(c_i, S_j) at
 // the receiver's centroid; where that is 0 (the centroid in the source's plane, as when the two
 // touch) the reciprocal one from the source's centroid, A_j/A_i F(c_j, S_i), at most 1.
 double cheap_form_factor(const Surface& receiver, const Surface& source);
 
-// Fills F_ij and the information quantities of a link from its lines.
+// Fills F_ij and the information quantities of a link from its lines; with point_to_polygon,
+// F_ij is the unoccluded form factor (integrated to quadrature_tolerance) times their visibility.
 void set_transport(Link& link, const LinkSamples& samples, const Surface& receiver, const Surface& source,
-                   double total_area, FormFactorMethod method);
+                   double total_area, FormFactorMethod method, double quadrature_tolerance);
 
 }  // namespace hrad

@@ -60,10 +60,10 @@ class Refiner {
     const OracleSampling sampling = oracle_->sampling();
     LinkSamples samples;
     if (sampling.points > 0)
-      samples = sample_link(r, receiver, s, source, sampling.points, sampling.lines_per_point,
-                            options_.quadrature_tolerance, options_.seed, caster_);
+      samples = sample_link(r, receiver, s, source, sampling.points, sampling.lines_per_point, options_.seed, caster_);
     link.oracle_factor = oracle_->geometric_factor({r, s, total_area_, samples});
-    if (sampling.points > 0) set_transport(link, samples, r, s, total_area_, options_.form_factor);
+    if (sampling.points > 0)
+      set_transport(link, samples, r, s, total_area_, options_.form_factor, options_.quadrature_tolerance);
     return link;
   }
 
@@ -71,9 +71,9 @@ class Refiner {
     if (link.has_transport) return;
     const Surface& r = h.elements[link.receiver].surface;
     const Surface& s = h.elements[link.source].surface;
-    LinkSamples samples = sample_link(r, link.receiver, s, link.source, options_.transport_samples, 1,
-                                      options_.quadrature_tolerance, options_.seed, caster_);
-    set_transport(link, samples, r, s, total_area_, options_.form_factor);
+    LinkSamples samples =
+        sample_link(r, link.receiver, s, link.source, options_.transport_samples, 1, options_.seed, caster_);
+    set_transport(link, samples, r, s, total_area_, options_.form_factor, options_.quadrature_tolerance);
   }
 
   bool splittable(const Element& e) const { return e.surface.area > min_split_area_ && e.level < options_.max_depth; }

@@ -211,7 +211,7 @@ double rms_link_error(const Scene& scene, FormFactorMethod method, double exact)
   const int seeds = 200;
   for (int seed = 1; seed <= seeds; ++seed) {
     Link link;
-    set_transport(link, sample_link(r, 0, s, 1, 10, 1, 1e-2, seed, caster), r, s, scene.total_area, method);
+    set_transport(link, sample_link(r, 0, s, 1, 10, 1, seed, caster), r, s, scene.total_area, method, 1e-2);
     sum2 += (link.form_factor - exact) * (link.form_factor - exact);
   }
   return std::sqrt(sum2 / seeds) / exact;
