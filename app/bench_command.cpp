@@ -43,14 +43,14 @@ struct Row {
   SolutionError error;
 };
 
-// Linux's peak resident set, which writing 5 to clear_refs resets, so each run has its own;
-// what the last run freed is first handed back to the system, or this run would reuse it unseen.
+// Linux's peak resident set, which writing 5 to clear_refs resets, so each run has its own.
 double status_kib(const char* field) {
   std::ifstream in("/proc/self/status");
   for (std::string line; std::getline(in, line);)
     if (line.rfind(field, 0) == 0) return std::stod(line.substr(std::string(field).size()));
   return 0;
 }
+// What the last run freed is first handed back to the system, or this run would reuse it unseen.
 void reset_peak() {
   ::malloc_trim(0);
   std::ofstream("/proc/self/clear_refs") << "5";
@@ -74,6 +74,7 @@ double raw_rays_per_second(const Scene& scene, const RayCaster& caster) {
 bool classic(const std::string& oracle) { return oracle == "tp" || oracle == "ks" || oracle == "rs"; }
 
 double memory_budget_bytes(const SolveStats& s) { return 1024.0 * s.leaves + 256.0 * s.links; }
+double compute_seconds(const Row& r) { return r.stats.refine_seconds + r.stats.solve_seconds; }
 
 // The targets, each with what this run measured and whether it is met.
 std::string targets(const std::vector<Row>& rows, double raw, double bench_seconds) {
@@ -115,19 +116,15 @@ std::string targets(const std::vector<Row>& rows, double raw, double bench_secon
     const Row *fastest = nullptr, *best = &rows.front();
     for (const Row& r : rows) {
       if (r.error.gouraud.rms < best->error.gouraud.rms) best = &r;
-      const double t = r.stats.refine_seconds + r.stats.solve_seconds;
-      if (r.error.gouraud.rms <= error &&
-          (!fastest || t < fastest->stats.refine_seconds + fastest->stats.solve_seconds))
-        fastest = &r;
+      if (r.error.gouraud.rms <= error && (!fastest || compute_seconds(r) < compute_seconds(*fastest))) fastest = &r;
     }
     md << "- " << std::setprecision(1) << 100 * error << "% in " << std::setprecision(2) << seconds << " s: ";
     if (fastest)
       md << fastest->oracle << " at " << fastest->budget << " reaches " << 100 * fastest->error.gouraud.rms << "% in "
-         << fastest->stats.refine_seconds + fastest->stats.solve_seconds << " s\n";
+         << compute_seconds(*fastest) << " s\n";
     else
       md << "not reached at these budgets (the least error: " << best->oracle << " at " << best->budget << ", "
-         << 100 * best->error.gouraud.rms << "% in " << best->stats.refine_seconds + best->stats.solve_seconds
-         << " s)\n";
+         << 100 * best->error.gouraud.rms << "% in " << compute_seconds(*best) << " s)\n";
   }
   return md.str();
 }
@@ -201,7 +198,7 @@ void run_bench(BenchOptions o) {
         << memory_budget << "," << r.rays_per_second << "," << raw << "," << r.error.flat.rms << ","
         << r.error.gouraud.rms << "," << r.error.flat.bias << "\n";
     md << std::fixed << "| " << r.oracle << " | " << r.budget << " | " << s.leaves << " | " << s.links << " | "
-       << s.rays << " | " << std::setprecision(3) << s.refine_seconds + s.solve_seconds << " | " << std::setprecision(1)
+       << s.rays << " | " << std::setprecision(3) << compute_seconds(r) << " | " << std::setprecision(1)
        << r.wall_seconds << " | " << r.peak_bytes / 1048576 << " (" << memory_budget / 1048576 << ") | "
        << std::setprecision(0) << 100 * r.rays_per_second / raw << "% | " << std::setprecision(2)
        << 100 * r.error.flat.rms << "% | " << 100 * r.error.gouraud.rms << "% | " << 100 * r.error.flat.bias << "% |\n";
@@ -242,7 +239,7 @@ void run_bench(BenchOptions o) {
     }
     return all;
   };
-  write_line_plot(series([](const Row& r) { return r.stats.refine_seconds + r.stats.solve_seconds; }),
+  write_line_plot(series(compute_seconds),
                   {"Error against time", "refine + solve time (s)", "relative RMS error (Gouraud)"},
                   dir / "error_vs_time.png");
   write_line_plot(series([](const Row& r) { return static_cast<double>(r.stats.leaves); }),

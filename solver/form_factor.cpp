@@ -60,7 +60,8 @@ UnoccludedFormFactor unoccluded_form_factor(const Surface& receiver, const Surfa
     for (const Vec3& v : s.shape.vertices()) r2 = std::max(r2, dot(v - s.centroid, v - s.centroid));
     return std::sqrt(r2);
   };
-  const double on_plane = 1e-9 * radius(source);  // rounding: vertices this close lie on the plane
+  const double source_radius = radius(source);
+  const double on_plane = 1e-9 * source_radius;  // rounding: vertices this close lie on the plane
   auto height = [&](const Vec3& v) { return dot(source.normal, v - source.centroid); };
   bool front = false, behind = false, touches = false;
   for (const Vec3& v : receiver.shape.vertices()) {
@@ -90,7 +91,7 @@ UnoccludedFormFactor unoccluded_form_factor(const Surface& receiver, const Surfa
   }
   // Far from the source, relative to the receiver's size r, F(x, S_j) is smooth: the midpoint
   // rule's relative error is of order (r / distance)^2, here below 0.25%.
-  if (length(source.centroid - receiver.centroid) - radius(source) > 20 * radius(receiver)) {
+  if (length(source.centroid - receiver.centroid) - source_radius > 20 * radius(receiver)) {
     result.evaluations = 1;
     result.value = point_to_polygon(receiver.centroid, receiver.normal, source);
     return result;
