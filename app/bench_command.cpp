@@ -30,13 +30,15 @@ namespace {
 struct BenchOptions {
   std::string scene = default_scene, output = "out/bench";
   std::vector<std::string> oracles = {"all"};
+  std::vector<std::string> methods = {"hr", "hmcr"};
+  int rays_per_leaf = 200;  // hmcr's budget at each leaf budget
   std::vector<int> elements = {500, 1000, 2000, 5000, 10000, 20000};
   int threads = 0, reference_points = 4000, reference_paths = 1024;
   std::uint64_t seed = 1;
 };
 
 struct Row {
-  std::string oracle;
+  std::string method, oracle;
   int budget = 0;
   SolveStats stats;
   double wall_seconds = 0, peak_bytes = 0, rays_per_second = 0;
@@ -71,24 +73,34 @@ double raw_rays_per_second(const Scene& scene, const RayCaster& caster) {
   return rounds * static_cast<double>(segments.size()) / seconds;
 }
 
-bool classic(const std::string& oracle) { return oracle == "tp" || oracle == "ks" || oracle == "rs"; }
+// The radiosity rays of hmcr over its whole time; the visibility rays of hr's refinement over its time.
+double rays_per_second(const SolveStats& s) {
+  const double seconds = s.method == "hmcr" ? s.refine_seconds + s.solve_seconds : s.refine_seconds;
+  return seconds > 0 ? static_cast<double>(s.method == "hmcr" ? s.radiosity_rays : s.rays) / seconds : 0;
+}
 
-double memory_budget_bytes(const SolveStats& s) { return 1024.0 * s.leaves + 256.0 * s.links; }
+// hr: 1 KiB per leaf and 256 B per link; hmcr, which stores no links: 1 KiB per element.
+double memory_budget_bytes(const Row& r) {
+  return r.method == "hmcr" ? 1024.0 * r.stats.elements : 1024.0 * r.stats.leaves + 256.0 * r.stats.links;
+}
 double compute_seconds(const Row& r) { return r.stats.refine_seconds + r.stats.solve_seconds; }
 
 // The targets, each with what this run measured and whether it is met.
+std::string series_name(const Row& r) { return r.method == "hr" ? r.oracle : r.oracle + " (hmcr)"; }
+
 std::string targets(const std::vector<Row>& rows, double raw, double bench_seconds) {
   std::vector<std::string> oracles;
   for (const Row& r : rows)
-    if (std::find(oracles.begin(), oracles.end(), r.oracle) == oracles.end()) oracles.push_back(r.oracle);
+    if (std::find(oracles.begin(), oracles.end(), series_name(r)) == oracles.end()) oracles.push_back(series_name(r));
   std::ostringstream md;
   md << std::fixed << "\n## Targets\n\n";
-  md << "Visibility rays per second at least 50% of the raw rate (refinement's rays over its time):\n";
+  md << "Rays per second at least 50% of the raw rate (hr: the refinement's visibility rays over its time; hmcr: "
+        "the radiosity rays over the whole solve):\n";
   for (const std::string& oracle : oracles) {
     double low = INFINITY, high = 0;
     int met = 0, runs = 0;
     for (const Row& r : rows)
-      if (r.oracle == oracle) {
+      if (series_name(r) == oracle) {
         const double ratio = r.rays_per_second / raw;
         low = std::min(low, ratio), high = std::max(high, ratio), met += ratio >= 0.5, ++runs;
       }
@@ -99,9 +111,9 @@ std::string targets(const std::vector<Row>& rows, double raw, double bench_secon
   for (const std::string& oracle : oracles) {
     const Row* nearest = nullptr;
     for (const Row& r : rows)
-      if (r.oracle == oracle && (!nearest || std::abs(r.budget - 20000) < std::abs(nearest->budget - 20000)))
+      if (series_name(r) == oracle && (!nearest || std::abs(r.budget - 20000) < std::abs(nearest->budget - 20000)))
         nearest = &r;
-    const double budget = memory_budget_bytes(nearest->stats);
+    const double budget = memory_budget_bytes(*nearest);
     md << "- " << oracle << " at " << nearest->stats.leaves << " leaves: " << std::setprecision(1)
        << nearest->peak_bytes / 1048576 << " MiB against " << budget / 1048576 << " MiB, "
        << (nearest->peak_bytes <= budget ? "met" : "not met") << "\n";
@@ -120,12 +132,58 @@ std::string targets(const std::vector<Row>& rows, double raw, double bench_secon
     }
     md << "- " << std::setprecision(1) << 100 * error << "% in " << std::setprecision(2) << seconds << " s: ";
     if (fastest)
-      md << fastest->oracle << " at " << fastest->budget << " reaches " << 100 * fastest->error.gouraud.rms << "% in "
-         << compute_seconds(*fastest) << " s\n";
+      md << series_name(*fastest) << " at " << fastest->budget << " reaches " << 100 * fastest->error.gouraud.rms
+         << "% in " << compute_seconds(*fastest) << " s\n";
     else
-      md << "not reached at these budgets (the least error: " << best->oracle << " at " << best->budget << ", "
+      md << "not reached at these budgets (the least error: " << series_name(*best) << " at " << best->budget << ", "
          << 100 * best->error.gouraud.rms << "% in " << compute_seconds(*best) << " s)\n";
   }
+  return md.str();
+}
+
+// hmcr's own targets: error against time beside stochastic Jacobi of the RenderPark lineage, and
+// the cost of the same scene given as many more patches (every quad cut 16 x 16), same oracle,
+// same rays and leaves, measured here in one run.
+std::string hmcr_targets(const std::vector<Row>& rows, const Scene& scene, const RayCaster& caster,
+                         const BenchOptions& o, int threads) {
+  std::ostringstream md;
+  md << std::fixed
+     << "\n## hmcr\n\nAgainst stochastic Jacobi of the RenderPark lineage (error, one-core time), "
+        "hrad aiming at a tenth of the time on "
+     << threads << " threads (orientation only: their error in image space, ours per surface point):\n";
+  for (auto [error, seconds] : {std::pair{0.039, 3.1}, {0.023, 33.0}}) {
+    const Row* fastest = nullptr;
+    for (const Row& r : rows)
+      if (r.method == "hmcr" && r.error.gouraud.rms <= error &&
+          (!fastest || compute_seconds(r) < compute_seconds(*fastest)))
+        fastest = &r;
+    md << "- " << std::setprecision(1) << 100 * error << "% in " << seconds << " s (target " << std::setprecision(2)
+       << seconds / 10 << " s): ";
+    if (fastest)
+      md << fastest->oracle << " at " << fastest->budget << " leaves reaches " << 100 * fastest->error.gouraud.rms
+         << "% in " << compute_seconds(*fastest) << " s, "
+         << (compute_seconds(*fastest) <= seconds / 10 ? "met" : "not met") << "\n";
+    else
+      md << "not reached at these budgets, not met\n";
+  }
+  const std::string oracle =
+      std::find(o.oracles.begin(), o.oracles.end(), "mi") != o.oracles.end() ? "mi" : o.oracles.front();
+  const Scene cut = cut_quads(scene, 16);
+  const RayCaster cut_caster(cut);
+  SolveOptions options;
+  options.method = "hmcr";
+  options.oracle = oracle;
+  options.target_elements = 5000;
+  options.rays = static_cast<std::uint64_t>(o.rays_per_leaf) * 5000;
+  options.seed = o.seed;
+  options.information_samples = 0;
+  const SolveStats whole = solve(scene, caster, options).stats, parts = solve(cut, cut_caster, options).stats;
+  const double ratio = (parts.refine_seconds + parts.solve_seconds) / (whole.refine_seconds + whole.solve_seconds);
+  md << "\nThe scene with every quad cut 16 x 16 (" << cut.patches.size() << " patches against " << scene.patches.size()
+     << "), " << oracle << " at " << options.rays << " rays: " << parts.leaves << " leaves in " << std::setprecision(2)
+     << parts.refine_seconds + parts.solve_seconds << " s against " << whole.leaves << " in "
+     << whole.refine_seconds + whole.solve_seconds << " s, " << ratio
+     << "x (target at most 1.5x): " << (ratio <= 1.5 ? "met" : "not met") << "\n";
   return md.str();
 }
 
@@ -135,6 +193,8 @@ void run_bench(BenchOptions o) {
   require_writable_directory(dir);
   const auto x_server = ensure_display();  // for the plots: fail now, not after the runs
   if (o.oracles == std::vector<std::string>{"all"}) o.oracles = oracle_names();
+  for (const std::string& method : o.methods)
+    if (method != "hr" && method != "hmcr") throw std::runtime_error("unknown method " + method + " (hr, hmcr)");
   o.oracles.push_back("uniform");
   const int threads = o.threads > 0 ? o.threads : static_cast<int>(std::thread::hardware_concurrency());
   tbb::global_control parallelism(tbb::global_control::max_allowed_parallelism, threads);
@@ -148,40 +208,46 @@ void run_bench(BenchOptions o) {
   const double raw = raw_rays_per_second(scene, caster);
 
   std::vector<Row> rows;
-  const size_t total = o.oracles.size() * o.elements.size();
-  for (const std::string& oracle : o.oracles)
-    for (int budget : o.elements) {
-      const size_t done = rows.size();
-      if (terminal) {
-        const int filled = static_cast<int>(30 * done / total);
-        std::cerr << "\r\033[K[" << std::string(filled, '#') << std::string(30 - filled, '.') << "] " << done << "/"
-                  << total << "  " << oracle << " at " << budget << std::flush;
+  const size_t total = o.methods.size() * o.oracles.size() * o.elements.size();
+  for (const std::string& method : o.methods)
+    for (const std::string& oracle : o.oracles)
+      for (int budget : o.elements) {
+        const size_t done = rows.size();
+        if (terminal) {
+          const int filled = static_cast<int>(30 * done / total);
+          std::cerr << "\r\033[K[" << std::string(filled, '#') << std::string(30 - filled, '.') << "] " << done << "/"
+                    << total << "  " << method << " " << oracle << " at " << budget << std::flush;
+        }
+        SolveOptions options;
+        options.method = method;
+        options.rays = static_cast<std::uint64_t>(o.rays_per_leaf) * static_cast<std::uint64_t>(budget);
+        options.oracle = oracle;
+        options.target_elements = budget;
+        options.seed = o.seed;
+        reset_peak();
+        const double before = status_kib("VmRSS:");
+        const auto start = std::chrono::steady_clock::now();
+        Solution s = solve(scene, caster, options);
+        Row row;
+        row.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        row.peak_bytes = 1024 * (status_kib("VmHWM:") - before);
+        row.method = method;
+        row.oracle = oracle;
+        row.budget = budget;
+        row.stats = s.stats;
+        row.rays_per_second = rays_per_second(s.stats);
+        row.error = solution_error(leaves_grid(scene, s), reference);
+        rows.push_back(row);
       }
-      SolveOptions options;
-      options.oracle = oracle;
-      options.target_elements = budget;
-      options.seed = o.seed;
-      reset_peak();
-      const double before = status_kib("VmRSS:");
-      const auto start = std::chrono::steady_clock::now();
-      Solution s = solve(scene, caster, options);
-      Row row;
-      row.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      row.peak_bytes = 1024 * (status_kib("VmHWM:") - before);
-      row.oracle = oracle;
-      row.budget = budget;
-      row.stats = s.stats;
-      row.rays_per_second = s.stats.refine_seconds > 0 ? s.stats.rays / s.stats.refine_seconds : 0;
-      row.error = solution_error(leaves_grid(scene, s), reference);
-      rows.push_back(row);
-    }
   if (terminal) std::cerr << "\r\033[K";
 
   std::ostringstream csv, md;
-  csv << "oracle,budget,leaves,links,rays,refine_seconds,solve_seconds,search_seconds,wall_seconds,peak_bytes,"
+  csv << "method,oracle,budget,leaves,links,rays,radiosity_rays,refine_seconds,solve_seconds,search_seconds,wall_"
+         "seconds,peak_bytes,"
          "memory_budget_bytes,rays_per_second,raw_rays_per_second,rms_flat,rms_gouraud,bias\n";
-  md << "| oracle | budget | leaves | links | rays | refine + solve s | wall s | peak MiB (budget) | rays/s vs raw | "
-        "RMS flat | RMS Gouraud | bias |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  md << "| method | oracle | budget | leaves | links | rays | refine + solve s | wall s | peak MiB (budget) | rays/s "
+        "vs raw | "
+        "RMS flat | RMS Gouraud | bias |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   nlohmann::json json;
   json["machine"] = {{"threads", threads}, {"hardware_concurrency", std::thread::hardware_concurrency()}};
   json["seed"] = o.seed;
@@ -192,17 +258,20 @@ void run_bench(BenchOptions o) {
   json["raw_rays_per_second"] = raw;
   for (const Row& r : rows) {
     const SolveStats& s = r.stats;
-    const double memory_budget = memory_budget_bytes(s);
-    csv << r.oracle << "," << r.budget << "," << s.leaves << "," << s.links << "," << s.rays << "," << s.refine_seconds
-        << "," << s.solve_seconds << "," << s.search_seconds << "," << r.wall_seconds << "," << r.peak_bytes << ","
-        << memory_budget << "," << r.rays_per_second << "," << raw << "," << r.error.flat.rms << ","
-        << r.error.gouraud.rms << "," << r.error.flat.bias << "\n";
-    md << std::fixed << "| " << r.oracle << " | " << r.budget << " | " << s.leaves << " | " << s.links << " | "
-       << s.rays << " | " << std::setprecision(3) << compute_seconds(r) << " | " << std::setprecision(1)
-       << r.wall_seconds << " | " << r.peak_bytes / 1048576 << " (" << memory_budget / 1048576 << ") | "
-       << std::setprecision(0) << 100 * r.rays_per_second / raw << "% | " << std::setprecision(2)
+    const double memory_budget = memory_budget_bytes(r);
+    csv << r.method << "," << r.oracle << "," << r.budget << "," << s.leaves << "," << s.links << "," << s.rays << ","
+        << s.radiosity_rays << "," << s.refine_seconds << "," << s.solve_seconds << "," << s.search_seconds << ","
+        << r.wall_seconds << "," << r.peak_bytes << "," << memory_budget << "," << r.rays_per_second << "," << raw
+        << "," << r.error.flat.rms << "," << r.error.gouraud.rms << "," << r.error.flat.bias << "\n";
+    md << std::fixed << "| " << r.method << " | " << r.oracle << " | " << r.budget << " | " << s.leaves << " | "
+       << s.links << " | " << s.rays << " | " << std::setprecision(3) << compute_seconds(r) << " | "
+       << std::setprecision(1) << r.wall_seconds << " | " << r.peak_bytes / 1048576 << " (" << memory_budget / 1048576
+       << ") | " << std::setprecision(0) << 100 * r.rays_per_second / raw << "% | " << std::setprecision(2)
        << 100 * r.error.flat.rms << "% | " << 100 * r.error.gouraud.rms << "% | " << 100 * r.error.flat.bias << "% |\n";
-    json["runs"].push_back({{"oracle", r.oracle},
+    json["runs"].push_back({{"method", r.method},
+                            {"oracle", r.oracle},
+                            {"radiosity_rays", s.radiosity_rays},
+                            {"elements", s.elements},
                             {"budget", r.budget},
                             {"leaves", s.leaves},
                             {"links", s.links},
@@ -220,6 +289,8 @@ void run_bench(BenchOptions o) {
   }
   md << "\nRaw Embree rate on this scene: " << std::setprecision(1) << raw / 1e6 << " M segments/s with " << threads
      << " threads.\n";
+  if (std::find(o.methods.begin(), o.methods.end(), "hmcr") != o.methods.end())
+    md << hmcr_targets(rows, scene, caster, o, threads);
   const double bench_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - bench_start).count();
   md << targets(rows, raw, bench_seconds);
   json["bench_seconds"] = bench_seconds;
@@ -227,16 +298,17 @@ void run_bench(BenchOptions o) {
   write_atomically(dir / "bench.md", [&](const fs::path& tmp) { std::ofstream(tmp) << md.str(); });
   write_atomically(dir / "bench.json", [&](const fs::path& tmp) { std::ofstream(tmp) << json.dump(2) << "\n"; });
 
-  // Error against cost: classic oracles dashed, their information-theory counterparts solid.
+  // Error against cost: link HR dashed, hierarchical Monte Carlo radiosity solid.
   auto series = [&](auto x_of) {
     std::vector<PlotSeries> all;
-    for (const std::string& oracle : o.oracles) {
-      PlotSeries line{oracle, {}, {}, classic(oracle)};
-      for (const Row& r : rows)
-        if (r.oracle == oracle && r.error.gouraud.rms > 0)
-          line.x.push_back(x_of(r)), line.y.push_back(r.error.gouraud.rms);
-      all.push_back(line);
-    }
+    for (const std::string& method : o.methods)
+      for (const std::string& oracle : o.oracles) {
+        PlotSeries line{method == "hr" ? oracle : oracle + " (hmcr)", {}, {}, method == "hr"};
+        for (const Row& r : rows)
+          if (r.method == method && r.oracle == oracle && r.error.gouraud.rms > 0)
+            line.x.push_back(x_of(r)), line.y.push_back(r.error.gouraud.rms);
+        all.push_back(line);
+      }
     return all;
   };
   write_line_plot(series(compute_seconds),
@@ -257,6 +329,12 @@ void add_bench_command(CLI::App& app) {
   cmd->add_option("scene", o->scene, "Scene file or embedded scene name")->capture_default_str();
   cmd->add_option("--oracles", o->oracles, "Oracles, comma separated, or all (the uniform baseline is added)")
       ->delimiter(',')
+      ->capture_default_str();
+  cmd->add_option("--methods", o->methods, "Solvers, comma separated (hr, hmcr)")
+      ->delimiter(',')
+      ->capture_default_str();
+  cmd->add_option("--rays-per-leaf", o->rays_per_leaf, "hmcr: radiosity rays per leaf of the budget")
+      ->check(CLI::PositiveNumber)
       ->capture_default_str();
   cmd->add_option("--elements", o->elements, "Leaf budgets, comma separated")->delimiter(',')->capture_default_str();
   cmd->add_option("--reference-points", o->reference_points, "Reference points")->capture_default_str();

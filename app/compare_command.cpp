@@ -28,6 +28,8 @@ struct CompareCommandOptions {
   std::vector<std::string> oracles = {"tp", "ks", "rs", "ti", "is", "mi"};
   int target_elements = 5000, threads = 0, panel = 480;
   std::uint64_t seed = 1;
+  std::string method = "hr";
+  std::uint64_t rays = 268500;
 };
 
 struct Entry {
@@ -67,10 +69,12 @@ void run_compare(const CompareCommandOptions& o) {
   std::vector<CollectionEntry> bundle;
   for (const std::string& oracle : paper_order(o.oracles)) {
     SolveOptions options;
+    options.method = o.method;
+    options.rays = o.rays;
     options.oracle = oracle;
     options.target_elements = o.target_elements;
     options.seed = o.seed;
-    std::cerr << "hrad compare: " << oracle << "\n";
+    std::cerr << "hrad compare: " << o.method << " " << oracle << "\n";
     Solution s = solve(scene, caster, options);
     const fs::path file = oracle + ".vtu";
     VtuOptions vtu;
@@ -144,6 +148,12 @@ void add_compare_command(CLI::App& app) {
   cmd->add_option("--oracles", o->oracles, "Oracles, comma separated")
       ->delimiter(',')
       ->check(CLI::IsMember(oracle_names()))
+      ->capture_default_str();
+  cmd->add_option("--method", o->method, "hr: link hierarchical radiosity; hmcr: hierarchical Monte Carlo radiosity")
+      ->check(CLI::IsMember(method_names()))
+      ->capture_default_str();
+  cmd->add_option("--rays", o->rays, "hmcr: radiosity rays per solution (the paper: 268,500)")
+      ->check(CLI::PositiveNumber)
       ->capture_default_str();
   cmd->add_option("--target-elements", o->target_elements, "Leaves per solution (within 3%)")
       ->check(CLI::PositiveNumber)

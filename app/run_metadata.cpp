@@ -18,6 +18,7 @@ std::vector<std::pair<std::string, std::string>> run_metadata(const RunDescripti
       {"scene", run.scene},
       {"scene_sha256", run.scene_sha256},
       {"hrad_version", HRAD_VERSION},
+      {"method", s.method},
       {"oracle", s.oracle},
       {"epsilon", str(s.eps)},
       {"samples", str(run.options.samples)},
@@ -43,6 +44,17 @@ std::vector<std::pair<std::string, std::string>> run_metadata(const RunDescripti
       {"I_v", str(s.continuous_mi)},
       {"I_v_standard_error", str(s.continuous_mi_error)},
       {"delta", str(s.delta)}};
+  if (s.method == "hmcr") {
+    m.push_back({"radiosity_rays", str(s.radiosity_rays)});
+    m.push_back({"ray_budget", str(run.options.rays)});
+    m.push_back({"oracle_lines", str(s.oracle_lines)});
+    m.push_back({"iterations", str(s.iterations)});
+    m.push_back({"incremental_iterations", str(s.incremental_iterations)});
+    m.push_back({"regular_iterations", str(s.regular_iterations)});
+    m.push_back({"pairs_evaluated", str(s.pairs_evaluated)});
+    m.push_back({"stratified", run.options.stratified ? "yes" : "no"});
+    m.push_back({"deposit", run.options.deposit});
+  }
   if (run.camera) {
     m.push_back({"camera_eye", vec(run.camera->eye)});
     m.push_back({"camera_direction", vec(run.camera->direction)});

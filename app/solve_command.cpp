@@ -84,11 +84,24 @@ void run_solve(const SolveCommandOptions& o) {
 
 void add_solve_command(CLI::App& app) {
   auto o = std::make_shared<SolveCommandOptions>();
-  CLI::App* cmd = app.add_subcommand("solve", "Hierarchical radiosity with a refinement oracle");
+  CLI::App* cmd = app.add_subcommand("solve", "Hierarchical radiosity (link or Monte Carlo) with a refinement oracle");
   std::vector<std::string> oracles = oracle_names();
   oracles.push_back("uniform");
   oracles.push_back("none");
   cmd->add_option("scene", o->scene, "Scene file or embedded scene name")->capture_default_str();
+  cmd->add_option("--method", o->solve.method,
+                  "hr: link hierarchical radiosity; hmcr: hierarchical Monte Carlo radiosity (no links, a ray budget)")
+      ->check(CLI::IsMember(method_names()))
+      ->capture_default_str();
+  cmd->add_option("--rays", o->solve.rays, "hmcr: radiosity rays (the paper: 268,500)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_flag("!--no-stratification", o->solve.stratified,
+                "hmcr: independent random rays instead of systematic sources and a lattice per source leaf");
+  cmd->add_option("--deposit", o->solve.deposit,
+                  "hmcr: a ray's power goes to the leaf holding its end, or to the receiver where the oracle accepted")
+      ->check(CLI::IsMember({"leaf", "accepted"}))
+      ->capture_default_str();
   cmd->add_option("--oracle", o->solve.oracle, "Refinement oracle, or a baseline (uniform, none)")
       ->check(CLI::IsMember(oracles))
       ->capture_default_str();

@@ -26,7 +26,11 @@ using PointKey = std::tuple<int, double, double, double>;  // (patch, x, y, z): 
 // The element arrays of docs/output.md, filled one cell at a time.
 class ElementArrays {
  public:
-  explicit ElementArrays(vtkIdType cells) {
+  ElementArrays(vtkIdType cells, bool stochastic) : stochastic_(stochastic) {
+    stderr_->SetNumberOfTuples(cells);
+    stderr_->SetComponentName(0, "R");
+    stderr_->SetComponentName(1, "G");
+    stderr_->SetComponentName(2, "B");
     for (vtkDoubleArray* a :
          {radiosity_.Get(), luminance_.Get(), emission_.Get(), reflectance_.Get(), area_.Get(), entropy_.Get(),
           mutual_information_.Get(), delta_.Get(), delta_density_.Get(), oracle_.Get()})
@@ -62,6 +66,10 @@ class ElementArrays {
     delta_->SetValue(c, f.delta);
     delta_density_->SetValue(c, f.delta / el.surface.area);
     oracle_->SetValue(c, f.oracle);
+    if (stochastic_) {
+      const Rgb& e_b = s.radiosity_stderr[e];
+      stderr_->SetTuple3(c, e_b.r, e_b.g, e_b.b);
+    }
   }
 
   void add_to(vtkUnstructuredGrid* grid) {
@@ -69,6 +77,7 @@ class ElementArrays {
              radiosity_, luminance_, emission_, reflectance_, area_, level_, patch_id_, element_id_, parent_id_,
              n_links_, entropy_, mutual_information_, delta_, delta_density_, oracle_})
       grid->GetCellData()->AddArray(a);
+    if (stochastic_) grid->GetCellData()->AddArray(stderr_);
   }
 
  private:
@@ -79,6 +88,8 @@ class ElementArrays {
   vtkNew<vtkDoubleArray> delta_ = make_array("delta", 1, 0), delta_density_ = make_array("delta_density", 1, 0);
   vtkNew<vtkDoubleArray> oracle_ = make_array("oracle", 1, 0);
   vtkNew<vtkIntArray> level_, patch_id_, element_id_, parent_id_, n_links_;
+  bool stochastic_;  // hmcr: each element's standard error too
+  vtkNew<vtkDoubleArray> stderr_ = make_array("radiosity_stderr", 3, 0);
 };
 
 std::vector<int> links_per_receiver(const Solution& s) {
@@ -93,7 +104,7 @@ vtkSmartPointer<vtkUnstructuredGrid> elements_grid(const Scene& scene, const Sol
   vtkNew<vtkPoints> points;
   points->SetDataTypeToDouble();
   std::map<PointKey, vtkIdType> point_id;
-  ElementArrays arrays(cells);
+  ElementArrays arrays(cells, !s.radiosity_stderr.empty());
   const std::vector<int> n_links = links_per_receiver(s);
   grid->Allocate(cells);
   for (vtkIdType c = 0; c < cells; ++c) {
@@ -191,7 +202,7 @@ vtkSmartPointer<vtkUnstructuredGrid> leaves_grid(const Scene& scene, const Solut
 
   auto grid = vtkSmartPointer<vtkUnstructuredGrid>::New();
   grid->Allocate(cells);
-  ElementArrays arrays(cells);
+  ElementArrays arrays(cells, !s.radiosity_stderr.empty());
   const std::vector<int> n_links = links_per_receiver(s);
   std::vector<double> weighted(3 * points->GetNumberOfPoints(), 0), weight(points->GetNumberOfPoints(), 0);
   for (vtkIdType c = 0; c < cells; ++c) {

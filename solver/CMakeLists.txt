@@ -1,4 +1,7 @@
-# The solver: scene model, ray casting, form factors, hierarchy and oracles. No VTK, no files.
+# The solver: scene model, ray casting, form factors, hierarchy, oracles and the two methods
+# (hr/: link hierarchical radiosity; hmcr/: hierarchical Monte Carlo radiosity). No VTK, no files.
+# An oracle is one file in oracles/ (see the README), picked up here without a list.
+file(GLOB oracle_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/oracles/*.cpp)
 add_library(solver
   polygon.cpp
   scene.cpp
@@ -7,16 +10,17 @@ add_library(solver
   hierarchy.cpp
   link.cpp
   information.cpp
+  fields.cpp
   oracle.cpp
-  oracles/transported_power.cpp
-  oracles/kernel_smoothness.cpp
-  oracles/received_smoothness.cpp
-  oracles/transported_information.cpp
-  oracles/information_smoothness.cpp
-  oracles/mutual_information.cpp
-  rows.cpp
+  ${oracle_sources}
+  epsilon_search.cpp
   solver.cpp
   reference.cpp
+  hr/refiner.cpp
+  hr/gatherer.cpp
+  hr/rows.cpp
+  hr/link_hr.cpp
+  hmcr/hmcr.cpp
 )
 add_library(hrad::solver ALIAS solver)
 target_include_directories(solver PUBLIC ${PROJECT_SOURCE_DIR})

@@ -34,4 +34,13 @@ int split(Hierarchy& h, int e);
 
 int count_leaves(const Hierarchy& h);
 
+// Splits every patch regularly to the element area that brings the leaf count closest to
+// `leaves` (a patch's count moves in steps of 4), above min_split_area and to max_depth: the
+// uniform baseline's mesh.
+void split_uniformly(Hierarchy& h, int leaves, double min_split_area, int max_depth);
+
+// The child of interior element e that holds point p (in e's plane): the one it is deepest
+// inside, so that a point on a shared edge still finds one.
+int child_containing(const Hierarchy& h, int e, const Vec3& p);
+
 }  // namespace hrad

@@ -134,4 +134,24 @@ void set_transport(Link& link, const LinkSamples& samples, const Surface& receiv
   link.has_transport = true;
 }
 
+namespace {
+LinksByElement group_by(const Hierarchy& h, const std::vector<Link>& links, int Link::*end) {
+  LinksByElement g;
+  g.offset.assign(h.elements.size() + 1, 0);
+  for (const Link& l : links) ++g.offset[l.*end + 1];
+  for (size_t e = 0; e < h.elements.size(); ++e) g.offset[e + 1] += g.offset[e];
+  g.order.resize(links.size());
+  std::vector<int> next(g.offset.begin(), g.offset.end() - 1);
+  for (size_t k = 0; k < links.size(); ++k) g.order[next[links[k].*end]++] = static_cast<int>(k);
+  return g;
+}
+}  // namespace
+
+LinksByElement group_by_receiver(const Hierarchy& h, const std::vector<Link>& links) {
+  return group_by(h, links, &Link::receiver);
+}
+LinksByElement group_by_source(const Hierarchy& h, const std::vector<Link>& links) {
+  return group_by(h, links, &Link::source);
+}
+
 }  // namespace hrad

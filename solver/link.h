@@ -60,4 +60,11 @@ double cheap_form_factor(const Surface& receiver, const Surface& source);
 void set_transport(Link& link, const LinkSamples& samples, const Surface& receiver, const Surface& source,
                    double total_area, FormFactorMethod method, double quadrature_tolerance);
 
+// Links grouped by an end: the links of element e are order[offset[e] .. offset[e + 1]).
+struct LinksByElement {
+  std::vector<int> order, offset;
+};
+LinksByElement group_by_receiver(const Hierarchy& h, const std::vector<Link>& links);
+LinksByElement group_by_source(const Hierarchy& h, const std::vector<Link>& links);
+
 }  // namespace hrad

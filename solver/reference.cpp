@@ -8,6 +8,7 @@
 
 #include "solver/random.h"
 #include "solver/ray_caster.h"
+#include "solver/sampling.h"
 
 namespace hrad {
 
@@ -42,11 +43,8 @@ AreaTable area_table(const Scene& scene, bool emitters_only) {
 }
 
 Vec3 cosine_direction(const Vec3& n, RandomStream& rng) {
-  const double radius = std::sqrt(rng.next()), angle = 2 * std::numbers::pi * rng.next();
-  const Vec3 t = normalize(std::fabs(n.x) > 0.5 ? cross(n, Vec3{0, 1, 0}) : cross(n, Vec3{1, 0, 0}));
-  const Vec3 s = cross(n, t);
-  return t * (radius * std::cos(angle)) + s * (radius * std::sin(angle)) +
-         n * std::sqrt(std::max(0.0, 1 - radius * radius));
+  const double u = rng.next();
+  return cosine_direction(n, u, rng.next());
 }
 
 class PathTracer {

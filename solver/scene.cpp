@@ -119,4 +119,30 @@ std::string describe(const Scene& scene) {
   return s.str();
 }
 
+Scene cut_quads(const Scene& scene, int n) {
+  SceneInput input;
+  input.materials = scene.materials;
+  input.groups = scene.groups;
+  input.camera = scene.camera;
+  for (const Patch& p : scene.patches) {
+    std::vector<Polygon> pieces{p.shape};
+    for (int k = 1; p.shape.count == 4 && k < n; k *= 2) {
+      std::vector<Polygon> finer;
+      for (const Polygon& piece : pieces)
+        for (const Polygon& child : subdivide(piece)) finer.push_back(child);
+      pieces = std::move(finer);
+    }
+    for (const Polygon& piece : pieces) {
+      InputFace face;
+      face.vertices.assign(piece.vertices().begin(), piece.vertices().end());
+      face.material = p.material;
+      face.group = p.group;
+      input.faces.push_back(std::move(face));
+    }
+  }
+  SceneBuildOptions options;
+  options.planarity_tolerance = 1;  // the pieces of a patch are as planar as the patch
+  return build_scene(std::move(input), options);
+}
+
 }  // namespace hrad

@@ -82,6 +82,10 @@ struct SceneError : std::runtime_error {
 
 Scene build_scene(SceneInput input, const SceneBuildOptions& options = {});
 
+// The same scene with every quad patch cut into n x n (n a power of two) by regular
+// subdivision; triangles stay whole. The answer is the same; only the input grows.
+Scene cut_quads(const Scene& scene, int n);
+
 // One line per fact, as `hrad info` prints it.
 std::string describe(const Scene& scene);
 

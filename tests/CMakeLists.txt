@@ -16,6 +16,8 @@ add_executable(hrad_tests
   output_test.cpp
   vis_test.cpp
   reference_test.cpp
+  hmcr_test.cpp
+  oracle_test.cpp
 )
 target_link_libraries(hrad_tests PRIVATE
   hrad::app GTest::gtest GTest::gmock GTest::gtest_main hrad_warnings

@@ -363,6 +363,12 @@ TEST_F(Output, DocumentationNamesEveryArrayWritten) {
   collect(read_vtu(dir.path() / "leaves.vtu"));
   collect(read_vtu(dir.path() / "links.vtu"));
   collect(read_vtu(dir.path() / "hierarchy" / "level_0.vtu"));
+  const fs::path hmcr = dir.path() / "hmcr";
+  r = test::run_hrad({"solve", "--method", "hmcr", "--oracle", "ks", "--eps", "0.05", "--rays", "20000", "--links",
+                      "-o", hmcr.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  collect(read_vtu(hmcr / "leaves.vtu"));
+  collect(read_vtu(hmcr / "links.vtu"));
   for (const std::string& name : written) EXPECT_TRUE(documented.count(name)) << name << " is not in docs/output.md";
   for (const std::string& name : documented) EXPECT_TRUE(written.count(name)) << name << " is documented, not written";
 }

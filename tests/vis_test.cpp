@@ -208,23 +208,24 @@ namespace {
 
 TEST(Bench, WritesTablesAndPlots) {
   test::TempDir dir;
-  auto r = test::run_hrad({"bench", "--oracles", "ks,is", "--elements", "150,3000", "--reference-points", "1000",
-                           "--reference-paths", "64", "--threads", "2", "-o", dir.path().string()});
+  auto r = test::run_hrad({"bench", "--oracles", "ks,is", "--elements", "150,3000", "--rays-per-leaf", "100",
+                           "--reference-points", "1000", "--reference-paths", "64", "--threads", "2", "-o",
+                           dir.path().string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::ifstream csv(dir.path() / "bench.csv");
   std::string header, line;
   std::getline(csv, header);
   EXPECT_THAT(header, HasSubstr("rays_per_second,raw_rays_per_second,rms_flat,rms_gouraud"));
   int rows = 0;
-  std::map<std::string, std::vector<double>> gouraud;  // per oracle, in budget order
+  std::map<std::string, std::vector<double>> gouraud;  // per method and oracle, in budget order
   while (std::getline(csv, line)) {
     ++rows;
     std::vector<std::string> fields;
     std::stringstream in(line);
     for (std::string field; std::getline(in, field, ',');) fields.push_back(field);
-    gouraud[fields.front()].push_back(std::stod(fields[fields.size() - 2]));
+    gouraud[fields[0] + " " + fields[1]].push_back(std::stod(fields[fields.size() - 2]));
   }
-  EXPECT_EQ(rows, 6);  // two oracles and the uniform baseline, at two budgets
+  EXPECT_EQ(rows, 12);  // two methods, two oracles and the uniform baseline, at two budgets
   for (const auto& [oracle, errors] : gouraud) {
     ASSERT_EQ(errors.size(), 2u) << oracle;
     EXPECT_LT(errors[1], errors[0]) << oracle << ": more leaves, less error";
@@ -238,6 +239,10 @@ TEST(Bench, WritesTablesAndPlots) {
   EXPECT_THAT(md, HasSubstr("- uniform at "));
   EXPECT_THAT(md, HasSubstr("The whole bench in under 10 minutes: "));
   EXPECT_THAT(md, HasSubstr("- 1.1% in 19.00 s: "));
+  EXPECT_THAT(md, HasSubstr("- ks (hmcr): "));
+  EXPECT_THAT(md, HasSubstr("## hmcr"));
+  EXPECT_THAT(md, HasSubstr("- 3.9% in 3.1 s (target 0.31 s): "));
+  EXPECT_THAT(md, HasSubstr("The scene with every quad cut 16 x 16 ("));
   for (const char* plot : {"error_vs_time.png", "error_vs_leaves.png"}) {
     auto image = read_png(dir.path() / plot);
     double range[2];

@@ -27,13 +27,6 @@
 
 namespace hrad {
 
-// Links grouped by an end: the links of element e are order[offset[e] .. offset[e + 1]).
-struct LinksByElement {
-  std::vector<int> order, offset;
-};
-LinksByElement group_by_receiver(const Hierarchy& h, const std::vector<Link>& links);
-LinksByElement group_by_source(const Hierarchy& h, const std::vector<Link>& links);
-
 // Factors per leaf and level of its ancestry (the leaf's own level included).
 struct RowScales {
   std::vector<int> first;       // per element: leaf e's factors are at first[e] + level; -1 if interior

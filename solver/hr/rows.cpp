@@ -1,4 +1,4 @@
-#include "solver/rows.h"
+#include "solver/hr/rows.h"
 
 #include <tbb/parallel_for.h>
 
@@ -8,26 +8,6 @@
 #include "solver/form_factor.h"
 
 namespace hrad {
-
-namespace {
-LinksByElement group_by(const Hierarchy& h, const std::vector<Link>& links, int Link::*end) {
-  LinksByElement g;
-  g.offset.assign(h.elements.size() + 1, 0);
-  for (const Link& l : links) ++g.offset[l.*end + 1];
-  for (size_t e = 0; e < h.elements.size(); ++e) g.offset[e + 1] += g.offset[e];
-  g.order.resize(links.size());
-  std::vector<int> next(g.offset.begin(), g.offset.end() - 1);
-  for (size_t k = 0; k < links.size(); ++k) g.order[next[links[k].*end]++] = static_cast<int>(k);
-  return g;
-}
-}  // namespace
-
-LinksByElement group_by_receiver(const Hierarchy& h, const std::vector<Link>& links) {
-  return group_by(h, links, &Link::receiver);
-}
-LinksByElement group_by_source(const Hierarchy& h, const std::vector<Link>& links) {
-  return group_by(h, links, &Link::source);
-}
 
 RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, const LinksByElement& by_receiver,
                      const LinksByElement& by_source, bool correct, double tolerance) {

@@ -1,0 +1,89 @@
+#include "solver/epsilon_search.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "solver/parallel.h"
+
+namespace hrad {
+
+// Leaves fall as epsilon grows, roughly as a power of it. Start where nothing is refined and
+// come down along the power law fitted to the last two trials, at most a decade a step (a trial
+// far below the target gives a poor fit, and a smaller epsilon makes more links per leaf as well
+// as more leaves); then interpolate log(leaves) against log(epsilon) in the bracket. A trial
+// gives up once its leaves pass 1.2 x the target, so that overshooting costs little more than
+// the target does.
+Solution search_epsilon(int target_leaves, double start_eps, const TrialSolve& trial, const Progress& progress,
+                        const PassObserver& on_pass) {
+  const auto start = Clock::now();
+  const double target = target_leaves;
+  const int leaf_limit = static_cast<int>(1.2 * target);
+  double eps = start_eps;
+  struct Trial {
+    double eps, leaves;
+  };
+  std::optional<Trial> above, below, previous;  // leaves above and below the target; the trial before the last
+  // Only the last trial is kept, so that the search needs the memory of one solve; the best is
+  // solved again (deterministically) if it was not the last.
+  std::optional<Solution> last;
+  int best_budget = 0;
+  double best_error = INFINITY, best_eps = eps;
+  auto keep = [&](std::optional<Solution> s, int budget, double error) {
+    const bool better = s && error < best_error;
+    if (better) best_error = error, best_eps = s->stats.eps, best_budget = budget;
+    last = better ? std::move(s) : std::nullopt;
+  };
+  int searches = 0;
+  for (; searches < 40; ++searches) {
+    last.reset();
+    std::optional<Solution> s = trial(eps, 0, leaf_limit, {});
+    const double leaves = s ? s->stats.leaves : leaf_limit;  // at least, when it gave up
+    const double error = std::fabs(leaves - target) / target;
+    if (progress)
+      progress("search " + std::to_string(searches + 1) + ": eps " + std::to_string(eps) + " gives " +
+               (s ? std::to_string(s->stats.leaves) : "over " + std::to_string(leaf_limit)) + " leaves");
+    keep(std::move(s), 0, error);
+    if (error <= 0.03) break;
+    const Trial t{eps, leaves};
+    (leaves > target ? above : below) = t;
+    if (!above) {
+      double decades = 1;
+      if (previous && previous->leaves < leaves) {
+        const double slope = std::log10(leaves / previous->leaves) / std::log10(previous->eps / eps);
+        decades = std::clamp(std::log10(target / leaves) / slope, 0.05, 1.0);
+      }
+      previous = t;
+      eps /= std::pow(10, decades);
+      continue;
+    }
+    if (!below) {
+      eps *= 10;
+      continue;
+    }
+    if (above->eps / below->eps > 0.999) {
+      // The count jumps across the target (ties, a cascade of splits, or radiosity feeding back
+      // between passes): refine with the target as a leaf budget, granted to what asks most, at
+      // an epsilon low enough for the budget to bind.
+      for (double low = above->eps; best_error > 0.03 && searches < 40; low /= 2, ++searches) {
+        last.reset();
+        std::optional<Solution> c = trial(low, target_leaves, 0, {});
+        const int leaves_capped = c->stats.leaves;
+        if (progress)
+          progress("search " + std::to_string(searches + 1) + ": eps " + std::to_string(low) + " with a budget gives " +
+                   std::to_string(leaves_capped) + " leaves");
+        keep(std::move(c), target_leaves, std::fabs(leaves_capped - target) / target);
+      }
+      break;
+    }
+    const double f = (std::log(target) - std::log(below->leaves)) / (std::log(above->leaves) - std::log(below->leaves));
+    eps = std::exp(std::log(below->eps) + std::clamp(f, 0.1, 0.9) * (std::log(above->eps) - std::log(below->eps)));
+  }
+  // Replayed with the observer, if any, for its passes.
+  Solution best = last && !on_pass ? std::move(*last) : *trial(best_eps, best_budget, 0, on_pass);
+  best.stats.searches = searches + 1;
+  best.stats.search_seconds = seconds_since(start);
+  return best;
+}
+
+}  // namespace hrad

@@ -1,0 +1,11 @@
+#pragma once
+// Per-element information fields and the scene's information measures (eqs. 6-8), from the
+// links each element and its ancestors gather from (for hmcr: the pairs its rays accepted).
+
+#include "solver/solution.h"
+
+namespace hrad {
+
+void compute_fields(const Scene& scene, Solution& solution, double eps);
+
+}  // namespace hrad

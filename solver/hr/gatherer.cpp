@@ -1,0 +1,100 @@
+#include "solver/hr/gatherer.h"
+
+#include <tbb/parallel_reduce.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "solver/parallel.h"
+
+namespace hrad {
+
+Gatherer::Gatherer(const Scene& scene, Hierarchy& h, const std::vector<Link>& links, const LinksByElement& by_receiver,
+                   const RowScales& rows)
+    : scene_(scene), h_(h), links_(links), by_receiver_(by_receiver), rows_(rows), sent_(h.elements.size()) {
+  for (size_t e = 0; e < h.elements.size(); ++e) sent_[e] = h.elements[e].radiosity;
+}
+
+Iteration Gatherer::solve(double tolerance, int max_iterations) {
+  Iteration it;
+  for (it.count = 1; it.count <= max_iterations; ++it.count) {
+    gather();
+    auto [change, largest] = tbb::parallel_reduce(
+        tbb::blocked_range<int>(0, h_.patch_count), std::pair<double, double>{0, 0},
+        [&](const tbb::blocked_range<int>& r, std::pair<double, double> acc) {
+          std::vector<int> path;
+          for (int root = r.begin(); root != r.end(); ++root) {
+            auto [rc, rl] = push_pull(root, path);
+            acc = {std::max(acc.first, rc), std::max(acc.second, rl)};
+          }
+          return acc;
+        },
+        [](std::pair<double, double> a, std::pair<double, double> b) {
+          return std::pair<double, double>{std::max(a.first, b.first), std::max(a.second, b.second)};
+        });
+    it.residual = largest > 0 ? change / largest : 0;
+    if (!(it.residual > tolerance)) {
+      it.converged = std::isfinite(it.residual);
+      return it;
+    }
+  }
+  it.count = max_iterations;
+  return it;
+}
+
+Rgb Gatherer::absorbed() const {
+  Rgb sum;
+  for (const Element& el : h_.elements) {
+    if (!el.is_leaf()) continue;
+    const Rgb& rho = scene_.material(scene_.patches[el.surface.patch]).reflectance;
+    sum += (Rgb{1, 1, 1} - rho) * el.irradiance * el.surface.area;
+  }
+  return sum;
+}
+
+void Gatherer::gather() {
+  parallel_for_index(h_.elements.size(), [&](size_t e) {
+    Rgb sum;
+    for (int k = by_receiver_.offset[e]; k < by_receiver_.offset[e + 1]; ++k) {
+      const Link& l = links_[by_receiver_.order[k]];
+      sum += sent_[l.source] * l.form_factor;
+    }
+    h_.elements[e].gathered = sum;
+  });
+}
+
+std::pair<double, double> Gatherer::push_pull(int e, std::vector<int>& path) {
+  Element& el = h_.elements[e];
+  path.resize(el.level);
+  if (el.is_leaf()) {
+    el.irradiance = el.gathered * rows_.receiving(e, el.level);
+    for (int level = 0; level < el.level; ++level)
+      el.irradiance += h_.elements[path[level]].gathered * rows_.receiving(e, level);
+    const Material& m = scene_.material(scene_.patches[el.surface.patch]);
+    const Rgb b = m.emission + m.reflectance * el.irradiance;
+    const Rgb d = b - el.radiosity;
+    el.radiosity = b;
+    sent_[e] = b * rows_.sending(e, el.level);
+    for (int level = 0; level < el.level; ++level) {
+      const int ancestor = path[level];
+      sent_[ancestor] += b * (rows_.sending(e, level) * el.surface.area / h_.elements[ancestor].surface.area);
+    }
+    return {std::max({std::fabs(d.r), std::fabs(d.g), std::fabs(d.b)}), max_channel(b)};
+  }
+  el.irradiance = el.level > 0 ? h_.elements[el.parent].irradiance + el.gathered : el.gathered;
+  sent_[e] = Rgb{};
+  Rgb b;
+  double change = 0, largest = 0, area = 0;
+  const int first = el.first_child;
+  for (int c = first; c < first + 4; ++c) area += h_.elements[c].surface.area;
+  for (int c = first; c < first + 4; ++c) {
+    path.resize(el.level);
+    path.push_back(e);
+    auto [cc, cl] = push_pull(c, path);
+    b += h_.elements[c].radiosity * (h_.elements[c].surface.area / area);
+    change = std::max(change, cc), largest = std::max(largest, cl);
+  }
+  h_.elements[e].radiosity = b;
+  return {change, largest};
+}
+}  // namespace hrad

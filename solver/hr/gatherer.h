@@ -1,0 +1,42 @@
+#pragma once
+// Jacobi iteration of B = E + rho H on a set of links: every element gathers along its links
+// from what the sources send, then each patch's quadtree pushes irradiance down and pulls
+// radiosity up, with the leaves' receiving and sending factors (rows.h).
+
+#include <utility>
+#include <vector>
+
+#include "solver/hr/rows.h"
+
+namespace hrad {
+
+struct Iteration {
+  int count = 0;
+  double residual = 0;
+  bool converged = false;
+};
+
+class Gatherer {
+ public:
+  Gatherer(const Scene& scene, Hierarchy& h, const std::vector<Link>& links, const LinksByElement& by_receiver,
+           const RowScales& rows);
+
+  Iteration solve(double tolerance, int max_iterations);
+  // Power absorbed by the leaves, from the irradiance they gathered (black patches count too).
+  Rgb absorbed() const;
+
+ private:
+  void gather();
+  // Pushes irradiance down and pulls radiosity up through the quadtree below e; path holds e's
+  // ancestors. Returns (largest change, largest B) of the leaves below e, as the max channel.
+  std::pair<double, double> push_pull(int e, std::vector<int>& path);
+
+  const Scene& scene_;
+  Hierarchy& h_;
+  const std::vector<Link>& links_;
+  const LinksByElement& by_receiver_;
+  const RowScales& rows_;
+  std::vector<Rgb> sent_;  // per element, the radiosity its links carry: its leaves' B, weighted by sending factors
+};
+
+}  // namespace hrad

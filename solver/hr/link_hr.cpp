@@ -1,0 +1,111 @@
+#include "solver/hr/link_hr.h"
+
+#include <algorithm>
+
+#include "solver/fields.h"
+#include "solver/hr/gatherer.h"
+#include "solver/hr/refiner.h"
+#include "solver/parallel.h"
+#include "solver/ray_caster.h"
+
+namespace hrad {
+
+namespace {
+
+enum class Correction { none, full, patch_sources };
+
+// Solves the linear system on the current links, with the leaves' row corrections (rows.h).
+void solve_links(const Scene& scene, Solution& s, const SolveOptions& options, Correction correction) {
+  const auto t = Clock::now();
+  SolveStats& st = s.stats;
+  const LinksByElement by_receiver = group_by_receiver(s.hierarchy, s.links);
+  // Only the corrections read the links by source.
+  const LinksByElement by_source =
+      correction == Correction::none ? LinksByElement{} : group_by_source(s.hierarchy, s.links);
+  const RowScales rows = correction == Correction::patch_sources
+                             ? patch_source_scales(s.hierarchy, s.links, by_receiver, by_source)
+                             : row_scales(s.hierarchy, s.links, by_receiver, by_source, correction == Correction::full,
+                                          options.quadrature_tolerance);
+  if (correction != Correction::none) st.correction_seconds = seconds_since(t);
+  Gatherer gatherer(scene, s.hierarchy, s.links, by_receiver, rows);
+  const Iteration it = gatherer.solve(options.tolerance, options.max_iterations);
+  st.solve_seconds += seconds_since(t);
+  st.iterations += it.count;
+  st.residual = it.residual;
+  st.converged = it.converged;
+  st.clamped_rows = rows.clamped;
+  st.rows_corrected = correction != Correction::none;
+  st.absorbed = gatherer.absorbed();
+  st.emitted = scene.emitted_power;
+  st.escaped = st.emitted - st.absorbed;
+}
+
+void complete_stats(const Scene& scene, const RayCaster& caster, Solution& s, std::uint64_t rays_before, double eps) {
+  SolveStats& st = s.stats;
+  st.leaves = count_leaves(s.hierarchy);
+  st.elements = static_cast<int>(s.hierarchy.elements.size());
+  st.links = static_cast<int>(s.links.size());
+  st.rays = caster.rays_cast() - rays_before;
+  compute_fields(scene, s, eps);
+}
+
+}  // namespace
+
+std::optional<Solution> solve_link_hr(const Scene& scene, const RayCaster& caster, const SolveOptions& options,
+                                      double eps, const Progress& progress, const PassObserver& on_pass,
+                                      int leaf_limit) {
+  const auto rays_before = caster.rays_cast();
+  Refiner refiner(scene, caster, options);
+  Solution s;
+  s.hierarchy = make_hierarchy(scene);
+  SolveStats& st = s.stats;
+  st.oracle = options.oracle;
+  st.eps = eps;
+  st.leaf_budget = options.max_leaves;
+
+  if (options.oracle == "uniform") {
+    s.links = refiner.uniform_links(s.hierarchy, options.target_elements > 0 ? options.target_elements : 1000);
+  } else {
+    s.links = refiner.initial_links(s.hierarchy);
+  }
+  for (int pass = 1; pass <= options.max_passes; ++pass) {
+    const auto t = Clock::now();
+    const int refined = refiner.oracle() ? refiner.refine(s.hierarchy, s.links, eps, leaf_limit) : 0;
+    if (refined < 0) return std::nullopt;
+    if (pass > 1 && refined == 0) break;
+    refiner.complete_transport(s.hierarchy, s.links);
+    st.refine_seconds += seconds_since(t);
+    st.passes = pass;
+    if (progress)
+      progress("pass " + std::to_string(pass) + ": " + std::to_string(count_leaves(s.hierarchy)) + " leaves, " +
+               std::to_string(s.links.size()) + " links; solving");
+    solve_links(scene, s, options, Correction::none);
+    if (on_pass) {
+      complete_stats(scene, caster, s, rays_before, eps);
+      on_pass(s);
+    }
+    if (!refiner.oracle()) break;
+  }
+  complete_stats(scene, caster, s, rays_before, eps);
+  return s;
+}
+
+void correct_rows_and_solve(const Scene& scene, Solution& s, const SolveOptions& options, const Progress& progress) {
+  if (!options.correct_rows) return;
+  if (progress) progress("correcting rows and solving again");
+  // The uniform baseline's receivers are leaves, its sources whole patches: its rows need no
+  // correction, and its sending one has a shortcut (the full one would cost leaves x links).
+  solve_links(scene, s, options, options.oracle == "uniform" ? Correction::patch_sources : Correction::full);
+}
+
+double largest_initial_oracle(const Scene& scene, const RayCaster& caster, const SolveOptions& options) {
+  Refiner refiner(scene, caster, options);
+  Hierarchy h = make_hierarchy(scene);
+  double largest = 0;
+  for (const Link& l : refiner.initial_links(h))
+    largest = std::max(
+        largest, l.oracle_factor * max_channel(refiner.reflectance(h, l.receiver) * h.elements[l.source].radiosity));
+  return largest;
+}
+
+}  // namespace hrad

@@ -1,0 +1,150 @@
+#include "solver/hr/refiner.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numeric>
+
+#include "solver/parallel.h"
+#include "solver/ray_caster.h"
+
+namespace hrad {
+
+Refiner::Refiner(const Scene& scene, const RayCaster& caster, const SolveOptions& options)
+    : scene_(scene),
+      caster_(caster),
+      options_(options),
+      total_area_(scene.total_area),
+      min_split_area_(options.min_area * scene.total_area) {
+  if (options.oracle != "uniform" && options.oracle != "none") oracle_ = make_oracle(options.oracle, options.samples);
+}
+
+Link Refiner::make_link(const Hierarchy& h, int receiver, int source) const {
+  Link link;
+  link.receiver = receiver;
+  link.source = source;
+  if (!oracle_) return link;
+  const Surface& r = h.elements[receiver].surface;
+  const Surface& s = h.elements[source].surface;
+  const OracleSampling sampling = oracle_->sampling();
+  LinkSamples samples;
+  if (sampling.points > 0)
+    samples = sample_link(r, receiver, s, source, sampling.points, sampling.lines_per_point, options_.seed, caster_);
+  link.oracle_factor = oracle_->geometric_factor({r, s, total_area_, samples});
+  if (sampling.points > 0)
+    set_transport(link, samples, r, s, total_area_, options_.form_factor, options_.quadrature_tolerance);
+  return link;
+}
+
+void Refiner::ensure_transport(const Hierarchy& h, Link& link) const {
+  if (link.has_transport) return;
+  const Surface& r = h.elements[link.receiver].surface;
+  const Surface& s = h.elements[link.source].surface;
+  LinkSamples samples =
+      sample_link(r, link.receiver, s, link.source, options_.transport_samples, 1, options_.seed, caster_);
+  set_transport(link, samples, r, s, total_area_, options_.form_factor, options_.quadrature_tolerance);
+}
+
+int Refiner::element_to_split(const Hierarchy& h, const Link& link, double eps) const {
+  if (link.oracle < eps) return -1;
+  const Element& r = h.elements[link.receiver];
+  const Element& s = h.elements[link.source];
+  const bool receiver_first = r.surface.area >= s.surface.area;
+  const int first = receiver_first ? link.receiver : link.source;
+  const int second = receiver_first ? link.source : link.receiver;
+  if (splittable(h.elements[first])) return first;
+  if (splittable(h.elements[second])) return second;
+  return -1;
+}
+
+std::vector<Link> Refiner::initial_links(const Hierarchy& h) const {
+  std::vector<std::pair<int, int>> pairs;
+  for (int i = 0; i < h.patch_count; ++i)
+    for (int j = 0; j < h.patch_count; ++j)
+      if (can_interact(h.elements[i].surface, h.elements[j].surface)) pairs.emplace_back(i, j);
+  std::vector<Link> links(pairs.size());
+  parallel_for_index(pairs.size(), [&](size_t k) { links[k] = make_link(h, pairs[k].first, pairs[k].second); });
+  return links;
+}
+
+int Refiner::refine(Hierarchy& h, std::vector<Link>& links, double eps, int leaf_limit) const {
+  int refined = 0, leaves = count_leaves(h);
+  // The radiosities do not change within a pass, so a link that does not ask now never will
+  // (nor will one the budget refused, as the budget only fills): only new links are looked at again.
+  std::vector<int> active(links.size());
+  std::iota(active.begin(), active.end(), 0);
+  constexpr int replaced = -1;  // receiver of a link whose children replace it
+  while (!active.empty()) {
+    std::vector<int> split_of(active.size());
+    parallel_for_index(active.size(), [&](size_t a) {
+      Link& l = links[active[a]];
+      l.oracle = l.oracle_factor * max_channel(reflectance(h, l.receiver) * h.elements[l.source].radiosity);
+      split_of[a] = element_to_split(h, l, eps);
+    });
+    std::vector<int> asking;
+    for (size_t a = 0; a < active.size(); ++a)
+      if (split_of[a] >= 0) asking.push_back(static_cast<int>(a));
+    if (options_.max_leaves > 0)
+      std::stable_sort(asking.begin(), asking.end(),
+                       [&](int a, int b) { return links[active[a]].oracle > links[active[b]].oracle; });
+    // Split serially, in link order or by the budget's order, so that ids do not depend on threads.
+    std::vector<int> granted;
+    for (int a : asking) {
+      const int e = split_of[a];
+      if (h.elements[e].is_leaf()) {
+        if (options_.max_leaves > 0 && leaves + 3 > options_.max_leaves) continue;
+        split(h, e);
+        leaves += 3;
+        if (leaf_limit > 0 && leaves > leaf_limit) return -1;
+      }
+      granted.push_back(a);
+    }
+    if (granted.empty()) break;
+    refined += static_cast<int>(granted.size());
+
+    // The children of each granted link that can interact, appended in the granted order.
+    struct Children {
+      std::array<std::pair<int, int>, 4> pairs;
+      int count = 0;
+    };
+    std::vector<Children> children(granted.size());
+    parallel_for_index(granted.size(), [&](size_t g) {
+      const int e = split_of[granted[g]];
+      const Link& l = links[active[granted[g]]];
+      for (int c = h.elements[e].first_child; c < h.elements[e].first_child + 4; ++c) {
+        const int r = e == l.receiver ? c : l.receiver, s = e == l.source ? c : l.source;
+        if (can_interact(h.elements[r].surface, h.elements[s].surface)) children[g].pairs[children[g].count++] = {r, s};
+      }
+    });
+    std::vector<size_t> first(granted.size() + 1, links.size());
+    for (size_t g = 0; g < granted.size(); ++g) first[g + 1] = first[g] + children[g].count;
+    for (int a : granted) links[active[a]].receiver = replaced;
+    links.resize(first.back());
+    parallel_for_index(granted.size(), [&](size_t g) {
+      for (int c = 0; c < children[g].count; ++c)
+        links[first[g] + c] = make_link(h, children[g].pairs[c].first, children[g].pairs[c].second);
+    });
+    active.resize(first.back() - first.front());
+    std::iota(active.begin(), active.end(), static_cast<int>(first.front()));
+  }
+  std::erase_if(links, [](const Link& l) { return l.receiver == replaced; });
+  return refined;
+}
+
+std::vector<Link> Refiner::uniform_links(Hierarchy& h, int leaves) const {
+  split_uniformly(h, leaves, min_split_area_, options_.max_depth);
+  std::vector<std::pair<int, int>> pairs;
+  for (int r = 0; r < static_cast<int>(h.elements.size()); ++r) {
+    if (!h.elements[r].is_leaf()) continue;
+    for (int s = 0; s < h.patch_count; ++s)
+      if (can_interact(h.elements[r].surface, h.elements[s].surface)) pairs.emplace_back(r, s);
+  }
+  std::vector<Link> links(pairs.size());
+  parallel_for_index(pairs.size(), [&](size_t k) { links[k] = make_link(h, pairs[k].first, pairs[k].second); });
+  return links;
+}
+
+void Refiner::complete_transport(const Hierarchy& h, std::vector<Link>& links) const {
+  parallel_for_index(links.size(), [&](size_t k) { ensure_transport(h, links[k]); });
+}
+}  // namespace hrad

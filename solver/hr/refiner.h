@@ -1,0 +1,55 @@
+#pragma once
+// Link refinement of link hierarchical radiosity: the initial links between patches, the
+// oracle-driven splitting of links, and the uniform baseline's regular mesh.
+
+#include <memory>
+#include <vector>
+
+#include "solver/oracle.h"
+#include "solver/solution.h"
+
+namespace hrad {
+
+class RayCaster;
+
+class Refiner {
+ public:
+  Refiner(const Scene& scene, const RayCaster& caster, const SolveOptions& options);
+
+  const Oracle* oracle() const { return oracle_.get(); }
+  const Rgb& reflectance(const Hierarchy& h, int e) const {
+    return scene_.material(scene_.patches[h.elements[e].surface.patch]).reflectance;
+  }
+
+  // A new link with its oracle factor; its transport too when the oracle's lines provide it.
+  Link make_link(const Hierarchy& h, int receiver, int source) const;
+  // Computes a link's form factor and information from transport_samples lines, if not yet done.
+  void ensure_transport(const Hierarchy& h, Link& link) const;
+  void complete_transport(const Hierarchy& h, std::vector<Link>& links) const;
+
+  // Every pair of patches that can interact.
+  std::vector<Link> initial_links(const Hierarchy& h) const;
+
+  // Refines with the current radiosities until no link asks for more; returns the links refined,
+  // or -1 as soon as the leaves exceed leaf_limit (> 0), leaving h and links mid-refinement.
+  // With a leaf budget (max_leaves > 0) the links that ask most are granted first.
+  int refine(Hierarchy& h, std::vector<Link>& links, double eps, int leaf_limit = 0) const;
+
+  // The uniform baseline: every patch split regularly to the element area that brings the leaf
+  // count closest to `leaves` (a patch's count moves in steps of 4), every leaf gathering from
+  // every patch (Cohen's substructuring), no oracle.
+  std::vector<Link> uniform_links(Hierarchy& h, int leaves) const;
+
+ private:
+  bool splittable(const Element& e) const { return e.surface.area > min_split_area_ && e.level < options_.max_depth; }
+  // Which element of the link to split (-1: none), given its current oracle value.
+  int element_to_split(const Hierarchy& h, const Link& link, double eps) const;
+
+  const Scene& scene_;
+  const RayCaster& caster_;
+  const SolveOptions& options_;
+  std::unique_ptr<Oracle> oracle_;
+  double total_area_, min_split_area_;
+};
+
+}  // namespace hrad

@@ -1,0 +1,95 @@
+#pragma once
+// What both solvers take and give: options, statistics, and the solution (hierarchy, links for
+// link HR, per-element fields, and for the stochastic method each leaf's standard error).
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "solver/link.h"
+
+namespace hrad {
+
+struct SolveOptions {
+  std::string method = "hr";           // hr: link hierarchical radiosity; hmcr: hierarchical Monte Carlo radiosity
+  std::string oracle = "mi";           // tp ks rs ti is mi, or the baselines uniform and none
+  double eps = 0;                      // refine while the oracle's value >= eps (ignored with target_elements)
+  int target_elements = 0;             // > 0: search epsilon for this many leaves, within 3%
+  int max_leaves = 0;                  // > 0: a leaf budget, granted to the links (rays) whose oracle asks most
+  int samples = 0;                     // oracle lines; 0: the paper's counts
+  int transport_samples = 10;          // lines per link where the oracle casts none (TP, TI, baselines)
+  double quadrature_tolerance = 1e-2;  // of the adaptive cubature of unoccluded form factors
+  // Exact inner integral by default: it stays bounded next to shared edges, where point pairs
+  // have infinite variance (see the README for the measurement).
+  FormFactorMethod form_factor = FormFactorMethod::point_to_polygon;
+  bool correct_rows = true;  // hr: finally, correct each leaf's row and column (rows.h) and solve again
+  double min_area = 1e-5;    // no element below this fraction of A_T is split
+  int max_depth = 12;
+  std::uint64_t seed = 1;
+  int max_passes = 4;       // hr: refine/solve rounds
+  double tolerance = 1e-6;  // hr: relative change of B between iterations that ends a solve
+  int max_iterations = 2000;
+  int information_samples = 200000;  // rays for the estimate of I_v
+  std::uint64_t rays = 268500;       // hmcr: the radiosity ray budget (the paper's)
+  // hmcr: systematic sampling of the sources and a randomly shifted lattice of origins and
+  // directions per source leaf; false: every ray independent (for measuring what that buys)
+  bool stratified = true;
+  // hmcr: where a ray's power goes. "leaf": the leaf that holds its end point, so that every
+  // leaf's estimate is unbiased; "accepted": the receiver element where the oracle accepted the
+  // pair (Bekaert et al.), which smooths the noise but biases the leaves below a coarse
+  // receiver by the hierarchical approximation (README: measured).
+  std::string deposit = "leaf";
+};
+
+struct SolveStats {
+  std::string method = "hr";
+  std::string oracle;
+  double eps = 0;
+  int leaves = 0, elements = 0, links = 0;
+  int passes = 0, iterations = 0, searches = 0;
+  int leaf_budget = 0;               // the max_leaves refinement ran under, 0 if none
+  std::uint64_t rays = 0;            // every ray cast: radiosity rays, oracle lines and visibility
+  std::uint64_t radiosity_rays = 0;  // hmcr: rays that carried power (the paper's budget counts these)
+  std::uint64_t oracle_lines = 0;    // hmcr: visibility rays of the oracles' lines
+  int incremental_iterations = 0, regular_iterations = 0;  // hmcr
+  std::uint64_t pairs_evaluated = 0;                       // hmcr: oracle evaluations (cache misses)
+  double refine_seconds = 0, solve_seconds = 0, search_seconds = 0;
+  double correction_seconds = 0;  // part of solve_seconds
+  bool rows_corrected = false;
+  double residual = 0;
+  bool converged = false;
+  int clamped_rows = 0;            // leaves whose form factors summed above 1 (Monte Carlo noise), scaled to 1
+  Rgb emitted, absorbed, escaped;  // W
+  double entropy = 0;              // H_dv (6), bits
+  double mutual_information = 0;   // I_dv (7), bits
+  double continuous_mi = 0;        // I_v (8), bits, estimated from the scene (estimate_continuous_mi)
+  double continuous_mi_error = 0;  // its standard error
+  double delta = 0;                // I_v - I_dv, bits
+  double link_delta = 0;           // sum of the links' delta_ij (15), bits
+};
+
+std::string describe(const SolveStats& stats);
+
+// Per element, over the links (hmcr: the accepted pairs) it gathers from, its ancestors' included.
+struct ElementFields {
+  double entropy = 0;             // -sum F_ij log F_ij, bits
+  double mutual_information = 0;  // sum of I_ij, each scaled to this element's share of its receiver
+  double delta = 0;               // sum of delta_ij, likewise
+  double oracle = 0;              // largest oracle value / eps; >= 1 asked for refinement
+};
+
+struct Solution {
+  Hierarchy hierarchy;
+  std::vector<Link> links;            // hr; for hmcr, the distinct pairs accepted in the regular iterations
+  std::vector<ElementFields> fields;  // per element
+  std::vector<Rgb> radiosity_stderr;  // hmcr: per element, the standard error of its radiosity; empty for hr
+  SolveStats stats;
+};
+
+using Progress = std::function<void(const std::string& stage)>;
+// Called with the solution after each refine/solve pass (hmcr: each iteration), then once more
+// with the final one; with --target-elements, for the chosen epsilon only.
+using PassObserver = std::function<void(const Solution& solution)>;
+
+}  // namespace hrad
