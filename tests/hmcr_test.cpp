@@ -52,6 +52,15 @@ Scene closed_box() {
   return cut_quads(test::make_scene(faces, true), 2);
 }
 
+// Link HR on the scene's patches as they are: with no occlusion, exact to its quadrature.
+Solution link_hr_without_refinement(const Scene& scene, const RayCaster& caster) {
+  SolveOptions hr;
+  hr.oracle = "none";
+  hr.quadrature_tolerance = 1e-5;
+  hr.information_samples = 1000;
+  return solve(scene, caster, hr);
+}
+
 std::vector<int> leaves_of(const Solution& s) {
   std::vector<int> leaves;
   for (int e = 0; e < static_cast<int>(s.hierarchy.elements.size()); ++e)
@@ -147,11 +156,7 @@ INSTANTIATE_TEST_SUITE_P(Hmcr, EveryHmcrOracle, testing::Values("tp", "ks", "rs"
 TEST(Hmcr, UnbiasedAgainstLinkHrOnAFixedMesh) {
   Scene scene = closed_box();
   RayCaster caster(scene);
-  SolveOptions hr;
-  hr.oracle = "none";
-  hr.quadrature_tolerance = 1e-5;
-  hr.information_samples = 1000;
-  const Solution exact = solve(scene, caster, hr);
+  const Solution exact = link_hr_without_refinement(scene, caster);
   const int patches = static_cast<int>(scene.patches.size());
   const int seeds = 20;
   std::vector<Rgb> mean(patches);
@@ -260,11 +265,7 @@ TEST(Hmcr, StratificationReducesTheError) {
   // over 8 seeds each, on the fixed mesh against link HR.
   Scene scene = closed_box();
   RayCaster caster(scene);
-  SolveOptions hr;
-  hr.oracle = "none";
-  hr.quadrature_tolerance = 1e-5;
-  hr.information_samples = 1000;
-  const Solution exact = solve(scene, caster, hr);
+  const Solution exact = link_hr_without_refinement(scene, caster);
   auto error = [&](bool stratified) {
     double sum = 0;
     for (int seed = 1; seed <= 8; ++seed) {

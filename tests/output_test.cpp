@@ -291,6 +291,31 @@ std::vector<std::map<std::string, std::string>> datasets(const fs::path& path) {
   return result;
 }
 
+// hmcr: one step per iteration, then the final solution, every leaf with its standard error.
+TEST(OutputCommand, HmcrIterationsAsATimeSeries) {
+  test::TempDir dir;
+  auto r = test::run_hrad({"solve", "--method", "hmcr", "--oracle", "mi", "--eps", "0.5", "--rays", "40000",
+                           "--write-passes", "-o", dir.path().string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto steps = datasets(dir.path() / "passes.pvd");
+  std::stringstream text;
+  text << std::ifstream(dir.path() / "summary.txt").rdbuf();
+  const std::string summary = text.str();
+  const auto at = summary.find("iterations      ");
+  ASSERT_NE(at, std::string::npos) << summary;
+  const int iterations = std::stoi(summary.substr(at + 16));
+  EXPECT_EQ(static_cast<int>(steps.size()), iterations + 1) << "one step per iteration and the final one";
+  EXPECT_EQ(steps.back().at("name"), "final");
+  auto leaves = read_vtu(dir.path() / "leaves.vtu");
+  auto* stderr_array = leaves->GetCellData()->GetArray("radiosity_stderr");
+  ASSERT_NE(stderr_array, nullptr);
+  EXPECT_EQ(stderr_array->GetNumberOfComponents(), 3);
+  double range[2];
+  stderr_array->GetRange(range, 1);
+  EXPECT_GT(range[1], 0);
+  EXPECT_THAT(summary, HasSubstr("radiosity rays"));
+}
+
 TEST(OutputCommand, PassesAsATimeSeriesAndAllFilesWithMetadata) {
   test::TempDir dir;
   auto r = test::run_hrad(

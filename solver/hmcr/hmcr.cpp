@@ -111,7 +111,7 @@ class HierarchicalMonteCarlo {
       if (!iterate(++iteration, n, true)) return std::nullopt;
       spent += n;
       ++st.incremental_iterations;
-      report(progress, on_pass, iteration, spent, false, rays_before);
+      report(progress, on_pass, iteration, spent, rays_before);
     }
     // Regular: the total power, the results averaged with weights N_k.
     const std::uint64_t remaining = options_.rays - spent;
@@ -122,7 +122,7 @@ class HierarchicalMonteCarlo {
       if (!iterate(++iteration, n, false)) return std::nullopt;
       spent += n;
       ++st.regular_iterations;
-      report(progress, on_pass, iteration, spent, k + 1 == regular, rays_before);
+      report(progress, on_pass, iteration, spent, rays_before);
     }
     st.iterations = iteration;
     st.passes = iteration;
@@ -426,7 +426,7 @@ class HierarchicalMonteCarlo {
     a.total = el.radiosity;
   }
 
-  void report(const Progress& progress, const PassObserver& on_pass, int iteration, std::uint64_t spent, bool last,
+  void report(const Progress& progress, const PassObserver& on_pass, int iteration, std::uint64_t spent,
               std::uint64_t rays_before) {
     if (progress) {
       constexpr int width = 30;
@@ -436,7 +436,7 @@ class HierarchicalMonteCarlo {
                std::to_string(iteration) + (s_.stats.regular_iterations > 0 ? " (regular)" : " (incremental)") + ", " +
                std::to_string(leaves_) + " leaves");
     }
-    if (on_pass && !last) {
+    if (on_pass) {
       s_.stats.passes = iteration;
       s_.stats.radiosity_rays = spent;
       Solution snapshot = s_;
