@@ -71,7 +71,7 @@ struct SolveStats {
 
 std::string describe(const SolveStats& stats);
 
-// Per element, over the links (hmcr: the accepted pairs) it gathers from, its ancestors' included.
+// Per element, over the links (hmcr: its rays' pairs) it gathers from, its ancestors' included.
 struct ElementFields {
   double entropy = 0;             // -sum F_ij log F_ij, bits
   double mutual_information = 0;  // sum of I_ij, each scaled to this element's share of its receiver
@@ -81,7 +81,7 @@ struct ElementFields {
 
 struct Solution {
   Hierarchy hierarchy;
-  std::vector<Link> links;            // hr; for hmcr, the distinct pairs accepted in the regular iterations
+  std::vector<Link> links;  // hr; hmcr: the distinct (deposit receiver, accepted source) pairs of the last iteration
   std::vector<ElementFields> fields;  // per element
   std::vector<Rgb> radiosity_stderr;  // hmcr: per element, the standard error of its radiosity; empty for hr
   SolveStats stats;

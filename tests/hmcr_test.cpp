@@ -11,7 +11,6 @@
 #include "solver/form_factor.h"
 #include "solver/ray_caster.h"
 #include "solver/solver.h"
-#include "tests/closed_forms.h"
 #include "tests/support.h"
 
 namespace hrad {

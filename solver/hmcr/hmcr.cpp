@@ -1,7 +1,5 @@
 #include "solver/hmcr/hmcr.h"
 
-#include <tbb/combinable.h>
-
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -469,8 +467,11 @@ class HierarchicalMonteCarlo {
       s.radiosity_stderr[e] = {std::sqrt(v.r), std::sqrt(v.g), std::sqrt(v.b)};
     }
     st.absorbed = Rgb{};
-    for (const Element& el : h.elements)
-      if (el.is_leaf()) st.absorbed += (Rgb{1, 1, 1} - reflectance_of(el)) * el.irradiance * el.surface.area;
+    for (std::size_t e = 0; e < h.elements.size(); ++e) {
+      const Element& el = h.elements[e];
+      if (el.is_leaf())
+        st.absorbed += (Rgb{1, 1, 1} - reflectance(static_cast<int>(e))) * el.irradiance * el.surface.area;
+    }
     st.escaped = st.emitted - st.absorbed;
 
     std::sort(pairs_.begin(), pairs_.end());
@@ -496,10 +497,6 @@ class HierarchicalMonteCarlo {
     compute_fields(scene_, s, eps_);
   }
 
-  const Rgb& reflectance_of(const Element& el) const {
-    return scene_.material(scene_.patches[el.surface.patch]).reflectance;
-  }
-
   const Scene& scene_;
   const RayCaster& caster_;
   const SolveOptions& options_;
@@ -513,7 +510,7 @@ class HierarchicalMonteCarlo {
   int leaves_ = 0;
   double regular_weight_ = 0;  // sum of the regular iterations' ray counts
   double ray_power_ = 0;       // this iteration's mean power per ray and channel, W
-  bool record_pairs_ = false;  // in the last iteration: the accepted pairs become the solution's links
+  bool record_pairs_ = false;  // in the last iteration: (deposit receiver, accepted source) become the links
   std::vector<std::pair<int, int>> pairs_;
   std::atomic<std::uint64_t> oracle_lines_{0}, pairs_evaluated_{0};
 };

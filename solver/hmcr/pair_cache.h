@@ -47,8 +47,6 @@ class PairCache {
     entries_[s] = {key, value};
   }
 
-  std::size_t bytes() const { return entries_.size() * sizeof(Entry); }
-
  private:
   static constexpr std::uint64_t empty = ~std::uint64_t{0};
   struct Entry {
