@@ -29,6 +29,7 @@ namespace {
 
 struct BenchOptions {
   std::string scene = default_scene, output = "out/bench";
+  MgfOptions mgf;
   std::vector<std::string> oracles = {"all"};
   std::vector<std::string> methods = {"hr", "hmcr"};
   int rays_per_leaf = 200;  // hmcr's budget at each leaf budget
@@ -199,7 +200,7 @@ void run_bench(BenchOptions o) {
   const int threads = o.threads > 0 ? o.threads : static_cast<int>(std::thread::hardware_concurrency());
   tbb::global_control parallelism(tbb::global_control::max_allowed_parallelism, threads);
   const auto bench_start = std::chrono::steady_clock::now();
-  Scene scene = read_scene(o.scene);
+  Scene scene = read_scene(o.scene, {}, o.mgf);
   RayCaster caster(scene);
   const bool terminal = ::isatty(STDERR_FILENO);
 
@@ -327,6 +328,7 @@ void add_bench_command(CLI::App& app) {
   auto o = std::make_shared<BenchOptions>();
   CLI::App* cmd = app.add_subcommand("bench", "Error against cost for each oracle over leaf budgets");
   cmd->add_option("scene", o->scene, "Scene file or embedded scene name")->capture_default_str();
+  add_scene_options(cmd, o->mgf);
   cmd->add_option("--oracles", o->oracles, "Oracles, comma separated, or all (the uniform baseline is added)")
       ->delimiter(',')
       ->capture_default_str();

@@ -5,7 +5,17 @@
 #include <string>
 #include <vector>
 
+#include "io/mgf_reader.h"
+
 namespace hrad {
+
+// The options of every command that reads a scene.
+inline void add_scene_options(CLI::App* cmd, MgfOptions& mgf) {
+  cmd->add_option("--curve-divisions", mgf.curve_divisions,
+                  "MGF: polygons per quarter circle of sph, cyl, cone, ring and torus (RenderPark's default)")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
+}
 
 void add_info_command(CLI::App& app);
 void add_solve_command(CLI::App& app);

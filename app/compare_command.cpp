@@ -25,11 +25,14 @@ namespace {
 
 struct CompareCommandOptions {
   std::string scene = default_scene, output = "out/compare";
+  MgfOptions mgf;
   std::vector<std::string> oracles = {"tp", "ks", "rs", "ti", "is", "mi"};
   int target_elements = 5000, threads = 0, panel = 480;
   std::uint64_t seed = 1;
   std::string method = "hr";
   std::uint64_t rays = 268500;
+  std::vector<std::string> views;  // empty: every view the scene has
+  std::string deposit = "leaf";
 };
 
 struct Entry {
@@ -49,6 +52,26 @@ std::vector<std::string> paper_order(const std::vector<std::string>& asked) {
   return order;
 }
 
+// The views to draw: those asked for by name, or every view of the scene (its one camera, or
+// none: a view of the bounds).
+std::vector<std::optional<Camera>> chosen_views(const Scene& scene, const std::vector<std::string>& names) {
+  std::vector<std::optional<Camera>> views;
+  for (const std::string& name : names) {
+    auto it = std::find_if(scene.views.begin(), scene.views.end(), [&](const Camera& c) { return c.name == name; });
+    if (it == scene.views.end()) {
+      std::string known;
+      for (const Camera& c : scene.views)
+        if (!c.name.empty()) known += (known.empty() ? "" : ", ") + c.name;
+      throw std::runtime_error("the scene has no view '" + name + "'" +
+                               (known.empty() ? " (it has no named views)" : " (its views: " + known + ")"));
+    }
+    views.push_back(*it);
+  }
+  if (views.empty()) views.assign(scene.views.begin(), scene.views.end());
+  if (views.empty()) views.push_back(std::nullopt);
+  return views;
+}
+
 std::string upper(std::string s) {
   for (char& c : s) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
   return s;
@@ -61,7 +84,8 @@ void run_compare(const CompareCommandOptions& o) {
   const auto x_server = ensure_display();  // before hours of solving, not after
   const int threads = o.threads > 0 ? o.threads : static_cast<int>(std::thread::hardware_concurrency());
   tbb::global_control parallelism(tbb::global_control::max_allowed_parallelism, threads);
-  Scene scene = read_scene(o.scene);
+  Scene scene = read_scene(o.scene, {}, o.mgf);
+  const std::vector<std::optional<Camera>> views = chosen_views(scene, o.views);
   const std::string sha256 = scene_sha256(o.scene);
   RayCaster caster(scene);
 
@@ -71,6 +95,7 @@ void run_compare(const CompareCommandOptions& o) {
     SolveOptions options;
     options.method = o.method;
     options.rays = o.rays;
+    options.deposit = o.deposit;
     options.oracle = oracle;
     options.target_elements = o.target_elements;
     options.seed = o.seed;
@@ -108,16 +133,23 @@ void run_compare(const CompareCommandOptions& o) {
     }
     write_png(tile(panels, 2), dir / name);
   };
-  RenderOptions shaded;
-  shaded.exposure = exposure;
-  figure("compare_shaded.png", shaded);
-  RenderOptions mesh = shaded;
-  mesh.edges = true;
-  figure("compare_mesh.png", mesh);
-  RenderOptions level;
-  level.field = "level";
-  level.range = std::pair<double, double>{0, std::max(1, deepest)};
-  figure("compare_level.png", level);
+  std::vector<std::string> figures;
+  for (const std::optional<Camera>& view : views) {
+    const std::string suffix = view && !view->name.empty() ? "_" + view->name : "";
+    RenderOptions shaded;
+    shaded.exposure = exposure;
+    shaded.camera = view;
+    RenderOptions mesh = shaded;
+    mesh.edges = true;
+    RenderOptions level;
+    level.field = "level";
+    level.range = std::pair<double, double>{0, std::max(1, deepest)};
+    level.camera = view;
+    for (const auto& [kind, options] : {std::pair{"shaded", shaded}, {"mesh", mesh}, {"level", level}}) {
+      figures.push_back(std::string("compare_") + kind + suffix + ".png");
+      figure(figures.back(), options);
+    }
+  }
 
   std::ostringstream csv, md;
   csv << "oracle,leaves,links,rays,refine_seconds,solve_seconds,search_seconds,epsilon\n";
@@ -134,9 +166,9 @@ void run_compare(const CompareCommandOptions& o) {
   write_atomically(dir / "compare.csv", [&](const fs::path& tmp) { std::ofstream(tmp) << csv.str(); });
   write_atomically(dir / "compare.md", [&](const fs::path& tmp) { std::ofstream(tmp) << md.str(); });
   std::cout << md.str();
-  for (const char* f :
-       {"compare.vtm", "compare_shaded.png", "compare_mesh.png", "compare_level.png", "compare.md", "compare.csv"})
-    std::cout << "wrote " << (dir / f).string() << "\n";
+  figures.insert(figures.begin(), "compare.vtm");
+  for (const char* f : {"compare.md", "compare.csv"}) figures.push_back(f);
+  for (const std::string& f : figures) std::cout << "wrote " << (dir / f).string() << "\n";
 }
 
 }  // namespace
@@ -145,6 +177,7 @@ void add_compare_command(CLI::App& app) {
   auto o = std::make_shared<CompareCommandOptions>();
   CLI::App* cmd = app.add_subcommand("compare", "Solve with several oracles at one element count and compare them");
   cmd->add_option("scene", o->scene, "Scene file or embedded scene name")->capture_default_str();
+  add_scene_options(cmd, o->mgf);
   cmd->add_option("--oracles", o->oracles, "Oracles, comma separated")
       ->delimiter(',')
       ->check(CLI::IsMember(oracle_names()))
@@ -155,9 +188,15 @@ void add_compare_command(CLI::App& app) {
   cmd->add_option("--rays", o->rays, "hmcr: radiosity rays per solution (the paper: 268,500)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  cmd->add_option("--deposit", o->deposit,
+                  "hmcr: a ray's power goes to the leaf at its end, or where the oracle accepted")
+      ->check(CLI::IsMember({"leaf", "accepted"}))
+      ->capture_default_str();
   cmd->add_option("--target-elements", o->target_elements, "Leaves per solution (within 3%)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  cmd->add_option("--view", o->views, "Named views to draw, comma separated (default: all the scene's views)")
+      ->delimiter(',');
   cmd->add_option("--panel", o->panel, "Panel size in pixels (square)")
       ->check(CLI::Range(64, 4096))
       ->capture_default_str();

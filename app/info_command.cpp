@@ -1,4 +1,5 @@
 #include <iostream>
+#include <map>
 
 #include "app/commands.h"
 #include "io/atomic_file.h"
@@ -11,6 +12,7 @@ namespace {
 
 struct InfoOptions {
   std::string scene = default_scene;
+  MgfOptions mgf;
   std::string vtu;
   SceneBuildOptions build;
 };
@@ -20,14 +22,20 @@ void run_info(const InfoOptions& options) {
     std::filesystem::path out(options.vtu);
     require_writable_directory(out.has_parent_path() ? out.parent_path() : ".");
   }
-  Scene scene = read_scene(options.scene, options.build);
+  Scene scene = read_scene(options.scene, options.build, options.mgf);
   std::cout << "scene           " << options.scene << "\n" << describe(scene);
-  for (size_t i = 0; i < scene.patches.size(); ++i) {
-    const Patch& p = scene.patches[i];
-    const Material& m = scene.material(p);
-    if (is_black(m.emission)) continue;
-    std::cout << "emitter         patch " << i << " '" << scene.groups[p.group] << "' area " << p.area << ", E = ("
-              << m.emission.r << ", " << m.emission.g << ", " << m.emission.b << ")\n";
+  // Emitters by object and material: a tessellated lamp is hundreds of patches.
+  std::map<std::pair<int, int>, std::pair<int, double>> emitters;  // (group, material) -> (patches, area)
+  for (const Patch& p : scene.patches)
+    if (!is_black(scene.material(p).emission)) {
+      auto& [count, area] = emitters[{p.group, p.material}];
+      ++count, area += p.area;
+    }
+  for (const auto& [key, value] : emitters) {
+    const Rgb& e = scene.materials[key.second].emission;
+    std::cout << "emitter         '" << scene.groups[key.first] << "' material '" << scene.materials[key.second].name
+              << "': " << value.first << " patch(es), area " << value.second << ", E = (" << e.r << ", " << e.g << ", "
+              << e.b << ")\n";
   }
   if (scene.dropped_faces > 0) std::cerr << "hrad: warning: dropped " << scene.dropped_faces << " zero-area face(s)\n";
   if (!options.vtu.empty()) {
@@ -43,6 +51,7 @@ void add_info_command(CLI::App& app) {
   CLI::App* info = app.add_subcommand("info", "Describe a scene: patches, emitters, area, power");
   info->add_option("scene", options->scene, "Scene file (.obj, .ply, .off, .stl, .om) or embedded scene name")
       ->capture_default_str();
+  add_scene_options(info, options->mgf);
   info->add_option("-o,--vtu", options->vtu, "Write the patches as a VTK unstructured grid (.vtu)");
   info->add_option("--planarity-tolerance", options->build.planarity_tolerance,
                    "Split quads whose vertices leave their plane by more than this fraction of the diagonal")

@@ -40,7 +40,7 @@ void run_render(RenderCommandOptions o) {
     if (o.center.empty()) throw std::runtime_error("--eye needs --center");
     const Vec3 eye{o.eye[0], o.eye[1], o.eye[2]}, center{o.center[0], o.center[1], o.center[2]};
     const Vec3 up = o.up.empty() ? Vec3{0, 1, 0} : Vec3{o.up[0], o.up[1], o.up[2]};
-    o.render.camera = Camera{eye, center - eye, up, o.fov > 0 ? o.fov : 40};
+    o.render.camera = Camera{eye, center - eye, up, o.fov > 0 ? o.fov : 40, {}};
   }
   auto leaves = read_leaves(o.input);
   if (o.render.field != "radiosity") field_range(leaves, o.render.field, false);  // fails before any X server

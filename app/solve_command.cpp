@@ -21,6 +21,7 @@ namespace {
 
 struct SolveCommandOptions {
   std::string scene = default_scene;
+  MgfOptions mgf;
   std::string output = "out";
   int threads = 0;
   bool links = false, write_passes = false, ascii = false;
@@ -38,7 +39,7 @@ void run_solve(const SolveCommandOptions& o) {
   const int threads = o.threads > 0 ? o.threads : static_cast<int>(std::thread::hardware_concurrency());
   tbb::global_control parallelism(tbb::global_control::max_allowed_parallelism, threads);
 
-  Scene scene = read_scene(o.scene);
+  Scene scene = read_scene(o.scene, {}, o.mgf);
   const std::string sha256 = scene_sha256(o.scene);
   RayCaster caster(scene);
   const bool terminal = ::isatty(STDERR_FILENO);
@@ -89,6 +90,7 @@ void add_solve_command(CLI::App& app) {
   oracles.push_back("uniform");
   oracles.push_back("none");
   cmd->add_option("scene", o->scene, "Scene file or embedded scene name")->capture_default_str();
+  add_scene_options(cmd, o->mgf);
   cmd->add_option("--method", o->solve.method,
                   "hr: link hierarchical radiosity; hmcr: hierarchical Monte Carlo radiosity (no links, a ray budget)")
       ->check(CLI::IsMember(method_names()))
@@ -126,6 +128,9 @@ void add_solve_command(CLI::App& app) {
   cmd->add_option("--max-depth", o->solve.max_depth, "Deepest level split")->capture_default_str();
   cmd->add_option("--max-passes", o->solve.max_passes, "Refine/solve rounds")
       ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--max-initial-links", o->solve.max_initial_links,
+                  "hr: refuse scenes whose initial links (patch pairs facing each other) pass this")
       ->capture_default_str();
   cmd->add_option("--max-leaves", o->solve.max_leaves, "Leaf budget, granted to the links whose oracle asks most")
       ->check(CLI::NonNegativeNumber);

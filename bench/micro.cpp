@@ -1,9 +1,12 @@
 // Micro-benchmarks (Google Benchmark; not run by ctest): visibility segments per second, an
-// oracle's evaluation per link, and gathering per link, on the embedded Cornell box.
+// oracle's evaluation per link, and gathering per link, on the embedded Cornell box; reading
+// MGF scenes (RenderPark's office from ../shared, target under 1 s with its tessellation).
 //   build/bin/hrad_benchmarks [--benchmark_filter=...]
 
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>
+
+#include <filesystem>
 
 #include "io/scene_reader.h"
 #include "solver/oracle.h"
@@ -82,6 +85,24 @@ void GatherPerLink(benchmark::State& state) {
   state.counters["ns_per_link_iteration"] = 1e9 * seconds / link_iterations;
 }
 BENCHMARK(GatherPerLink)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+// Reading and tessellating an MGF scene into patches, up to the ray caster's scene.
+void ReadMgf(benchmark::State& state, const std::string& path) {
+  if (path != "office" && !std::filesystem::exists(path)) {
+    state.SkipWithError((path + " is not here").c_str());
+    return;
+  }
+  for (auto _ : state) {
+    const Scene scene = read_scene(path);
+    benchmark::DoNotOptimize(scene.patches.data());
+    state.counters["patches"] = static_cast<double>(scene.patches.size());
+  }
+}
+BENCHMARK_CAPTURE(ReadMgf, renderpark_office, std::string(HRAD_SHARED_DIR) + "/scenes/mgf/office/office.mgf")
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(ReadMgf, hospital_ward, std::string(HRAD_SHARED_DIR) + "/scenes/mgf/hospital/main.mgf")
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(ReadMgf, embedded_office, std::string("office"))->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace hrad

@@ -1,6 +1,6 @@
-# Scene input (OBJ+MTL, OpenMesh formats, the embedded scenes of data/) and VTK XML output.
+# Scene input (OBJ+MTL, MGF, OpenMesh formats, the embedded scenes of data/) and VTK XML output.
 file(GLOB embedded_inputs CONFIGURE_DEPENDS
-  ${PROJECT_SOURCE_DIR}/data/*.obj ${PROJECT_SOURCE_DIR}/data/*.mtl ${PROJECT_SOURCE_DIR}/data/*.camera)
+  ${PROJECT_SOURCE_DIR}/data/*.obj ${PROJECT_SOURCE_DIR}/data/*.mtl ${PROJECT_SOURCE_DIR}/data/*.mgf ${PROJECT_SOURCE_DIR}/data/*.camera)
 string(REPLACE ";" "|" embedded_list "${embedded_inputs}")
 set(embedded_source ${CMAKE_CURRENT_BINARY_DIR}/embedded_scenes.cpp)
 add_custom_command(
@@ -13,6 +13,9 @@ add_custom_command(
 
 add_library(io
   obj_reader.cpp
+  mgf_reader.cpp
+  mgf_shapes.cpp
+  cie_color.cpp
   scene_reader.cpp
   atomic_file.cpp
   vtu_writer.cpp

@@ -7,55 +7,13 @@
 #include <vector>
 
 #include "io/input_error.h"
+#include "io/statements.h"
 
 namespace hrad {
 
 namespace {
 
-// One statement: its keyword and arguments, comments stripped.
-struct Line {
-  std::string keyword;
-  std::vector<std::string> args;
-};
-
-Line tokenize(const std::string& text) {
-  std::istringstream in(text.substr(0, text.find('#')));
-  Line line;
-  in >> line.keyword;
-  for (std::string token; in >> token;) line.args.push_back(token);
-  return line;
-}
-
-// Splits a stream into numbered statements, joining lines that end in a backslash.
-template <typename Visit>
-void for_each_line(std::istream& in, Visit visit) {
-  std::string text;
-  int number = 0;
-  while (std::getline(in, text)) {
-    ++number;
-    int first = number;
-    while (!text.empty() && text.back() == '\\') {
-      std::string more;
-      if (!std::getline(in, more)) break;
-      ++number;
-      text.pop_back();
-      text += " " + more;
-    }
-    if (!text.empty() && text.back() == '\r') text.pop_back();
-    Line line = tokenize(text);
-    if (!line.keyword.empty()) visit(line, first);
-  }
-}
-
-double parse_number(const std::string& token, const std::string& file, int line) {
-  double value = 0;
-  auto [end, error] = std::from_chars(token.data(), token.data() + token.size(), value);
-  if (error != std::errc() || end != token.data() + token.size())
-    throw InputError(file, line, "'" + token + "' is not a number");
-  return value;
-}
-
-Rgb parse_color(const Line& line, const std::string& file, int number) {
+Rgb parse_color(const Statement& line, const std::string& file, int number) {
   if (line.args.size() != 1 && line.args.size() != 3)
     throw InputError(file, number,
                      line.keyword + " needs 1 or 3 numbers (r [g b]), got " + std::to_string(line.args.size()));
@@ -73,7 +31,8 @@ bool all_in(const Rgb& c, double low, double high_exclusive) {
 void read_mtl(std::istream& in, const std::string& file, std::vector<Material>& materials,
               std::map<std::string, int>& by_name) {
   int current = -1;  // index: the vector grows
-  for_each_line(in, [&](const Line& line, int number) {
+  for_each_statement(in, '#', true, [&](const Statement& line) {
+    const int number = line.line;
     const std::string origin = file + ":" + std::to_string(number);
     if (line.keyword == "newmtl") {
       if (line.args.size() != 1) throw InputError(file, number, "newmtl needs one name");
@@ -133,7 +92,8 @@ SceneInput read_obj(std::istream& obj, const std::string& name, const MtlOpener&
     return it->second;
   };
 
-  for_each_line(obj, [&](const Line& line, int number) {
+  for_each_statement(obj, '#', true, [&](const Statement& line) {
+    const int number = line.line;
     const auto& k = line.keyword;
     if (k == "v") {
       if (line.args.size() < 3 || line.args.size() > 4)

@@ -9,6 +9,7 @@
 
 #include "io/embedded_scenes.h"
 #include "io/input_error.h"
+#include "io/mgf_reader.h"
 #include "io/obj_reader.h"
 #include "io/sha256.h"
 
@@ -64,9 +65,23 @@ double camera_number(std::istream& in, const std::string& name, int line) {
 
 }  // namespace
 
-Camera read_camera(std::istream& in, const std::string& name) {
-  Camera camera;
-  bool has_eye = false;
+ViewsFile read_views(std::istream& in, const std::string& name) {
+  ViewsFile file;
+  struct Pending {
+    Camera camera;
+    bool has_eye = false;
+    int line = 0;
+  };
+  std::vector<Pending> views;
+  auto check = [&](const Pending& v) {
+    const Camera& c = v.camera;
+    const std::string which = c.name.empty() ? "camera" : "view '" + c.name + "'";
+    if (!v.has_eye) throw InputError(name, v.line, which + " has no eye");
+    if (length(c.direction) == 0 || length(cross(c.direction, c.up)) == 0)
+      throw InputError(name, v.line, which + ": direction is zero or parallel to up");
+    if (!(c.vertical_fov_degrees > 0 && c.vertical_fov_degrees < 180))
+      throw InputError(name, v.line, which + ": fov must be in (0, 180) degrees");
+  };
   std::string text;
   for (int line = 1; std::getline(in, text); ++line) {
     std::istringstream words(text.substr(0, text.find('#')));
@@ -79,54 +94,97 @@ Camera read_camera(std::istream& in, const std::string& name) {
       v.z = camera_number(words, name, line);
       return v;
     };
+    if (key == "view") {
+      Pending next;
+      next.line = line;
+      if (!(words >> next.camera.name)) throw InputError(name, line, "view needs a name");
+      for (const Pending& v : views)
+        if (v.camera.name == next.camera.name) throw InputError(name, line, "view '" + v.camera.name + "' twice");
+      views.push_back(next);
+      continue;
+    }
+    if (key == "scene-sha256") {
+      if (!(words >> file.scene_sha256)) throw InputError(name, line, "scene-sha256 needs a hex digest");
+      continue;
+    }
+    if (views.empty()) views.push_back({{}, false, line});  // keys before any view: the one camera
+    Pending& v = views.back();
     if (key == "eye")
-      camera.eye = vec(), has_eye = true;
+      v.camera.eye = vec(), v.has_eye = true;
     else if (key == "direction")
-      camera.direction = vec();
+      v.camera.direction = vec();
     else if (key == "up")
-      camera.up = vec();
+      v.camera.up = vec();
     else if (key == "fov")
-      camera.vertical_fov_degrees = camera_number(words, name, line);
+      v.camera.vertical_fov_degrees = camera_number(words, name, line);
     else
-      throw InputError(name, line, "unknown camera key '" + key + "' (eye, direction, up, fov)");
+      throw InputError(name, line, "unknown camera key '" + key + "' (view, eye, direction, up, fov, scene-sha256)");
     std::string extra;
     if (words >> extra) throw InputError(name, line, "unexpected '" + extra + "'");
   }
-  if (!has_eye) throw InputError(name, 0, "camera has no eye");
-  if (length(camera.direction) == 0 || length(cross(camera.direction, camera.up)) == 0)
-    throw InputError(name, 0, "camera direction is zero or parallel to up");
-  if (!(camera.vertical_fov_degrees > 0 && camera.vertical_fov_degrees < 180))
-    throw InputError(name, 0, "camera fov must be in (0, 180) degrees");
-  return camera;
+  if (views.empty()) throw InputError(name, 0, "no camera (eye, direction, up, fov)");
+  for (const Pending& v : views) {
+    check(v);
+    file.views.push_back(v.camera);
+  }
+  return file;
 }
 
+Camera read_camera(std::istream& in, const std::string& name) { return read_views(in, name).views.front(); }
+
 namespace {
-bool names_embedded_scene(const fs::path& path) {
-  return !fs::exists(path) && find_embedded_file(path.stem().string() + ".obj") &&
-         (path.extension().empty() || path.extension() == ".obj") && !path.has_parent_path();
+
+// The embedded scene a name stands for ("cornell_box.obj", "office.mgf"), when no file has it.
+const EmbeddedFile* embedded_scene(const fs::path& path) {
+  if (fs::exists(path) || path.has_parent_path()) return nullptr;
+  for (const char* ext : {".obj", ".mgf"})
+    if (path.extension().empty() || path.extension() == ext)
+      if (const EmbeddedFile* f = find_embedded_file(path.stem().string() + ext)) return f;
+  return nullptr;
 }
+
+// The views kept in data/ for a scene kept elsewhere (RenderPark's office), found by the
+// scene file's digest.
+std::vector<Camera> embedded_views_for(const std::string& sha256) {
+  for (const EmbeddedFile& f : embedded_files()) {
+    if (!f.name.ends_with(".camera")) continue;
+    std::istringstream in{std::string(f.text)};
+    ViewsFile views = read_views(in, std::string(f.name) + " (embedded)");
+    if (views.scene_sha256 == sha256) return views.views;
+  }
+  return {};
+}
+
 }  // namespace
 
 std::string scene_sha256(const std::string& path_or_name) {
-  const fs::path path(path_or_name);
-  if (names_embedded_scene(path)) return sha256_hex(find_embedded_file(path.stem().string() + ".obj")->text);
-  return sha256_hex_of_file(path);
+  if (const EmbeddedFile* f = embedded_scene(path_or_name)) return sha256_hex(f->text);
+  return sha256_hex_of_file(path_or_name);
 }
 
-Scene read_scene(const std::string& path_or_name, const SceneBuildOptions& options) {
+Scene read_scene(const std::string& path_or_name, const SceneBuildOptions& options, const MgfOptions& mgf) {
   fs::path path(path_or_name);
-  const bool embedded = names_embedded_scene(path);
-  const std::string stem = path.stem().string();
-  const std::string shown = embedded ? stem + ".obj (embedded)" : path.string();
+  const EmbeddedFile* embedded = embedded_scene(path);
+  const std::string shown = embedded ? std::string(embedded->name) + " (embedded)" : path.string();
 
   SceneInput input;
   std::unique_ptr<std::istream> camera_in;
   std::string camera_name;
   if (embedded) {
-    auto obj = open_embedded(stem + ".obj");
-    input = read_obj(*obj, shown, [](const std::string& mtl) {
-      return MtlSource{open_embedded(mtl), mtl + " (embedded)"};
-    });
+    const std::string stem = path.stem().string();
+    if (std::string_view(embedded->name).ends_with(".mgf")) {
+      input = read_mgf(
+          std::string(embedded->name),
+          [](const std::string& name) {
+            return MgfSource{open_embedded(name), name + " (embedded)"};
+          },
+          mgf);
+    } else {
+      auto obj = open_embedded(std::string(embedded->name));
+      input = read_obj(*obj, shown, [](const std::string& mtl) {
+        return MtlSource{open_embedded(mtl), mtl + " (embedded)"};
+      });
+    }
     camera_in = open_embedded(stem + ".camera");
     camera_name = stem + ".camera (embedded)";
   } else {
@@ -140,16 +198,26 @@ Scene read_scene(const std::string& path_or_name, const SceneBuildOptions& optio
       input = read_obj(*obj, shown, [&](const std::string& mtl) {
         return MtlSource{open_file(dir / mtl), (dir / mtl).string()};
       });
+    } else if (ext == ".mgf") {
+      input = read_mgf(
+          path.string(),
+          [](const std::string& file) {
+            return MgfSource{fs::is_regular_file(file) ? open_file(file) : nullptr, file};
+          },
+          mgf);
     } else if (ext == ".ply" || ext == ".off" || ext == ".stl" || ext == ".om") {
       input = read_mesh(path);
     } else {
-      throw InputError(shown, 0, "unknown scene format '" + ext + "' (.obj, .ply, .off, .stl, .om)");
+      throw InputError(shown, 0, "unknown scene format '" + ext + "' (.obj, .mgf, .ply, .off, .stl, .om)");
     }
     fs::path camera_path = fs::path(path).replace_extension(".camera");
     camera_in = open_file(camera_path);
     camera_name = camera_path.string();
   }
-  if (camera_in) input.camera = read_camera(*camera_in, camera_name);
+  if (camera_in)
+    input.views = read_views(*camera_in, camera_name).views;
+  else if (!embedded)
+    input.views = embedded_views_for(sha256_hex_of_file(path));
 
   input.name = shown;
   return build_scene(std::move(input), options);

@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
-# The main job on the embedded Cornell box: set up, build, then solve it with the six oracles
-# at 5,000 leaves each and compare them (figures, table and bundle in out/).
+# The main job, the paper's experiment: set up, build, then solve the embedded office with the
+# six oracles by hierarchical Monte Carlo radiosity at the paper's 268,500 radiosity rays and
+# about 19,000 leaves each, and compare them in its two views (Fig. 1: the room; Fig. 2: the
+# chair and its shadow), shaded and meshed (figures, table and bundle in out/).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/build.sh
-./build/bin/hrad compare data/cornell_box.obj --oracles tp,ks,rs,ti,is,mi --target-elements 5000 -o out
+./build/bin/hrad compare office --method hmcr --rays 268500 \
+  --oracles tp,ks,rs,ti,is,mi --target-elements 19000 -o out

@@ -122,8 +122,14 @@ std::vector<std::array<int, 3>> triangulate(std::span<const Vec3> polygon, const
     for (size_t i = 0; i < n && !clipped; ++i) {
       int a = remaining[(i + n - 1) % n], b = remaining[i], c = remaining[(i + 1) % n];
       if (!turns_left(a, b, c)) continue;
-      bool is_ear = std::none_of(remaining.begin(), remaining.end(),
-                                 [&](int p) { return p != a && p != b && p != c && inside(p, a, b, c); });
+      // A seam (MGF's holes) visits a point twice: its copies do not block the ears they touch.
+      auto at_corner = [&](int p) {
+        return length(polygon[p] - polygon[a]) == 0 || length(polygon[p] - polygon[b]) == 0 ||
+               length(polygon[p] - polygon[c]) == 0;
+      };
+      bool is_ear = std::none_of(remaining.begin(), remaining.end(), [&](int p) {
+        return p != a && p != b && p != c && !at_corner(p) && inside(p, a, b, c);
+      });
       if (!is_ear) continue;
       triangles.push_back({a, b, c});
       remaining.erase(remaining.begin() + static_cast<std::ptrdiff_t>(i));

@@ -31,12 +31,28 @@ struct OcclusionContext {
 
 void skip_endpoint_patches(const RTCFilterFunctionNArguments* args) {
   const auto* context = reinterpret_cast<const OcclusionContext*>(args->context);
-  const auto* triangle_patch = static_cast<const int*>(args->geometryUserPtr);
+  const auto* geometry = static_cast<const RayCaster::Geometry*>(args->geometryUserPtr);
   for (unsigned i = 0; i < args->N; ++i) {
     if (args->valid[i] == 0) continue;
-    const int patch = triangle_patch[RTCHitN_primID(args->hit, args->N, i)];
+    const int patch = geometry->triangle_patch[RTCHitN_primID(args->hit, args->N, i)];
     const Segment& s = context->segments[RTCRayN_id(args->ray, args->N, i)];
     if (patch == s.from_patch || patch == s.to_patch) args->valid[i] = 0;
+    // The twin of an end's patch lies in its plane, at the end itself.
+    const int twin = geometry->twin[static_cast<size_t>(patch)];
+    if (twin >= 0 && (twin == s.from_patch || twin == s.to_patch)) args->valid[i] = 0;
+  }
+}
+
+// Of a two-sided surface's two coincident patches, a ray meets the one that faces it.
+void skip_backs_of_twins(const RTCFilterFunctionNArguments* args) {
+  const auto* geometry = static_cast<const RayCaster::Geometry*>(args->geometryUserPtr);
+  for (unsigned i = 0; i < args->N; ++i) {
+    if (args->valid[i] == 0) continue;
+    const auto patch = static_cast<size_t>(geometry->triangle_patch[RTCHitN_primID(args->hit, args->N, i)]);
+    if (geometry->twin[patch] < 0) continue;
+    const Vec3 direction{RTCRayN_dir_x(args->ray, args->N, i), RTCRayN_dir_y(args->ray, args->N, i),
+                         RTCRayN_dir_z(args->ray, args->N, i)};
+    if (dot(direction, geometry->normal[patch]) > 0) args->valid[i] = 0;
   }
 }
 
@@ -64,7 +80,14 @@ void RayCaster::build(const Scene& scene) {
   auto* indices = static_cast<unsigned*>(
       rtcSetNewGeometryBuffer(mesh, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), triangles));
   throw_on_error(device_, build_error_);
-  triangle_patch_.reserve(triangles);
+  auto& triangle_patch = geometry_.triangle_patch;
+  triangle_patch.reserve(triangles);
+  bool twins = false;
+  for (const Patch& p : scene.patches) {
+    geometry_.twin.push_back(p.twin);
+    geometry_.normal.push_back(p.normal);
+    twins = twins || p.twin >= 0;
+  }
   unsigned next = 0;
   for (size_t i = 0; i < scene.patches.size(); ++i) {
     const Polygon& shape = scene.patches[i].shape;
@@ -76,11 +99,12 @@ void RayCaster::build(const Scene& scene) {
         indices[next] = next;
         ++next;
       }
-      triangle_patch_.push_back(static_cast<int>(i));
+      triangle_patch.push_back(static_cast<int>(i));
     }
   }
-  rtcSetGeometryUserData(mesh, triangle_patch_.data());
+  rtcSetGeometryUserData(mesh, &geometry_);
   rtcSetGeometryOccludedFilterFunction(mesh, skip_endpoint_patches);
+  if (twins) rtcSetGeometryIntersectFilterFunction(mesh, skip_backs_of_twins);  // costs only where needed
   rtcCommitGeometry(mesh);
   scene_ = rtcNewScene(device_);
   rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
@@ -122,7 +146,7 @@ std::optional<Hit> RayCaster::closest_hit(const Vec3& origin, const Vec3& direct
   ++rays_.local();
   if (query.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
   double t = query.ray.tfar;
-  return Hit{triangle_patch_[query.hit.primID], origin + d * t, t};
+  return Hit{geometry_.triangle_patch[query.hit.primID], origin + d * t, t};
 }
 
 void RayCaster::init_segment(RTCRay& ray, const Vec3& from, const Vec3& to) const {

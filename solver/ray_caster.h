@@ -57,6 +57,13 @@ class RayCaster {
   double offset() const { return offset_; }
   std::uint64_t rays_cast() const;
 
+  // What Embree's filters read, per primitive and per patch.
+  struct Geometry {
+    std::vector<int> triangle_patch;  // Embree primitive id -> patch index
+    std::vector<int> twin;            // per patch
+    std::vector<Vec3> normal;         // per patch
+  };
+
  private:
   void build(const Scene& scene);
   void release();
@@ -65,7 +72,7 @@ class RayCaster {
   std::string build_error_;  // filled by Embree's error callback
   RTCDevice device_ = nullptr;
   RTCScene scene_ = nullptr;
-  std::vector<int> triangle_patch_;  // Embree primitive id -> patch index
+  Geometry geometry_;
   double offset_ = 0;
   mutable tbb::enumerable_thread_specific<std::uint64_t> rays_{0};
 };

@@ -1,5 +1,6 @@
 #include "scene.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -64,6 +65,18 @@ void add_face(const InputFace& face, const SceneBuildOptions& options, Scene& sc
     if (scene.patches.size() > before) ++scene.triangulated_polygons;
   }
   if (scene.patches.size() == before) ++scene.dropped_faces;
+  if (!face.two_sided || scene.patches.size() == before) return;
+  ++scene.two_sided_faces;
+  const size_t front_end = scene.patches.size();
+  for (size_t i = before; i < front_end; ++i) {
+    Patch back = scene.patches[i];
+    Polygon reversed = back.shape;
+    std::reverse(reversed.vertex.begin() + 1, reversed.vertex.begin() + reversed.count);
+    static_cast<Surface&>(back) = make_surface(reversed, static_cast<int>(scene.patches.size()));
+    back.twin = static_cast<int>(i);
+    scene.patches[i].twin = back.patch;
+    scene.patches.push_back(back);
+  }
 }
 
 }  // namespace
@@ -72,7 +85,9 @@ Scene build_scene(SceneInput input, const SceneBuildOptions& options) {
   Scene scene;
   scene.materials = std::move(input.materials);
   scene.groups = std::move(input.groups);
-  scene.camera = input.camera;
+  scene.views = std::move(input.views);
+  if (!scene.views.empty()) scene.camera = scene.views.front();
+  scene.unmodelled = std::move(input.unmodelled);
   if (scene.groups.empty()) scene.groups.push_back("default");
   for (const Material& m : scene.materials) check_material(m);
 
@@ -109,6 +124,7 @@ std::string describe(const Scene& scene) {
     << "patches         " << scene.patches.size() << " (" << scene.split_quads << " quads split into triangles, "
     << scene.triangulated_polygons << " polygons triangulated)\n"
     << "dropped faces   " << scene.dropped_faces << " (zero area)\n"
+    << "two-sided faces " << scene.two_sided_faces << " (a patch for each side)\n"
     << "emitters        " << scene.emitter_count << "\n"
     << "materials       " << scene.materials.size() << "\n"
     << "total area A_T  " << scene.total_area << "\n"
@@ -116,6 +132,10 @@ std::string describe(const Scene& scene) {
     << "\n"
     << "bounding box    (" << b.lower.x << ", " << b.lower.y << ", " << b.lower.z << ") - (" << b.upper.x << ", "
     << b.upper.y << ", " << b.upper.z << ")\n";
+  for (const Camera& v : scene.views)
+    if (!v.name.empty()) s << "view            " << v.name << "\n";
+  for (const Unmodelled& u : scene.unmodelled)
+    s << "not modelled    " << u.what << ": " << u.count << " (first at " << u.first << ")\n";
   return s.str();
 }
 
@@ -123,8 +143,10 @@ Scene cut_quads(const Scene& scene, int n) {
   SceneInput input;
   input.materials = scene.materials;
   input.groups = scene.groups;
-  input.camera = scene.camera;
+  input.views = scene.views;
+  input.unmodelled = scene.unmodelled;
   for (const Patch& p : scene.patches) {
+    if (p.twin >= 0 && p.twin < p.patch) continue;  // made again from its front
     std::vector<Polygon> pieces{p.shape};
     for (int k = 1; p.shape.count == 4 && k < n; k *= 2) {
       std::vector<Polygon> finer;
@@ -137,6 +159,7 @@ Scene cut_quads(const Scene& scene, int n) {
       face.vertices.assign(piece.vertices().begin(), piece.vertices().end());
       face.material = p.material;
       face.group = p.group;
+      face.two_sided = p.twin >= 0;
       input.faces.push_back(std::move(face));
     }
   }

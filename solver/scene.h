@@ -23,6 +23,7 @@ struct Material {
 struct Patch : Surface {
   int material = 0;
   int group = 0;  // index into Scene::groups (OBJ object or group name)
+  int twin = -1;  // a two-sided surface is two patches back to back, each its own radiosity
 };
 
 struct Camera {
@@ -30,6 +31,7 @@ struct Camera {
   Vec3 direction{0, 0, 1};
   Vec3 up{0, 1, 0};
   double vertical_fov_degrees = 40;
+  std::string name;  // a named view ("overview", "chair"); empty for a scene's one camera
 };
 
 // A polygon as read from a file, before it becomes patches.
@@ -38,6 +40,15 @@ struct InputFace {
   int material = 0;
   int group = 0;
   std::string origin;
+  bool two_sided = false;  // becomes two patches, one facing each way
+};
+
+// Input that the solver does not model, or had to change, counted so that none of it vanishes
+// silently.
+struct Unmodelled {
+  std::string what;  // "rs (specular reflection)"
+  int count = 0;
+  std::string first;  // where it first appeared, "file:line"
 };
 
 struct SceneInput {
@@ -45,7 +56,8 @@ struct SceneInput {
   std::vector<InputFace> faces;
   std::vector<Material> materials;
   std::vector<std::string> groups;
-  std::optional<Camera> camera;
+  std::vector<Camera> views;  // the first is the standard camera
+  std::vector<Unmodelled> unmodelled;
 };
 
 struct SceneBuildOptions {
@@ -59,7 +71,9 @@ struct Scene {
   std::vector<Patch> patches;
   std::vector<Material> materials;
   std::vector<std::string> groups;
-  std::optional<Camera> camera;
+  std::optional<Camera> camera;  // the standard camera: views.front()
+  std::vector<Camera> views;
+  std::vector<Unmodelled> unmodelled;
 
   double total_area = 0;  // A_T
   Rgb emitted_power;      // sum of E * A
@@ -70,6 +84,7 @@ struct Scene {
   int dropped_faces = 0;          // zero area
   int split_quads = 0;            // not planar within tolerance, or not convex
   int triangulated_polygons = 0;  // more than four vertices
+  int two_sided_faces = 0;        // each made twice, once facing each way
 
   const Material& material(const Patch& p) const { return materials[static_cast<size_t>(p.material)]; }
 };

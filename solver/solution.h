@@ -27,7 +27,10 @@ struct SolveOptions {
   double min_area = 1e-5;    // no element below this fraction of A_T is split
   int max_depth = 12;
   std::uint64_t seed = 1;
-  int max_passes = 4;       // hr: refine/solve rounds
+  int max_passes = 4;  // hr: refine/solve rounds
+  // hr: refuse a scene whose initial links (patch pairs that face each other) pass this; until
+  // there is clustering, they grow with the square of the patches
+  std::uint64_t max_initial_links = 100000;
   double tolerance = 1e-6;  // hr: relative change of B between iterations that ends a solve
   int max_iterations = 2000;
   int information_samples = 200000;  // rays for the estimate of I_v
@@ -53,7 +56,7 @@ struct SolveStats {
   std::uint64_t radiosity_rays = 0;  // hmcr: rays that carried power (the paper's budget counts these)
   std::uint64_t oracle_lines = 0;    // hmcr: visibility rays of the oracles' lines
   int incremental_iterations = 0, regular_iterations = 0;  // hmcr
-  std::uint64_t pairs_evaluated = 0;                       // hmcr: oracle evaluations (cache misses)
+  std::uint64_t pairs_evaluated = 0;  // hmcr: oracle evaluations (cache misses)
   double refine_seconds = 0, solve_seconds = 0, search_seconds = 0;
   double correction_seconds = 0;  // part of solve_seconds
   bool rows_corrected = false;

@@ -22,6 +22,16 @@ Solution solve(const Scene& scene, const RayCaster& caster, const SolveOptions& 
   if (hmcr && options.rays == 0) throw std::invalid_argument("hmcr needs a ray budget > 0 (--rays)");
   if (hmcr && options.deposit != "leaf" && options.deposit != "accepted")
     throw std::invalid_argument("unknown deposit '" + options.deposit + "' (leaf, accepted)");
+  if (!hmcr && options.oracle != "uniform") {
+    const std::uint64_t initial = count_initial_links(scene);
+    if (initial > options.max_initial_links)
+      throw std::runtime_error(
+          "link HR would start from " + std::to_string(initial) + " initial links between the scene's " +
+          std::to_string(scene.patches.size()) + " patches (every pair that faces each other), more than " +
+          std::to_string(options.max_initial_links) +
+          " (--max-initial-links): without clustering its cost grows with the square of the patches. Use "
+          "--method hmcr, whose cost grows with the rays.");
+  }
   const bool baseline = options.oracle == "uniform" || options.oracle == "none";
   if (!baseline) make_oracle(options.oracle);  // validates the name
   const TrialSolve trial = [&](double eps, int max_leaves, int leaf_limit, const PassObserver& observer) {

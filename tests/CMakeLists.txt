@@ -18,6 +18,7 @@ add_executable(hrad_tests
   reference_test.cpp
   hmcr_test.cpp
   oracle_test.cpp
+  mgf_reader_test.cpp
 )
 target_link_libraries(hrad_tests PRIVATE
   hrad::app GTest::gtest GTest::gmock GTest::gtest_main hrad_warnings

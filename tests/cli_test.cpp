@@ -194,3 +194,52 @@ TEST(CliSolve, UnwritableOutputFailsBeforeSolving) {
 
 }  // namespace
 }  // namespace hrad
+
+namespace hrad {
+namespace {
+
+TEST(CliMgf, BadInputNamesFileLineAndIncludesAndWritesNothing) {
+  test::TempDir dir;
+  std::filesystem::create_directory(dir.path() / "parts");
+  dir.write("parts/lamp.mgf", "m glow =\n\ted 100\nv a =\n\tp 0 0 0\nf a b c\n");
+  auto scene = dir.write("room.mgf", "# a room\ni parts/lamp.mgf -t 0 0 1\n");
+  const auto out = dir.path() / "patches.vtu";
+  auto r = run_hrad({"info", scene.string(), "-o", out.string()});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_THAT(r.err, HasSubstr("hrad: error: " + (dir.path() / "parts/lamp.mgf").string() +
+                               ":5: vertex 'b' is not defined\n  included from " + scene.string() + ":2"));
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+TEST(CliMgf, InfoListsWhatIsNotModelledAndTheViews) {
+  auto r = run_hrad({"info", "office"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("view            overview\nview            chair\n"));
+  EXPECT_THAT(r.out, HasSubstr("not modelled    rs (specular reflection): "));
+  EXPECT_THAT(r.out, HasSubstr("emitter         'office/ceiling_lights' material 'fluorescent': 2 patch(es)"));
+  // Fewer polygons per quarter circle: fewer patches.
+  auto coarse = run_hrad({"info", "office", "--curve-divisions", "2"});
+  ASSERT_EQ(coarse.exit_code, 0) << coarse.err;
+  EXPECT_NE(coarse.out.substr(0, coarse.out.find("dropped")), r.out.substr(0, r.out.find("dropped")));
+}
+
+TEST(CliMgf, LinkHrRefusesTheOfficeAtOnceSayingWhy) {
+  test::TempDir dir;
+  auto r = run_hrad(
+      {"solve", "office", "--method", "hr", "--oracle", "tp", "--target-elements", "19000", "-o", dir.path().string()});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_THAT(r.err, HasSubstr("link HR would start from 365010 initial links between the scene's 1258 patches"));
+  EXPECT_THAT(r.err, HasSubstr("--method hmcr"));
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "leaves.vtu"));
+}
+
+TEST(CliMgf, CompareRefusesAnUnknownViewBeforeSolving) {
+  test::TempDir dir;
+  auto r = run_hrad({"compare", "office", "--method", "hmcr", "--view", "kitchen", "-o", dir.path().string()});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_THAT(r.err, HasSubstr("the scene has no view 'kitchen' (its views: overview, chair)"));
+  EXPECT_TRUE(std::filesystem::is_empty(dir.path()));
+}
+
+}  // namespace
+}  // namespace hrad

@@ -253,3 +253,29 @@ TEST(Bench, WritesTablesAndPlots) {
 
 }  // namespace
 }  // namespace hrad
+
+namespace hrad {
+namespace {
+
+TEST(Compare, TheOfficeInItsNamedViews) {
+  test::TempDir dir;
+  auto r = test::run_hrad({"compare", "office", "--method", "hmcr", "--rays", "60000", "--oracles", "tp,ti",
+                           "--target-elements", "2000", "--view", "chair", "--panel", "96", "--threads", "2", "-o",
+                           dir.path().string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* name : {"compare_shaded_chair.png", "compare_mesh_chair.png", "compare_level_chair.png"})
+    EXPECT_TRUE(fs::exists(dir.path() / name)) << name;
+  EXPECT_FALSE(fs::exists(dir.path() / "compare_shaded_overview.png"));  // only the view asked for
+  EXPECT_FALSE(fs::exists(dir.path() / "compare_shaded.png"));
+  // The panels are not black: the office is lit and seen from inside, its walls facing the view.
+  auto image = read_png(dir.path() / "compare_shaded_chair.png");
+  double sum = 0;
+  int dims[3];
+  image->GetDimensions(dims);
+  for (int y = 0; y < dims[1]; ++y)
+    for (int x = 0; x < dims[0] / 2; ++x) sum += image->GetScalarComponentAsDouble(x, y, 0, 1);
+  EXPECT_GT(sum / (dims[0] / 2 * dims[1]), 40);
+}
+
+}  // namespace
+}  // namespace hrad

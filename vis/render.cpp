@@ -147,7 +147,7 @@ std::optional<Camera> stored_camera(vtkDataSet* data) {
   const auto up = parse_vec3(field_string(data, "camera_up"));
   const std::string fov = field_string(data, "camera_fov");
   if (!eye || !direction || !up || fov.empty()) return std::nullopt;
-  return Camera{*eye, *direction, *up, std::stod(fov)};
+  return Camera{*eye, *direction, *up, std::stod(fov), {}};
 }
 
 OffscreenRenderer::OffscreenRenderer() {
@@ -171,6 +171,9 @@ vtkSmartPointer<vtkImageData> OffscreenRenderer::render(vtkDataSet* leaves, cons
   vtkNew<vtkActor> actor;
   actor->SetMapper(mapper);
   actor->GetProperty()->LightingOff();  // radiosity is the light: colours are shown as they are
+  // A two-sided surface is two cells back to back; each is seen from its own side only. A
+  // one-sided patch seen from behind shows what lies beyond it, as its light would.
+  actor->GetProperty()->BackfaceCullingOn();
   vtkNew<vtkRenderer> renderer;
   renderer->SetBackground(0, 0, 0);
   renderer->AddActor(actor);

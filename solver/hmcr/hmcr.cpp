@@ -57,6 +57,7 @@ struct Accumulators {
   Rgb received, received_sq;  // this iteration's deposits: sum of densities Phi / A, and of their squares
   Rgb total;                  // leaves: the current estimate of B
   Rgb unshot;                 // leaves: what the next incremental iteration shoots
+  Rgb last;                   // leaves: the last iterate of B, what the next regular iteration shoots
   Rgb regular_sum;            // leaves: sum over regular iterations of N_k B_k
   Rgb irradiance_sum;         // leaves: sum over regular iterations of N_k H_k
   Rgb variance_sum;           // leaves: sum over regular iterations of N_k^2 Var(B_k)
@@ -80,7 +81,7 @@ class HierarchicalMonteCarlo {
     leaves_ = count_leaves(s_.hierarchy);
     acc_.resize(s_.hierarchy.elements.size());
     for (std::size_t e = 0; e < acc_.size(); ++e) {
-      acc_[e].total = acc_[e].unshot = s_.hierarchy.elements[e].radiosity;  // E
+      acc_[e].total = acc_[e].unshot = acc_[e].last = s_.hierarchy.elements[e].radiosity;  // E
     }
     cache_.reserve_for(acc_.size());
   }
@@ -155,7 +156,7 @@ class HierarchicalMonteCarlo {
     double sum = 0;
     for (std::size_t e = 0; e < acc_.size(); ++e)
       if (s_.hierarchy.elements[e].is_leaf())
-        sum += s_.hierarchy.elements[e].surface.area * channel_sum(incremental ? acc_[e].unshot : acc_[e].total);
+        sum += s_.hierarchy.elements[e].surface.area * channel_sum(incremental ? acc_[e].unshot : acc_[e].last);
     return sum;
   }
 
@@ -186,7 +187,7 @@ class HierarchicalMonteCarlo {
     std::vector<double> cumulative;
     for (std::size_t e = 0; e < acc_.size(); ++e) {
       if (!h.elements[e].is_leaf()) continue;
-      const Rgb& shoot = incremental ? acc_[e].unshot : acc_[e].total;
+      const Rgb& shoot = incremental ? acc_[e].unshot : acc_[e].last;
       const double p = h.elements[e].surface.area * channel_sum(shoot);
       if (!(p > 0)) continue;
       src.leaf.push_back(static_cast<int>(e));
@@ -214,7 +215,7 @@ class HierarchicalMonteCarlo {
     }
     src.power_per_ray.resize(src.leaf.size());
     for (std::size_t k = 0; k < src.leaf.size(); ++k) {
-      const Rgb& shoot = incremental ? acc_[src.leaf[k]].unshot : acc_[src.leaf[k]].total;
+      const Rgb& shoot = incremental ? acc_[src.leaf[k]].unshot : acc_[src.leaf[k]].last;
       src.power_per_ray[k] = shoot * (src.total / static_cast<double>(rays) / channel_sum(shoot));
     }
     return src;
@@ -396,9 +397,13 @@ class HierarchicalMonteCarlo {
       if (incremental) {
         a.unshot = rho * h;
         a.total += a.unshot;
+        a.last = a.total;
         el.irradiance += h;  // until the regular iterations begin
       } else {
-        a.regular_sum += (emission(e) + rho * h) * rays;
+        // Each iteration shoots the last iterate, not the average: a start that is off (the
+        // incremental phase's, or a coarser mesh's) then fades geometrically, by rho per iteration.
+        a.last = emission(e) + rho * h;
+        a.regular_sum += a.last * rays;
         a.irradiance_sum += h * rays;
         // The variance of this iteration's H from its rays' scores, at least that of one ray's
         // hit: a leaf that few rays reach is not reported as exact.

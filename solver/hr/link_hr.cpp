@@ -1,6 +1,7 @@
 #include "solver/hr/link_hr.h"
 
 #include <algorithm>
+#include <numeric>
 
 #include "solver/fields.h"
 #include "solver/hr/gatherer.h"
@@ -96,6 +97,15 @@ void correct_rows_and_solve(const Scene& scene, Solution& s, const SolveOptions&
   // The uniform baseline's receivers are leaves, its sources whole patches: its rows need no
   // correction, and its sending one has a shortcut (the full one would cost leaves x links).
   solve_links(scene, s, options, options.oracle == "uniform" ? Correction::patch_sources : Correction::full);
+}
+
+std::uint64_t count_initial_links(const Scene& scene) {
+  const size_t n = scene.patches.size();
+  std::vector<std::uint64_t> per_receiver(n, 0);
+  parallel_for_index(n, [&](size_t i) {
+    for (size_t j = 0; j < n; ++j) per_receiver[i] += can_interact(scene.patches[i], scene.patches[j]);
+  });
+  return std::accumulate(per_receiver.begin(), per_receiver.end(), std::uint64_t{0});
 }
 
 double largest_initial_oracle(const Scene& scene, const RayCaster& caster, const SolveOptions& options) {

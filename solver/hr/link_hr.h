@@ -4,6 +4,7 @@
 // first refinement uses B = E); the row corrections (rows.h), which do not change what is
 // refined, are left to the end.
 
+#include <cstdint>
 #include <optional>
 
 #include "solver/solution.h"
@@ -22,6 +23,10 @@ void correct_rows_and_solve(const Scene& scene, Solution& solution, const SolveO
                             const Progress& progress);
 
 // The largest oracle value on the initial links: where the epsilon search starts.
+// Link HR's initial links: the pairs of patches that face each other. It grows with the square
+// of the input, so a furnished scene is refused before memory runs out.
+std::uint64_t count_initial_links(const Scene& scene);
+
 double largest_initial_oracle(const Scene& scene, const RayCaster& caster, const SolveOptions& options);
 
 }  // namespace hrad
