@@ -188,6 +188,47 @@ std::string hmcr_targets(const std::vector<Row>& rows, const Scene& scene, const
   return md.str();
 }
 
+// Each face's Gouraud error and bias (by its own mean) at the largest budget, per method and
+// oracle: a global RMS hides where the errors sit, at contacts, edges and emitters.
+std::string per_face_table(const std::vector<Row>& rows, const Scene& scene) {
+  std::ostringstream md;
+  int largest = 0;
+  for (const Row& r : rows) largest = std::max(largest, r.budget);
+  std::vector<const Row*> at_largest;
+  for (const Row& r : rows)
+    if (r.budget == largest) at_largest.push_back(&r);
+  if (at_largest.empty()) return {};
+  md << "\n## Per face, at " << largest
+     << " leaves\n\nGouraud RMS (bias) of reflected luminance, each face by its own mean; emitters and points "
+        "no light reaches are left out.\n\n| face |";
+  for (const Row* r : at_largest) md << " " << r->oracle << (r->method == "hmcr" ? " (hmcr)" : "") << " |";
+  md << "\n|---|";
+  for (size_t k = 0; k < at_largest.size(); ++k) md << "---|";
+  md << "\n";
+  double worst_bias = 0;
+  std::string worst;
+  for (const auto& [patch, points] : at_largest.front()->error.points_by_patch) {
+    md << "| " << patch << " " << scene.groups[scene.patches[patch].group] << " (" << points << " points) |";
+    for (const Row* r : at_largest) {
+      const auto it = r->error.gouraud_by_patch.find(patch);
+      if (it == r->error.gouraud_by_patch.end()) {
+        md << " - |";
+        continue;
+      }
+      md << std::fixed << std::setprecision(1) << " " << 100 * it->second.rms << "% (" << std::showpos
+         << 100 * it->second.bias << std::noshowpos << "%) |";
+      if (std::fabs(it->second.bias) > std::fabs(worst_bias)) {
+        worst_bias = it->second.bias;
+        worst = r->oracle + (r->method == "hmcr" ? " (hmcr)" : "") + " on face " + std::to_string(patch);
+      }
+    }
+    md << "\n";
+  }
+  md << "\nThe largest bias on a face: " << std::setprecision(1) << 100 * worst_bias << "%, " << worst
+     << " (target: none beyond 3%): " << (std::fabs(worst_bias) <= 0.03 ? "met" : "not met") << "\n";
+  return md.str();
+}
+
 void run_bench(BenchOptions o) {
   namespace fs = std::filesystem;
   const fs::path dir(o.output);
@@ -288,6 +329,7 @@ void run_bench(BenchOptions o) {
                             {"rms_gouraud", r.error.gouraud.rms},
                             {"bias", r.error.flat.bias}});
   }
+  md << per_face_table(rows, scene);
   md << "\nRaw Embree rate on this scene: " << std::setprecision(1) << raw / 1e6 << " M segments/s with " << threads
      << " threads.\n";
   if (std::find(o.methods.begin(), o.methods.end(), "hmcr") != o.methods.end())

@@ -63,13 +63,22 @@ void run_error(const ErrorCommandOptions& o) {
   if (reader->GetErrorCode() != 0 || reader->GetOutput()->GetNumberOfCells() == 0)
     throw std::runtime_error(o.solution + ": not a leaves .vtu");
   const SolutionError e = solution_error(reader->GetOutput(), read_reference_vtp(o.reference));
-  std::cout << "reference points " << e.points << " (" << e.located << " located in their patch's leaves)\n"
-            << "relative error of luminance, the reference's noise removed:\n";
+  std::cout << "reference points " << e.points << " (" << e.located
+            << " located in their patch's leaves: " << e.reflecting_points << " reflecting, " << e.emitter_points
+            << " on emitters, " << e.unreached_points << " that no light reaches)\n"
+            << "relative error of reflected luminance, the reference's noise removed:\n";
   print("flat", e.flat);
   print("gouraud", e.gouraud);
   const char* channel[3] = {"flat R", "flat G", "flat B"};
   for (int c = 0; c < 3; ++c) print(channel[c], e.flat_channels[c]);
-  for (const auto& [patch, m] : e.flat_by_patch) print(("flat, patch " + std::to_string(patch)).c_str(), m);
+  std::cout << "apart:\n";
+  print("emitters, flat", e.emitters);
+  std::cout << std::left << std::setw(22) << "unreached, leaked" << std::right << " " << std::setprecision(4)
+            << e.unreached_leak << " of the reflecting mean\n";
+  std::cout << "per patch (its own mean), gouraud:\n";
+  for (const auto& [patch, m] : e.gouraud_by_patch)
+    print(("patch " + std::to_string(patch) + " (" + std::to_string(e.points_by_patch.at(patch)) + " points)").c_str(),
+          m);
 }
 
 }  // namespace

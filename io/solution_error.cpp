@@ -6,6 +6,7 @@
 #include <vtkGenericCell.h>
 #include <vtkPointData.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -44,17 +45,19 @@ SolutionError solution_error(vtkUnstructuredGrid* leaves, const std::vector<Refe
   vtkDataArray* patch_id = leaves->GetCellData()->GetArray("patch_id");
   vtkDataArray* cell_b = leaves->GetCellData()->GetArray("radiosity");
   vtkDataArray* point_b = leaves->GetPointData()->GetArray("radiosity");
-  if (!patch_id || !cell_b || !point_b)
-    throw std::runtime_error("the solution has no patch_id and radiosity (cell and point) arrays");
+  vtkDataArray* emission = leaves->GetCellData()->GetArray("emission");
+  if (!patch_id || !cell_b || !point_b || !emission)
+    throw std::runtime_error("the solution has no patch_id, emission and radiosity (cell and point) arrays");
   std::map<int, std::vector<vtkIdType>> cells_of_patch;
   for (vtkIdType c = 0; c < leaves->GetNumberOfCells(); ++c)
     cells_of_patch[static_cast<int>(patch_id->GetComponent(c, 0))].push_back(c);
 
   SolutionError e;
   e.points = static_cast<int>(reference.size());
-  Samples flat, gouraud;
+  Samples flat, gouraud, emitters;
   std::array<Samples, 3> flat_channel, gouraud_channel;
-  std::map<int, Samples> by_patch;
+  std::map<int, Samples> flat_patch, gouraud_patch;
+  double leaked = 0;
   vtkNew<vtkGenericCell> cell;
   std::vector<double> weights(64);
   for (const ReferencePoint& p : reference) {
@@ -89,9 +92,20 @@ SolutionError solution_error(vtkUnstructuredGrid* leaves, const std::vector<Refe
     }
     // The reference's channels come from the same paths: their errors add linearly.
     const double se_luminance = luminance(p.standard_error);
+    if (!is_black(
+            Rgb{emission->GetComponent(best, 0), emission->GetComponent(best, 1), emission->GetComponent(best, 2)})) {
+      add(emitters, luminance(flat_b), luminance(p.radiosity), se_luminance);
+      continue;
+    }
+    if (is_black(p.radiosity) && is_black(p.standard_error)) {
+      ++e.unreached_points;
+      leaked += luminance(smooth_b);
+      continue;
+    }
     add(flat, luminance(flat_b), luminance(p.radiosity), se_luminance);
     add(gouraud, luminance(smooth_b), luminance(p.radiosity), se_luminance);
-    add(by_patch[p.patch], luminance(flat_b), luminance(p.radiosity), se_luminance);
+    add(flat_patch[p.patch], luminance(flat_b), luminance(p.radiosity), se_luminance);
+    add(gouraud_patch[p.patch], luminance(smooth_b), luminance(p.radiosity), se_luminance);
     for (int c = 0; c < 3; ++c) {
       add(flat_channel[c], flat_b[c], p.radiosity[c], p.standard_error[c]);
       add(gouraud_channel[c], smooth_b[c], p.radiosity[c], p.standard_error[c]);
@@ -101,7 +115,17 @@ SolutionError solution_error(vtkUnstructuredGrid* leaves, const std::vector<Refe
   e.gouraud = measures(gouraud);
   for (int c = 0; c < 3; ++c)
     e.flat_channels[c] = measures(flat_channel[c]), e.gouraud_channels[c] = measures(gouraud_channel[c]);
-  for (const auto& [patch, samples] : by_patch) e.flat_by_patch[patch] = measures(samples);
+  for (const auto& [patch, samples] : flat_patch) {
+    e.flat_by_patch[patch] = measures(samples);
+    e.gouraud_by_patch[patch] = measures(gouraud_patch.at(patch));
+    e.points_by_patch[patch] = static_cast<int>(samples.reference.size());
+  }
+  e.reflecting_points = static_cast<int>(flat.reference.size());
+  e.emitters = measures(emitters);
+  e.emitter_points = static_cast<int>(emitters.reference.size());
+  double mean_reflected = 0;
+  for (double r : flat.reference) mean_reflected += r / std::max<double>(1, e.reflecting_points);
+  if (e.unreached_points > 0 && mean_reflected > 0) e.unreached_leak = leaked / e.unreached_points / mean_reflected;
   return e;
 }
 

@@ -16,11 +16,23 @@ struct ErrorMeasures {
   double bias = 0;  // mean(Y_sol - Y_ref) / mean(Y_ref)
 };
 
+// The statistics are of reflected light: points on emitting patches (whose E is known exactly
+// and, being about a hundred times brighter, would swell the mean that normalises every error)
+// and points that no light reaches are reported apart.
 struct SolutionError {
   ErrorMeasures flat, gouraud;  // luminance; cell values, and point data interpolated in the cell
   std::array<ErrorMeasures, 3> flat_channels{}, gouraud_channels{};  // R, G, B
-  std::map<int, ErrorMeasures> flat_by_patch;                        // luminance, per patch
+  // Per patch, normalised by the patch's own mean: how wrong each face is.
+  std::map<int, ErrorMeasures> flat_by_patch, gouraud_by_patch;
+  std::map<int, int> points_by_patch;
   int points = 0, located = 0;  // reference points, and those found in a leaf of their patch
+  int reflecting_points = 0;    // located, not on an emitter, reached by light: the statistics above
+  ErrorMeasures emitters;       // flat luminance at the points on emitters, by their own mean
+  int emitter_points = 0;
+  // Points where no path of the reference found light (under a block, above the light):
+  // what the solution puts there is leaked light, as a fraction of the reflecting points' mean.
+  int unreached_points = 0;
+  double unreached_leak = 0;
 };
 
 // Each reference point is located in the leaves of its own patch (by position within the

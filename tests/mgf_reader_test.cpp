@@ -25,6 +25,7 @@
 namespace hrad {
 namespace {
 
+using test::message_of;
 using testing::HasSubstr;
 
 // Files in memory, by the path the reader resolves.
@@ -43,15 +44,6 @@ Scene build(const std::string& text, int divisions = 4) {
   SceneBuildOptions options;
   options.require_emitter = false;
   return build_scene(read(text, divisions), options);
-}
-
-std::string message_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "(no error)";
 }
 
 double face_area(const InputFace& f) { return length(newell_normal(f.vertices)) / 2; }

@@ -3,8 +3,10 @@
 
 #include "io/obj_reader.h"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <functional>
 #include <sstream>
 
 #include "io/scene_reader.h"
@@ -13,6 +15,7 @@
 namespace hrad {
 namespace {
 
+using test::message_of;
 MtlOpener mtl_from(const std::string& text) {
   return [text](const std::string& name) { return MtlSource{std::make_unique<std::istringstream>(text), name}; };
 }
@@ -72,6 +75,23 @@ TEST(CameraReader, ParsesAndRejects) {
   EXPECT_THROW(read_camera(bad, "c"), std::runtime_error);
   std::istringstream unknown("eye 1 2 3\nzoom 2\n");
   EXPECT_THROW(read_camera(unknown, "c"), std::runtime_error);
+}
+
+TEST(CameraReader, NamedViewsForASceneKeptElsewhere) {
+  std::istringstream in("scene-sha256 abc123\nview wide\neye 0 0 0\nfov 60\nview close\neye 1 1 1\n");
+  const ViewsFile f = read_views(in, "v.camera");
+  EXPECT_EQ(f.scene_sha256, "abc123");
+  ASSERT_EQ(f.views.size(), 2u);
+  EXPECT_EQ(f.views[0].name, "wide");
+  EXPECT_EQ(f.views[0].vertical_fov_degrees, 60);
+  EXPECT_EQ(f.views[1].name, "close");
+  EXPECT_EQ(f.views[1].eye.z, 1);
+  EXPECT_EQ(f.views[1].vertical_fov_degrees, 40);  // the default, not the previous view's
+  std::istringstream twice("view a\neye 0 0 0\nview a\neye 1 1 1\n");
+  EXPECT_THAT(message_of([&] { read_views(twice, "v.camera"); }), testing::HasSubstr("v.camera:3: view 'a' twice"));
+  std::istringstream no_eye("view a\nfov 30\n");
+  EXPECT_THAT(message_of([&] { read_views(no_eye, "v.camera"); }),
+              testing::HasSubstr("v.camera:1: view 'a' has no eye"));
 }
 
 }  // namespace

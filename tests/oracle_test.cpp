@@ -7,6 +7,7 @@
 
 #include <cmath>
 
+#include "solver/fields.h"
 #include "solver/form_factor.h"
 #include "solver/ray_caster.h"
 #include "solver/solver.h"
@@ -100,6 +101,33 @@ TEST(OracleByHand, BothMethodsRefineWhereTheValueReachesEpsilon) {
     o.eps = value * 0.9999;
     EXPECT_GT(solve(scene, caster, o).stats.leaves, 2) << method;
   }
+}
+
+}  // namespace
+}  // namespace hrad
+
+namespace hrad {
+namespace {
+
+// Eq. (6) over the leaf mesh, by hand: a unit square receives F = 0.5 from a square split into
+// four leaves. Spread by area, each leaf gets F/4: -4 (1/8) log2(1/8) = 1.5 bits, where the
+// link's own level alone gives -0.5 log2 0.5 = 0.5 bits. Splitting one leaf again adds
+// (1/4) (0.5) log2 4 = 0.25 bits.
+TEST(Fields, DiscreteVisibilityEntropyIsOverTheLeafMesh) {
+  const Scene scene = test::make_scene({{test::rectangle(2, 0, 0, 1, 0, 1), {0.5, 0.5, 0.5}, {}},
+                                        {test::rectangle(2, 1, 0, 1, 0, 1, true), {0.5, 0.5, 0.5}, {1, 1, 1}}});
+  Solution s;
+  s.hierarchy = make_hierarchy(scene);
+  const int first = split(s.hierarchy, 1);
+  Link link;
+  link.receiver = 0, link.source = 1, link.form_factor = 0.5;
+  s.links = {link};
+  compute_fields(scene, s, 0);
+  EXPECT_NEAR(s.fields[0].entropy, 1.5, 1e-12);
+  EXPECT_NEAR(s.stats.entropy, 1.5 * 1 / scene.total_area, 1e-12);  // A_i / A_T, A_T = 2
+  split(s.hierarchy, first);
+  compute_fields(scene, s, 0);
+  EXPECT_NEAR(s.fields[0].entropy, 1.75, 1e-12);
 }
 
 }  // namespace

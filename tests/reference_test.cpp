@@ -139,6 +139,45 @@ TEST_F(KnownError, TheReferencesNoiseIsSubtracted) {
   EXPECT_NEAR(e.flat.bias, 0.1, 1e-9);
 }
 
+TEST_F(KnownError, AnExactlySolvedEmitterLeavesTheErrorUnchanged) {
+  // Points on the emitter (patch 2) where the solution is exact: under the old metric they
+  // raised the mean that normalises the error, and so lowered it.
+  std::vector<ReferencePoint> points = reference(0);
+  const SolutionError before = solution_error(leaves_, points);
+  vtkDataArray* patch = leaves_->GetCellData()->GetArray("patch_id");
+  vtkDataArray* element = leaves_->GetCellData()->GetArray("element_id");
+  for (vtkIdType c = 0; c < leaves_->GetNumberOfCells(); ++c) {
+    if (patch->GetComponent(c, 0) != 2) continue;
+    const Element& el = solution_.hierarchy.elements[static_cast<int>(element->GetComponent(c, 0))];
+    ReferencePoint r;
+    r.patch = 2;
+    r.position = el.surface.centroid;
+    r.normal = el.surface.normal;
+    r.radiosity = Rgb{1.1, 1.1, 1.1};  // what the solution has there
+    points.push_back(r);
+  }
+  const SolutionError after = solution_error(leaves_, points);
+  EXPECT_GT(after.emitter_points, 0);
+  EXPECT_EQ(after.reflecting_points, before.reflecting_points);
+  EXPECT_DOUBLE_EQ(after.flat.rms, before.flat.rms);
+  EXPECT_DOUBLE_EQ(after.gouraud.rms, before.gouraud.rms);
+  EXPECT_DOUBLE_EQ(after.flat.bias, before.flat.bias);
+  EXPECT_NEAR(after.emitters.rms, 0, 1e-12);
+  EXPECT_FALSE(after.flat_by_patch.count(2));
+}
+
+TEST_F(KnownError, PointsNoLightReachesAreReportedApart) {
+  std::vector<ReferencePoint> points = reference(0);
+  const SolutionError before = solution_error(leaves_, points);
+  ReferencePoint dark = points.front();
+  dark.radiosity = dark.standard_error = Rgb{};
+  points.push_back(dark);
+  const SolutionError after = solution_error(leaves_, points);
+  EXPECT_EQ(after.unreached_points, 1);
+  EXPECT_DOUBLE_EQ(after.flat.rms, before.flat.rms);
+  EXPECT_NEAR(after.unreached_leak, 1.1, 1e-9);  // the solution's 1.1 where the reference's mean is 1
+}
+
 TEST(ReferenceFile, RoundTrip) {
   Scene scene = test::cornell_box();
   RayCaster caster(scene);

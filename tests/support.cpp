@@ -95,4 +95,13 @@ RunResult run_hrad(const std::vector<std::string>& args) {
   return r;
 }
 
+std::string message_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
 }  // namespace hrad::test

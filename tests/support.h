@@ -3,6 +3,7 @@
 // running the hrad executable.
 
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -48,5 +49,8 @@ struct RunResult {
 };
 // Runs the hrad executable with the given arguments (shell-quoted here).
 RunResult run_hrad(const std::vector<std::string>& args);
+
+// The message of what f throws, or "(no error)".
+std::string message_of(const std::function<void()>& f);
 
 }  // namespace hrad::test

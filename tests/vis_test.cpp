@@ -243,6 +243,11 @@ TEST(Bench, WritesTablesAndPlots) {
   EXPECT_THAT(md, HasSubstr("## hmcr"));
   EXPECT_THAT(md, HasSubstr("- 3.9% in 3.1 s (target 0.31 s): "));
   EXPECT_THAT(md, HasSubstr("The scene with every quad cut 16 x 16 ("));
+  // The per-face table at the largest budget: every face of the box with a point, a column per run.
+  EXPECT_THAT(md, HasSubstr("## Per face, at 3000 leaves"));
+  EXPECT_THAT(md, HasSubstr("| 0 floor ("));
+  EXPECT_THAT(md, HasSubstr("| face | ks | is | uniform | ks (hmcr) | is (hmcr) | uniform (hmcr) |"));
+  EXPECT_THAT(md, HasSubstr("The largest bias on a face: "));
   for (const char* plot : {"error_vs_time.png", "error_vs_leaves.png"}) {
     auto image = read_png(dir.path() / plot);
     double range[2];
