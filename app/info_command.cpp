@@ -37,7 +37,9 @@ void run_info(const InfoOptions& options) {
               << "': " << value.first << " patch(es), area " << value.second << ", E = (" << e.r << ", " << e.g << ", "
               << e.b << ")\n";
   }
-  if (scene.dropped_faces > 0) std::cerr << "hrad: warning: dropped " << scene.dropped_faces << " zero-area face(s)\n";
+  if (scene.dropped_faces > 0)
+    std::cerr << "hrad: warning: dropped " << scene.dropped_faces
+              << " face(s) of which no patch could be made; the first: " << scene.first_dropped << "\n";
   if (!options.vtu.empty()) {
     write_patches_vtu(scene, options.vtu, {.metadata = {{"scene", options.scene}, {"hrad_version", HRAD_VERSION}}});
     std::cout << "wrote           " << options.vtu << "\n";

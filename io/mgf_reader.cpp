@@ -228,7 +228,8 @@ class Reader {
         objects_.pop_back();
     } else if (!color_entity(file, s) && !material_entity(file, s) && !vertex_entity(file, s) &&
                !surface_entity(file, s)) {
-      count_unmodelled("unknown entity '" + k + "' (ignored, as MGF parsers do)", file, s.line);
+      count_unmodelled("unknown entity '" + InputError::printable(k.substr(0, 40)) + "' (ignored, as MGF parsers do)",
+                       file, s.line);
     }
   }
 

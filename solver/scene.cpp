@@ -28,6 +28,15 @@ void check_material(const Material& m) {
     throw SceneError(located(m.origin, "material '" + m.name + "': emission must be finite and >= 0"));
 }
 
+// Why no patch could be made of a polygon: its area is not a number the solver can use, or the
+// polygon crosses itself, or it is (nearly) a line or a point.
+std::string why_dropped(const std::vector<Vec3>& v) {
+  const double a = length(newell_normal(v)) / 2;
+  if (!std::isfinite(a)) return "its area overflows (coordinates too large)";
+  if (v.size() > 3 && a > 0 && triangulate(v, newell_normal(v)).empty()) return "it crosses itself";
+  return "zero area";
+}
+
 // Appends the patches of one face: planar convex triangles and quads as they are, others split.
 void add_face(const InputFace& face, const SceneBuildOptions& options, Scene& scene) {
   const auto& v = face.vertices;
@@ -64,7 +73,9 @@ void add_face(const InputFace& face, const SceneBuildOptions& options, Scene& sc
     for (auto t : triangulate(v, newell_normal(v))) add(make_triangle(v[t[0]], v[t[1]], v[t[2]]));
     if (scene.patches.size() > before) ++scene.triangulated_polygons;
   }
-  if (scene.patches.size() == before) ++scene.dropped_faces;
+  if (scene.patches.size() == before) {
+    if (scene.dropped_faces++ == 0) scene.first_dropped = located(face.origin, why_dropped(v));
+  }
   if (!face.two_sided || scene.patches.size() == before) return;
   ++scene.two_sided_faces;
   const size_t front_end = scene.patches.size();
@@ -110,7 +121,8 @@ Scene build_scene(SceneInput input, const SceneBuildOptions& options) {
     if (!is_black(e)) ++scene.emitter_count;
     for (const Vec3& q : p.shape.vertices()) scene.bounds.extend(q);
   }
-  if (scene.patches.empty()) throw SceneError(located(input.name, "scene has no faces of non-zero area"));
+  if (scene.patches.empty())
+    throw SceneError(located(input.name, "scene has no faces of non-zero area (" + scene.first_dropped + ")"));
   if (options.require_emitter && scene.emitter_count == 0)
     throw SceneError(located(input.name, "scene has no emitter (no face has a material with Ke > 0)"));
   return scene;
@@ -123,7 +135,8 @@ std::string describe(const Scene& scene) {
   s << "faces           " << scene.input_faces << "\n"
     << "patches         " << scene.patches.size() << " (" << scene.split_quads << " quads split into triangles, "
     << scene.triangulated_polygons << " polygons triangulated)\n"
-    << "dropped faces   " << scene.dropped_faces << " (zero area)\n"
+    << "dropped faces   " << scene.dropped_faces
+    << (scene.dropped_faces > 0 ? " (the first: " + scene.first_dropped + ")" : std::string(" (zero area)")) << "\n"
     << "two-sided faces " << scene.two_sided_faces << " (a patch for each side)\n"
     << "emitters        " << scene.emitter_count << "\n"
     << "materials       " << scene.materials.size() << "\n"

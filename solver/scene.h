@@ -81,7 +81,8 @@ struct Scene {
   int emitter_count = 0;  // patches with non-zero emission
 
   int input_faces = 0;
-  int dropped_faces = 0;          // zero area
+  int dropped_faces = 0;          // zero area, or no part of them could be made
+  std::string first_dropped;      // "origin: why" of the first of them
   int split_quads = 0;            // not planar within tolerance, or not convex
   int triangulated_polygons = 0;  // more than four vertices
   int two_sided_faces = 0;        // each made twice, once facing each way

@@ -243,3 +243,34 @@ TEST(CliMgf, CompareRefusesAnUnknownViewBeforeSolving) {
 
 }  // namespace
 }  // namespace hrad
+
+namespace hrad {
+namespace {
+
+TEST(CliBadBytes, ABinaryFileIsQuotedEscapedAndShort) {
+  test::TempDir dir;
+  std::string junk =
+      "\x7f"
+      "ELF\x02\x01\x01";
+  for (int k = 0; k < 2000; ++k) junk.push_back(static_cast<char>(k % 251 + 1));
+  auto obj = dir.write("binary.obj", junk);
+  auto r = run_hrad({"info", obj.string()});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_THAT(r.err, HasSubstr("binary.obj:1: unknown statement '\\x7fELF\\x02\\x01\\x01"));
+  EXPECT_LT(r.err.size(), 600u);
+  for (char c : r.err) EXPECT_TRUE(c == '\n' || (c >= 0x20 && c < 0x7f)) << static_cast<int>(c);
+}
+
+TEST(CliBadBytes, AFaceThatCannotBeMadeIsNamedWithItsReason) {
+  test::TempDir dir;
+  auto huge = dir.write("huge.obj", "v 0 0 0\nv 1e300 0 0\nv 0 1e300 0\nf 1 2 3\n");
+  auto r = run_hrad({"info", huge.string()});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_THAT(r.err, HasSubstr("huge.obj:4: its area overflows (coordinates too large)"));
+  auto flat = dir.write("flat.obj", "v 0 0 0\nv 1 1 1\nv 2 2 2\nf 1 2 3\n");
+  r = run_hrad({"info", flat.string()});
+  EXPECT_THAT(r.err, HasSubstr("flat.obj:4: zero area"));
+}
+
+}  // namespace
+}  // namespace hrad
