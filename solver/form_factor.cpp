@@ -91,9 +91,19 @@ UnoccludedFormFactor unoccluded_form_factor(const Surface& receiver, const Surfa
   }
   // Far from the source, relative to the receiver's size r, F(x, S_j) is smooth: the midpoint
   // rule's relative error is of order (r / distance)^2, here below 0.25%.
-  if (length(source.centroid - receiver.centroid) - source_radius > 20 * radius(receiver)) {
+  const Vec3 between = source.centroid - receiver.centroid;
+  const double distance = length(between), receiver_radius = radius(receiver);
+  if (distance - source_radius > 20 * receiver_radius) {
     result.evaluations = 1;
-    result.value = point_to_polygon(receiver.centroid, receiver.normal, source);
+    // Far from both ends' sizes, the kernel at the centroids, with the same order of error;
+    // where a horizon may cut the source, the exact inner integral.
+    const Vec3 d = between / distance;
+    const double cos_x = dot(receiver.normal, d), cos_s = -dot(source.normal, d);
+    const double reach = std::max(source_radius, receiver_radius) / distance;
+    if (distance - receiver_radius > 20 * source_radius && cos_x > reach && cos_s > reach)
+      result.value = source.area * cos_x * cos_s / (std::numbers::pi * distance * distance);
+    else
+      result.value = point_to_polygon(receiver.centroid, receiver.normal, source);
     return result;
   }
   // Touching the source's plane, as along a shared edge, F(x, S_j) varies fastest at the edge:

@@ -113,6 +113,23 @@ TEST(UnoccludedFormFactor, PerpendicularRectanglesSharingAnEdge) {
   EXPECT_NEAR(unoccluded_form_factor(floor, wall, 1e-2).value, exact, 1e-2 * exact);
 }
 
+// Far from both ends' sizes, one kernel evaluation at the centroids: parallel squares 25 to 100
+// sides apart within 0.15% of the closed form (0.11% at 25); tilted, against the exact inner
+// integral.
+TEST(UnoccludedFormFactor, FarApartOneKernelEvaluation) {
+  for (double c : {25.0, 50.0, 100.0}) {
+    const Surface a = make_surface(rectangle(2, 0, 0, 1, 0, 1));
+    const Surface b = make_surface(rectangle(2, c, 0, 1, 0, 1, true));
+    const auto f = unoccluded_form_factor(a, b, 1e-2);
+    EXPECT_EQ(f.evaluations, 1);
+    EXPECT_NEAR(f.value, parallel_rectangles(1, 1, c), 1.5e-3 * parallel_rectangles(1, 1, c)) << c;
+  }
+  const Surface a = make_surface(rectangle(2, 0, 0, 1, 0, 1));
+  const Surface tilted = make_surface(make_quad({30, 0, 40}, {30, 1, 40}, {30.6, 1, 39.2}, {30.6, 0, 39.2}));
+  const double exact = point_to_polygon(a.centroid, a.normal, tilted);
+  EXPECT_NEAR(unoccluded_form_factor(a, tilted, 1e-2).value, exact, 5e-3 * exact);
+}
+
 // A floor reaching under the wall: only x in [0, w] sees it, and the first three levels of
 // cells all have their centres behind the wall's plane (x < 0), which must not read as 0.
 TEST(UnoccludedFormFactor, ReceiverCutByTheSourcesPlane) {
