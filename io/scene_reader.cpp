@@ -6,6 +6,7 @@
 #include <cctype>
 #include <fstream>
 #include <sstream>
+#include <utility>
 
 #include "io/embedded_scenes.h"
 #include "io/input_error.h"
@@ -134,9 +135,15 @@ Camera read_camera(std::istream& in, const std::string& name) { return read_view
 
 namespace {
 
-// The embedded scene a name stands for ("cornell_box.obj", "office.mgf"), when no file has it.
+// Scene names whose embedded file is named otherwise: the office's file must not share its name
+// with RenderPark's office.mgf, which the tests and the bench read from ../shared.
+constexpr std::pair<std::string_view, std::string_view> embedded_aliases[] = {{"office", "office_room.mgf"}};
+
+// The embedded scene a name stands for ("cornell_box.obj", "office_room.mgf"), when no file has it.
 const EmbeddedFile* embedded_scene(const fs::path& path) {
   if (fs::exists(path) || path.has_parent_path()) return nullptr;
+  for (const auto& [name, file] : embedded_aliases)
+    if (path.string() == name) return find_embedded_file(file);
   for (const char* ext : {".obj", ".mgf"})
     if (path.extension().empty() || path.extension() == ext)
       if (const EmbeddedFile* f = find_embedded_file(path.stem().string() + ext)) return f;
@@ -173,10 +180,13 @@ Scene read_scene(const std::string& path_or_name, const SceneBuildOptions& optio
   if (embedded) {
     const std::string stem = path.stem().string();
     if (std::string_view(embedded->name).ends_with(".mgf")) {
+      // Read under the scene's name, which becomes the top of its group names ("office/desk").
+      const std::string main = stem + ".mgf";
       input = read_mgf(
-          std::string(embedded->name),
-          [](const std::string& name) {
-            return MgfSource{open_embedded(name), name + " (embedded)"};
+          main,
+          [&](const std::string& name) {
+            const std::string file = name == main ? std::string(embedded->name) : name;
+            return MgfSource{open_embedded(file), file + " (embedded)"};
           },
           mgf);
     } else {
