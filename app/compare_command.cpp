@@ -103,7 +103,7 @@ void run_compare(const CompareCommandOptions& o) {
     Solution s = solve(scene, caster, options);
     const fs::path file = oracle + ".vtu";
     VtuOptions vtu;
-    vtu.metadata = run_metadata({o.scene, sha256, "point_to_polygon", threads, options, scene.camera}, s.stats);
+    vtu.metadata = run_metadata({o.scene, sha256, "point_to_polygon", threads, options, scene.camera()}, s.stats);
     auto grid = leaves_grid(scene, s);
     add_metadata(grid->GetFieldData(), vtu);  // the camera too, for the figures
     write_grid(grid, dir / file, vtu);

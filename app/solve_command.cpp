@@ -48,7 +48,7 @@ void run_solve(const SolveCommandOptions& o) {
   auto vtu_options = [&](const SolveStats& stats) {
     return VtuOptions{
         .ascii = o.ascii,
-        .metadata = run_metadata({o.scene, sha256, o.form_factor, threads, o.solve, scene.camera}, stats)};
+        .metadata = run_metadata({o.scene, sha256, o.form_factor, threads, o.solve, scene.camera()}, stats)};
   };
 
   std::vector<CollectionEntry> passes;

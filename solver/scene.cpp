@@ -97,7 +97,6 @@ Scene build_scene(SceneInput input, const SceneBuildOptions& options) {
   scene.materials = std::move(input.materials);
   scene.groups = std::move(input.groups);
   scene.views = std::move(input.views);
-  if (!scene.views.empty()) scene.camera = scene.views.front();
   scene.unmodelled = std::move(input.unmodelled);
   if (scene.groups.empty()) scene.groups.push_back("default");
   for (const Material& m : scene.materials) check_material(m);

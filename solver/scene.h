@@ -71,8 +71,7 @@ struct Scene {
   std::vector<Patch> patches;
   std::vector<Material> materials;
   std::vector<std::string> groups;
-  std::optional<Camera> camera;  // the standard camera: views.front()
-  std::vector<Camera> views;
+  std::vector<Camera> views;  // the first is the standard camera
   std::vector<Unmodelled> unmodelled;
 
   double total_area = 0;  // A_T
@@ -88,6 +87,7 @@ struct Scene {
   int two_sided_faces = 0;        // each made twice, once facing each way
 
   const Material& material(const Patch& p) const { return materials[static_cast<size_t>(p.material)]; }
+  std::optional<Camera> camera() const { return views.empty() ? std::nullopt : std::optional(views.front()); }
 };
 
 // Thrown for input the solver cannot model; the message names the origin of the offending face

@@ -22,9 +22,9 @@ TEST(CornellBox, FacesPatchesAndEmittedPower) {
   EXPECT_NEAR(scene.emitted_power.g, pi * 12 * light_area, 1e-6);
   EXPECT_NEAR(scene.emitted_power.b, pi * 4 * light_area, 1e-6);
   EXPECT_EQ(scene.dropped_faces, 0);
-  ASSERT_TRUE(scene.camera.has_value());
-  EXPECT_DOUBLE_EQ(scene.camera->eye.z, -800);
-  EXPECT_DOUBLE_EQ(scene.camera->vertical_fov_degrees, 39.3);
+  ASSERT_TRUE(scene.camera().has_value());
+  EXPECT_DOUBLE_EQ(scene.camera()->eye.z, -800);
+  EXPECT_DOUBLE_EQ(scene.camera()->vertical_fov_degrees, 39.3);
   EXPECT_DOUBLE_EQ(scene.bounds.upper.y, 548.8);
 }
 
