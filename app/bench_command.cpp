@@ -8,6 +8,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <thread>
@@ -30,6 +31,7 @@ namespace {
 struct BenchOptions {
   std::string scene = default_scene, output = "out/bench";
   MgfOptions mgf;
+  SceneBuildOptions build;
   std::vector<std::string> oracles = {"all"};
   std::vector<std::string> methods = {"hr", "hmcr"};
   int rays_per_leaf = 200;  // hmcr's budget at each leaf budget
@@ -207,11 +209,13 @@ std::string per_face_table(const std::vector<Row>& rows, const Scene& scene) {
   md << "\n";
   double worst_bias = 0;
   std::string worst;
-  for (const auto& [patch, points] : at_largest.front()->error.points_by_patch) {
-    md << "| " << patch << " " << scene.groups[scene.patches[patch].group] << " (" << points << " points) |";
+  std::map<int, int> group_of_face;
+  for (const Patch& p : scene.patches) group_of_face.emplace(p.face, p.group);
+  for (const auto& [face, points] : at_largest.front()->error.points_by_face) {
+    md << "| " << face << " " << scene.groups[static_cast<size_t>(group_of_face[face])] << " (" << points << " points) |";
     for (const Row* r : at_largest) {
-      const auto it = r->error.gouraud_by_patch.find(patch);
-      if (it == r->error.gouraud_by_patch.end()) {
+      const auto it = r->error.gouraud_by_face.find(face);
+      if (it == r->error.gouraud_by_face.end()) {
         md << " - |";
         continue;
       }
@@ -219,7 +223,7 @@ std::string per_face_table(const std::vector<Row>& rows, const Scene& scene) {
          << 100 * it->second.bias << std::noshowpos << "%) |";
       if (std::fabs(it->second.bias) > std::fabs(worst_bias)) {
         worst_bias = it->second.bias;
-        worst = r->oracle + (r->method == "hmcr" ? " (hmcr)" : "") + " on face " + std::to_string(patch);
+        worst = r->oracle + (r->method == "hmcr" ? " (hmcr)" : "") + " on face " + std::to_string(face);
       }
     }
     md << "\n";
@@ -241,7 +245,7 @@ void run_bench(BenchOptions o) {
   const int threads = o.threads > 0 ? o.threads : static_cast<int>(std::thread::hardware_concurrency());
   tbb::global_control parallelism(tbb::global_control::max_allowed_parallelism, threads);
   const auto bench_start = std::chrono::steady_clock::now();
-  Scene scene = read_scene(o.scene, {}, o.mgf);
+  Scene scene = read_scene(o.scene, o.build, o.mgf);
   RayCaster caster(scene);
   const bool terminal = ::isatty(STDERR_FILENO);
 
@@ -370,7 +374,7 @@ void add_bench_command(CLI::App& app) {
   auto o = std::make_shared<BenchOptions>();
   CLI::App* cmd = app.add_subcommand("bench", "Error against cost for each oracle over leaf budgets");
   cmd->add_option("scene", o->scene, "Scene file or embedded scene name")->capture_default_str();
-  add_scene_options(cmd, o->mgf);
+  add_scene_options(cmd, o->mgf, o->build);
   cmd->add_option("--oracles", o->oracles, "Oracles, comma separated, or all (the uniform baseline is added)")
       ->delimiter(',')
       ->capture_default_str();

@@ -2,19 +2,26 @@
 // Each subcommand of hrad registers itself on the top-level CLI11 app.
 
 #include <CLI/CLI.hpp>
+#include <cstdint>
 #include <string>
 #include <vector>
 
 #include "io/mgf_reader.h"
+#include "solver/scene.h"
 
 namespace hrad {
 
 // The options of every command that reads a scene.
-inline void add_scene_options(CLI::App* cmd, MgfOptions& mgf) {
+inline void add_scene_options(CLI::App* cmd, MgfOptions& mgf, SceneBuildOptions& build) {
   cmd->add_option("--curve-divisions", mgf.curve_divisions,
                   "MGF: polygons per quarter circle of sph, cyl, cone, ring and torus (RenderPark's default)")
       ->check(CLI::Range(1, 64))
       ->capture_default_str();
+  cmd->add_flag("--no-contacts", [&build](std::int64_t) { build.contacts.cut = false; },
+                "Do not cut patches where other geometry touches them, nor drop the parts no light reaches");
+  cmd->add_option("--contact-tolerance", build.contacts.tolerance,
+                  "Gaps up to this wide (scene units) are contacts (default: 1e-3 of the scene's diagonal)")
+      ->check(CLI::NonNegativeNumber);
 }
 
 void add_info_command(CLI::App& app);

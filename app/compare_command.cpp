@@ -26,6 +26,7 @@ namespace {
 struct CompareCommandOptions {
   std::string scene = default_scene, output = "out/compare";
   MgfOptions mgf;
+  SceneBuildOptions build;
   std::vector<std::string> oracles = {"tp", "ks", "rs", "ti", "is", "mi"};
   int target_elements = 5000, threads = 0, panel = 480;
   std::uint64_t seed = 1;
@@ -84,7 +85,7 @@ void run_compare(const CompareCommandOptions& o) {
   const auto x_server = ensure_display();  // before hours of solving, not after
   const int threads = o.threads > 0 ? o.threads : static_cast<int>(std::thread::hardware_concurrency());
   tbb::global_control parallelism(tbb::global_control::max_allowed_parallelism, threads);
-  Scene scene = read_scene(o.scene, {}, o.mgf);
+  Scene scene = read_scene(o.scene, o.build, o.mgf);
   const std::vector<std::optional<Camera>> views = chosen_views(scene, o.views);
   const std::string sha256 = scene_sha256(o.scene);
   RayCaster caster(scene);
@@ -103,7 +104,7 @@ void run_compare(const CompareCommandOptions& o) {
     Solution s = solve(scene, caster, options);
     const fs::path file = oracle + ".vtu";
     VtuOptions vtu;
-    vtu.metadata = run_metadata({o.scene, sha256, "point_to_polygon", threads, options, scene.camera()}, s.stats);
+    vtu.metadata = run_metadata({o.scene, sha256, "point_to_polygon", threads, options, scene.camera(), scene.contacts}, s.stats);
     auto grid = leaves_grid(scene, s);
     add_metadata(grid->GetFieldData(), vtu);  // the camera too, for the figures
     write_grid(grid, dir / file, vtu);
@@ -177,7 +178,7 @@ void add_compare_command(CLI::App& app) {
   auto o = std::make_shared<CompareCommandOptions>();
   CLI::App* cmd = app.add_subcommand("compare", "Solve with several oracles at one element count and compare them");
   cmd->add_option("scene", o->scene, "Scene file or embedded scene name")->capture_default_str();
-  add_scene_options(cmd, o->mgf);
+  add_scene_options(cmd, o->mgf, o->build);
   cmd->add_option("--oracles", o->oracles, "Oracles, comma separated")
       ->delimiter(',')
       ->check(CLI::IsMember(oracle_names()))

@@ -53,7 +53,7 @@ void add_info_command(CLI::App& app) {
   CLI::App* info = app.add_subcommand("info", "Describe a scene: patches, emitters, area, power");
   info->add_option("scene", options->scene, "Scene file (.obj, .ply, .off, .stl, .om) or embedded scene name")
       ->capture_default_str();
-  add_scene_options(info, options->mgf);
+  add_scene_options(info, options->mgf, options->build);
   info->add_option("-o,--vtu", options->vtu, "Write the patches as a VTK unstructured grid (.vtu)");
   info->add_option("--planarity-tolerance", options->build.planarity_tolerance,
                    "Split quads whose vertices leave their plane by more than this fraction of the diagonal")

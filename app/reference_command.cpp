@@ -19,6 +19,7 @@ namespace {
 struct ReferenceCommandOptions {
   std::string scene = default_scene, output = "reference.vtp";
   MgfOptions mgf;
+  SceneBuildOptions build;
   int threads = 0;
   ReferenceOptions reference;
 };
@@ -27,7 +28,7 @@ void run_reference(const ReferenceCommandOptions& o) {
   require_writable_directory(std::filesystem::absolute(o.output).parent_path());
   const int threads = o.threads > 0 ? o.threads : static_cast<int>(std::thread::hardware_concurrency());
   tbb::global_control parallelism(tbb::global_control::max_allowed_parallelism, threads);
-  Scene scene = read_scene(o.scene, {}, o.mgf);
+  Scene scene = read_scene(o.scene, o.build, o.mgf);
   RayCaster caster(scene);
   const auto points = reference_radiosity(scene, caster, o.reference);
   double relative = 0;
@@ -64,8 +65,9 @@ void run_error(const ErrorCommandOptions& o) {
     throw std::runtime_error(o.solution + ": not a leaves .vtu");
   const SolutionError e = solution_error(reader->GetOutput(), read_reference_vtp(o.reference));
   std::cout << "reference points " << e.points << " (" << e.located
-            << " located in their patch's leaves: " << e.reflecting_points << " reflecting, " << e.emitter_points
-            << " on emitters, " << e.unreached_points << " that no light reaches)\n"
+            << " located in their face's leaves: " << e.reflecting_points << " reflecting, " << e.emitter_points
+            << " on emitters, " << e.unreached_points << " that no light reaches; " << e.outside_points
+            << " in parts of their face the solution does not model)\n"
             << "relative error of reflected luminance, the reference's noise removed:\n";
   print("flat", e.flat);
   print("gouraud", e.gouraud);
@@ -75,10 +77,9 @@ void run_error(const ErrorCommandOptions& o) {
   print("emitters, flat", e.emitters);
   std::cout << std::left << std::setw(22) << "unreached, leaked" << std::right << " " << std::setprecision(4)
             << e.unreached_leak << " of the reflecting mean\n";
-  std::cout << "per patch (its own mean), gouraud:\n";
-  for (const auto& [patch, m] : e.gouraud_by_patch)
-    print(("patch " + std::to_string(patch) + " (" + std::to_string(e.points_by_patch.at(patch)) + " points)").c_str(),
-          m);
+  std::cout << "per face (its own mean), gouraud:\n";
+  for (const auto& [face, m] : e.gouraud_by_face)
+    print(("face " + std::to_string(face) + " (" + std::to_string(e.points_by_face.at(face)) + " points)").c_str(), m);
 }
 
 }  // namespace
@@ -87,7 +88,7 @@ void add_reference_commands(CLI::App& app) {
   auto r = std::make_shared<ReferenceCommandOptions>();
   CLI::App* cmd = app.add_subcommand("reference", "Path-traced radiosity at surface points, independent of any mesh");
   cmd->add_option("scene", r->scene, "Scene file or embedded scene name")->capture_default_str();
-  add_scene_options(cmd, r->mgf);
+  add_scene_options(cmd, r->mgf, r->build);
   cmd->add_option("--points", r->reference.points, "Stratified surface points")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();

@@ -15,6 +15,7 @@ struct RunDescription {
   int threads = 1;
   const SolveOptions& options;
   std::optional<Camera> camera;  // the scene's standard camera, for figures
+  ContactReport contacts;        // how the scene was cut where geometry touches
 };
 
 std::vector<std::pair<std::string, std::string>> run_metadata(const RunDescription& run, const SolveStats& stats);

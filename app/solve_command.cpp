@@ -22,6 +22,7 @@ namespace {
 struct SolveCommandOptions {
   std::string scene = default_scene;
   MgfOptions mgf;
+  SceneBuildOptions build;
   std::string output = "out";
   int threads = 0;
   bool links = false, write_passes = false, ascii = false;
@@ -39,7 +40,7 @@ void run_solve(const SolveCommandOptions& o) {
   const int threads = o.threads > 0 ? o.threads : static_cast<int>(std::thread::hardware_concurrency());
   tbb::global_control parallelism(tbb::global_control::max_allowed_parallelism, threads);
 
-  Scene scene = read_scene(o.scene, {}, o.mgf);
+  Scene scene = read_scene(o.scene, o.build, o.mgf);
   const std::string sha256 = scene_sha256(o.scene);
   RayCaster caster(scene);
   const bool terminal = ::isatty(STDERR_FILENO);
@@ -48,7 +49,7 @@ void run_solve(const SolveCommandOptions& o) {
   auto vtu_options = [&](const SolveStats& stats) {
     return VtuOptions{
         .ascii = o.ascii,
-        .metadata = run_metadata({o.scene, sha256, o.form_factor, threads, o.solve, scene.camera()}, stats)};
+        .metadata = run_metadata({o.scene, sha256, o.form_factor, threads, o.solve, scene.camera(), scene.contacts}, stats)};
   };
 
   std::vector<CollectionEntry> passes;
@@ -90,7 +91,7 @@ void add_solve_command(CLI::App& app) {
   oracles.push_back("uniform");
   oracles.push_back("none");
   cmd->add_option("scene", o->scene, "Scene file or embedded scene name")->capture_default_str();
-  add_scene_options(cmd, o->mgf);
+  add_scene_options(cmd, o->mgf, o->build);
   cmd->add_option("--method", o->solve.method,
                   "hr: link hierarchical radiosity; hmcr: hierarchical Monte Carlo radiosity (no links, a ray budget)")
       ->check(CLI::IsMember(method_names()))

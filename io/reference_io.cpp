@@ -23,8 +23,9 @@ void write_reference_vtp(const std::vector<ReferencePoint>& points, const std::f
   vtkNew<vtkCellArray> vertices;
   auto radiosity = make_array("radiosity", 3, n), standard_error = make_array("stderr", 3, n);
   auto normal = make_array("normal", 3, n);
-  vtkNew<vtkIntArray> patch;
+  vtkNew<vtkIntArray> patch, face;
   patch->SetName("patch_id");
+  face->SetName("face_id");
   for (vtkIdType k = 0; k < n; ++k) {
     const ReferencePoint& p = points[k];
     const vtkIdType id = positions->InsertNextPoint(p.position.x, p.position.y, p.position.z);
@@ -33,10 +34,11 @@ void write_reference_vtp(const std::vector<ReferencePoint>& points, const std::f
     standard_error->SetTuple3(k, p.standard_error.r, p.standard_error.g, p.standard_error.b);
     normal->SetTuple3(k, p.normal.x, p.normal.y, p.normal.z);
     patch->InsertNextValue(p.patch);
+    face->InsertNextValue(p.face);
   }
   poly->SetPoints(positions);
   poly->SetVerts(vertices);
-  for (vtkAbstractArray* a : std::initializer_list<vtkAbstractArray*>{radiosity, standard_error, patch, normal})
+  for (vtkAbstractArray* a : std::initializer_list<vtkAbstractArray*>{radiosity, standard_error, patch, face, normal})
     poly->GetPointData()->AddArray(a);
   add_metadata(poly->GetFieldData(), options);
   write_atomically(path, [&](const std::filesystem::path& tmp) {
@@ -59,7 +61,7 @@ std::vector<ReferencePoint> read_reference_vtp(const std::filesystem::path& path
   vtkPolyData* poly = reader->GetOutput();
   vtkPointData* pd = poly->GetPointData();
   vtkDataArray *radiosity = pd->GetArray("radiosity"), *standard_error = pd->GetArray("stderr");
-  vtkDataArray *patch = pd->GetArray("patch_id"), *normal = pd->GetArray("normal");
+  vtkDataArray *patch = pd->GetArray("patch_id"), *normal = pd->GetArray("normal"), *face = pd->GetArray("face_id");
   if (reader->GetErrorCode() != 0 || !radiosity || !standard_error || !patch || !normal)
     throw std::runtime_error(path.string() + ": not an hrad reference (.vtp with radiosity, stderr, patch_id, normal)");
   std::vector<ReferencePoint> points(poly->GetNumberOfPoints());
@@ -75,6 +77,7 @@ std::vector<ReferencePoint> read_reference_vtp(const std::filesystem::path& path
     const double* s = standard_error->GetTuple3(k);
     p.standard_error = {s[0], s[1], s[2]};
     p.patch = static_cast<int>(patch->GetComponent(k, 0));
+    if (face) p.face = static_cast<int>(face->GetComponent(k, 0));  // older references have none
   }
   return points;
 }

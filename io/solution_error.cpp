@@ -10,6 +10,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "solver/polygon.h"
+
 namespace hrad {
 
 namespace {
@@ -48,27 +50,51 @@ SolutionError solution_error(vtkUnstructuredGrid* leaves, const std::vector<Refe
   vtkDataArray* emission = leaves->GetCellData()->GetArray("emission");
   if (!patch_id || !cell_b || !point_b || !emission)
     throw std::runtime_error("the solution has no patch_id, emission and radiosity (cell and point) arrays");
-  std::map<int, std::vector<vtkIdType>> cells_of_patch;
-  for (vtkIdType c = 0; c < leaves->GetNumberOfCells(); ++c)
-    cells_of_patch[static_cast<int>(patch_id->GetComponent(c, 0))].push_back(c);
+  // A point is looked for in the leaves of its own input face, on its own side: the same faces
+  // whether or not contacts cut the scene of the reference or of the solution. A reference
+  // without faces (written before hrad had contacts) is matched by patch.
+  vtkDataArray* face_id = leaves->GetCellData()->GetArray("face_id");
+  const bool by_face = face_id && std::all_of(reference.begin(), reference.end(), [](const auto& p) { return p.face >= 0; });
+  std::map<int, std::vector<vtkIdType>> cells_of;
+  std::vector<Vec3> cell_normal(static_cast<size_t>(leaves->GetNumberOfCells()));
+  for (vtkIdType c = 0; c < leaves->GetNumberOfCells(); ++c) {
+    cells_of[static_cast<int>((by_face ? face_id : patch_id)->GetComponent(c, 0))].push_back(c);
+    vtkIdType n;
+    const vtkIdType* ids;
+    leaves->GetCellPoints(c, n, ids);
+    std::vector<Vec3> corners;
+    for (vtkIdType k = 0; k < n; ++k) {
+      const double* x = leaves->GetPoint(ids[k]);
+      corners.push_back({x[0], x[1], x[2]});
+    }
+    cell_normal[static_cast<size_t>(c)] = newell_normal(corners);
+  }
+
+  // A point on a cell's edge may lie off it by rounding; one farther out lies where contacts
+  // left the face unmodelled (at least their tolerance, 1e-3 of the diagonal, wide).
+  double bounds[6];
+  leaves->GetBounds(bounds);
+  const double outside = 1e-5 * std::hypot(bounds[1] - bounds[0], bounds[3] - bounds[2], bounds[5] - bounds[4]);
 
   SolutionError e;
   e.points = static_cast<int>(reference.size());
   Samples flat, gouraud, emitters;
   std::array<Samples, 3> flat_channel, gouraud_channel;
-  std::map<int, Samples> flat_patch, gouraud_patch;
+  std::map<int, Samples> flat_face, gouraud_face;
   double leaked = 0;
   vtkNew<vtkGenericCell> cell;
   std::vector<double> weights(64);
   for (const ReferencePoint& p : reference) {
-    const auto it = cells_of_patch.find(p.patch);
-    if (it == cells_of_patch.end()) continue;
+    const int key = by_face ? p.face : p.patch;
+    const auto it = cells_of.find(key);
+    if (it == cells_of.end()) continue;
     double x[3] = {p.position.x, p.position.y, p.position.z}, closest[3], pcoords[3], dist2 = 0;
     int sub = 0;
     vtkIdType best = -1;
     double best_distance = INFINITY;
     std::vector<double> best_weights;
     for (vtkIdType c : it->second) {
+      if (by_face && dot(cell_normal[static_cast<size_t>(c)], p.normal) <= 0) continue;  // the other side
       leaves->GetCell(c, cell);
       if (static_cast<size_t>(cell->GetNumberOfPoints()) > weights.size()) weights.resize(cell->GetNumberOfPoints());
       const int inside = cell->EvaluatePosition(x, closest, sub, pcoords, dist2, weights.data());
@@ -81,6 +107,10 @@ SolutionError solution_error(vtkUnstructuredGrid* leaves, const std::vector<Refe
       if (inside == 1) break;
     }
     if (best < 0) continue;
+    if (best_distance > outside * outside) {  // in a part of the face the solution does not model
+      ++e.outside_points;
+      continue;
+    }
     ++e.located;
     leaves->GetCell(best, cell);
     const double* b = cell_b->GetTuple3(best);
@@ -104,8 +134,8 @@ SolutionError solution_error(vtkUnstructuredGrid* leaves, const std::vector<Refe
     }
     add(flat, luminance(flat_b), luminance(p.radiosity), se_luminance);
     add(gouraud, luminance(smooth_b), luminance(p.radiosity), se_luminance);
-    add(flat_patch[p.patch], luminance(flat_b), luminance(p.radiosity), se_luminance);
-    add(gouraud_patch[p.patch], luminance(smooth_b), luminance(p.radiosity), se_luminance);
+    add(flat_face[key], luminance(flat_b), luminance(p.radiosity), se_luminance);
+    add(gouraud_face[key], luminance(smooth_b), luminance(p.radiosity), se_luminance);
     for (int c = 0; c < 3; ++c) {
       add(flat_channel[c], flat_b[c], p.radiosity[c], p.standard_error[c]);
       add(gouraud_channel[c], smooth_b[c], p.radiosity[c], p.standard_error[c]);
@@ -115,10 +145,10 @@ SolutionError solution_error(vtkUnstructuredGrid* leaves, const std::vector<Refe
   e.gouraud = measures(gouraud);
   for (int c = 0; c < 3; ++c)
     e.flat_channels[c] = measures(flat_channel[c]), e.gouraud_channels[c] = measures(gouraud_channel[c]);
-  for (const auto& [patch, samples] : flat_patch) {
-    e.flat_by_patch[patch] = measures(samples);
-    e.gouraud_by_patch[patch] = measures(gouraud_patch.at(patch));
-    e.points_by_patch[patch] = static_cast<int>(samples.reference.size());
+  for (const auto& [face, samples] : flat_face) {
+    e.flat_by_face[face] = measures(samples);
+    e.gouraud_by_face[face] = measures(gouraud_face.at(face));
+    e.points_by_face[face] = static_cast<int>(samples.reference.size());
   }
   e.reflecting_points = static_cast<int>(flat.reference.size());
   e.emitters = measures(emitters);

@@ -22,10 +22,11 @@ struct ErrorMeasures {
 struct SolutionError {
   ErrorMeasures flat, gouraud;  // luminance; cell values, and point data interpolated in the cell
   std::array<ErrorMeasures, 3> flat_channels{}, gouraud_channels{};  // R, G, B
-  // Per patch, normalised by the patch's own mean: how wrong each face is.
-  std::map<int, ErrorMeasures> flat_by_patch, gouraud_by_patch;
-  std::map<int, int> points_by_patch;
-  int points = 0, located = 0;  // reference points, and those found in a leaf of their patch
+  // Per input face (per patch for a reference without faces), normalised by the face's own
+  // mean: how wrong each face is.
+  std::map<int, ErrorMeasures> flat_by_face, gouraud_by_face;
+  std::map<int, int> points_by_face;
+  int points = 0, located = 0;  // reference points, and those found in a leaf of their face
   int reflecting_points = 0;    // located, not on an emitter, reached by light: the statistics above
   ErrorMeasures emitters;       // flat luminance at the points on emitters, by their own mean
   int emitter_points = 0;
@@ -33,10 +34,13 @@ struct SolutionError {
   // what the solution puts there is leaked light, as a fraction of the reflecting points' mean.
   int unreached_points = 0;
   double unreached_leak = 0;
+  // Points in parts of their face that the solution does not model (where contacts cut away
+  // what no light reaches): not located, so not in any statistic.
+  int outside_points = 0;
 };
 
-// Each reference point is located in the leaves of its own patch (by position within the
-// cell's plane polygon), never in a neighbouring patch's.
+// Each reference point is located in the leaves of its own face and side (by position within
+// the cell's plane polygon), never in a neighbouring face's.
 SolutionError solution_error(vtkUnstructuredGrid* leaves, const std::vector<ReferencePoint>& reference);
 
 }  // namespace hrad

@@ -7,6 +7,7 @@
 #include <vtkPoints.h>
 #include <vtkUnstructuredGrid.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -38,10 +39,11 @@ class ElementArrays {
     radiosity_->SetComponentName(0, "R");
     radiosity_->SetComponentName(1, "G");
     radiosity_->SetComponentName(2, "B");
-    for (vtkIntArray* a : {level_.Get(), patch_id_.Get(), element_id_.Get(), parent_id_.Get(), n_links_.Get()})
+    for (vtkIntArray* a : {level_.Get(), patch_id_.Get(), face_id_.Get(), element_id_.Get(), parent_id_.Get(), n_links_.Get()})
       a->SetNumberOfTuples(cells);
     level_->SetName("level");
     patch_id_->SetName("patch_id");
+    face_id_->SetName("face_id");
     element_id_->SetName("element_id");
     parent_id_->SetName("parent_id");
     n_links_->SetName("n_links");
@@ -58,6 +60,7 @@ class ElementArrays {
     area_->SetValue(c, el.surface.area);
     level_->SetValue(c, el.level);
     patch_id_->SetValue(c, el.surface.patch);
+    face_id_->SetValue(c, scene.patches[el.surface.patch].face);
     element_id_->SetValue(c, e);
     parent_id_->SetValue(c, el.parent);
     n_links_->SetValue(c, n_links);
@@ -74,7 +77,7 @@ class ElementArrays {
 
   void add_to(vtkUnstructuredGrid* grid) {
     for (vtkAbstractArray* a : std::initializer_list<vtkAbstractArray*>{
-             radiosity_, luminance_, emission_, reflectance_, area_, level_, patch_id_, element_id_, parent_id_,
+             radiosity_, luminance_, emission_, reflectance_, area_, level_, patch_id_, face_id_, element_id_, parent_id_,
              n_links_, entropy_, mutual_information_, delta_, delta_density_, oracle_})
       grid->GetCellData()->AddArray(a);
     if (stochastic_) grid->GetCellData()->AddArray(stderr_);
@@ -87,7 +90,7 @@ class ElementArrays {
   vtkNew<vtkDoubleArray> mutual_information_ = make_array("mutual_information", 1, 0);
   vtkNew<vtkDoubleArray> delta_ = make_array("delta", 1, 0), delta_density_ = make_array("delta_density", 1, 0);
   vtkNew<vtkDoubleArray> oracle_ = make_array("oracle", 1, 0);
-  vtkNew<vtkIntArray> level_, patch_id_, element_id_, parent_id_, n_links_;
+  vtkNew<vtkIntArray> level_, patch_id_, face_id_, element_id_, parent_id_, n_links_;
   bool stochastic_;  // hmcr: each element's standard error too
   vtkNew<vtkDoubleArray> stderr_ = make_array("radiosity_stderr", 3, 0);
 };
@@ -167,6 +170,16 @@ void write_collection(const std::filesystem::path& path, const std::string& type
   });
 }
 
+// Whether p lies on the polygon's outline: at a corner or on an edge, within rounding.
+bool on_outline(const Vec3& p, const Polygon& shape, double near) {
+  for (int k = 0; k < shape.count; ++k) {
+    const Vec3 &a = shape.vertex[k], ab = shape.vertex[(k + 1) % shape.count] - a;
+    const double t = std::clamp(dot(p - a, ab) / dot(ab, ab), 0.0, 1.0);
+    if (length(p - (a + ab * t)) <= near) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 vtkSmartPointer<vtkUnstructuredGrid> leaves_grid(const Scene& scene, const Solution& s) {
@@ -191,13 +204,55 @@ vtkSmartPointer<vtkUnstructuredGrid> leaves_grid(const Scene& scene, const Solut
 
   // A finer neighbour's vertices on an edge are its recursive midpoints (subdivision is by
   // midpoints, computed identically on both sides), so they are found exactly.
-  auto add_edge = [&](int patch, const Vec3& a, const Vec3& b, std::vector<vtkIdType>& loop, auto& self) -> void {
+  auto add_midpoints = [&](int patch, const Vec3& a, const Vec3& b, std::vector<vtkIdType>& on_edge, auto& self) -> void {
     const Vec3 m = midpoint(a, b);
     auto it = point_id.find(PointKey{patch, m.x, m.y, m.z});
     if (it == point_id.end()) return;
-    self(patch, a, m, loop, self);
-    loop.push_back(it->second);
-    self(patch, m, b, loop, self);
+    self(patch, a, m, on_edge, self);
+    on_edge.push_back(it->second);
+    self(patch, m, b, on_edge, self);
+  };
+  // Where the patches of one face meet (the pieces contacts cut it into, each refined on its
+  // own), a corner of one may lie inside the edge of another's leaf: per patch, such corners of
+  // its face's other patches on its outline, so that its leaves take them into their outlines.
+  // Patches of different faces share only corners they have in common.
+  const double near = 1e-9 * scene.bounds.diagonal();
+  std::map<int, std::vector<int>> patches_of_face;
+  for (const Patch& p : scene.patches) patches_of_face[p.face].push_back(p.patch);
+  std::map<int, std::vector<std::pair<Vec3, vtkIdType>>> seam_points;
+  for (const auto& [key, id] : point_id) {
+    const auto& [own, x, y, z] = key;
+    const Vec3 p{x, y, z};
+    for (int other : patches_of_face[scene.patches[own].face]) {
+      if (other == own || point_id.count({other, x, y, z}) || !smooth_across(scene, own, other)) continue;
+      auto& seam = seam_points[other];
+      const bool placed = std::any_of(seam.begin(), seam.end(), [&](const auto& q) { return length(q.first - p) <= near; });
+      if (!placed && on_outline(p, scene.patches[other].shape, near)) seam.push_back({p, id});
+    }
+  }
+  auto edge_points = [&](int patch, const Vec3& a, const Vec3& b) {
+    std::vector<vtkIdType> on_edge;
+    add_midpoints(patch, a, b, on_edge, add_midpoints);
+    const auto seam = seam_points.find(patch);
+    if (seam == seam_points.end() || !on_outline(midpoint(a, b), scene.patches[patch].shape, near)) return on_edge;
+    const Vec3 ab = b - a;
+    auto along = [&](const Vec3& p) { return dot(p - a, ab) / dot(ab, ab); };
+    std::vector<std::pair<double, vtkIdType>> ordered;
+    for (vtkIdType id : on_edge) {
+      const double* x = points->GetPoint(id);
+      ordered.push_back({along({x[0], x[1], x[2]}), id});
+    }
+    for (const auto& [p, id] : seam->second) {
+      const double t = along(p);
+      // Strictly inside: a corner computed another way may differ from this edge's ends in its last bits.
+      if (t * length(ab) > near && (1 - t) * length(ab) > near && length(p - (a + ab * t)) <= near &&
+          std::none_of(ordered.begin(), ordered.end(), [&](const auto& o) { return std::fabs(o.first - t) * length(ab) <= near; }))
+        ordered.push_back({t, id});
+    }
+    std::sort(ordered.begin(), ordered.end());
+    on_edge.clear();
+    for (const auto& o : ordered) on_edge.push_back(o.second);
+    return on_edge;
   };
 
   auto grid = vtkSmartPointer<vtkUnstructuredGrid>::New();
@@ -213,7 +268,7 @@ vtkSmartPointer<vtkUnstructuredGrid> leaves_grid(const Scene& scene, const Solut
     for (int k = 0; k < shape.count; ++k) {
       const Vec3 &a = shape.vertex[k], &b = shape.vertex[(k + 1) % shape.count];
       loop.push_back(point_id.at(PointKey{patch, a.x, a.y, a.z}));
-      add_edge(patch, a, b, loop, add_edge);
+      for (vtkIdType id : edge_points(patch, a, b)) loop.push_back(id);
     }
     const bool plain = static_cast<int>(loop.size()) == shape.count;
     grid->InsertNextCell(plain ? (shape.count == 3 ? VTK_TRIANGLE : VTK_QUAD) : VTK_POLYGON,

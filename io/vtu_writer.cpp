@@ -63,9 +63,10 @@ void write_patches_vtu(const Scene& scene, const std::filesystem::path& path, co
   auto emission = make_array("emission", 3, cells);
   auto area = make_array("area", 1, cells);
   auto normal = make_array("normal", 3, cells);
-  vtkNew<vtkIntArray> patch_id, group_id;
+  vtkNew<vtkIntArray> patch_id, group_id, face_id;
   patch_id->SetName("patch_id");
   group_id->SetName("group_id");
+  face_id->SetName("face_id");
 
   grid->Allocate(cells);
   for (vtkIdType c = 0; c < cells; ++c) {
@@ -85,10 +86,11 @@ void write_patches_vtu(const Scene& scene, const std::filesystem::path& path, co
     normal->SetTuple3(c, p.normal.x, p.normal.y, p.normal.z);
     patch_id->InsertNextValue(static_cast<int>(c));
     group_id->InsertNextValue(p.group);
+    face_id->InsertNextValue(p.face);
   }
   grid->SetPoints(points);
   for (vtkAbstractArray* a :
-       std::initializer_list<vtkAbstractArray*>{reflectance, emission, area, normal, patch_id, group_id})
+       std::initializer_list<vtkAbstractArray*>{reflectance, emission, area, normal, patch_id, group_id, face_id})
     grid->GetCellData()->AddArray(a);
   add_metadata(grid->GetFieldData(), options);
   write_grid(grid, path, options);

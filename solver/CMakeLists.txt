@@ -5,6 +5,7 @@ file(GLOB oracle_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/oracles/*
 add_library(solver
   polygon.cpp
   scene.cpp
+  contacts.cpp
   ray_caster.cpp
   form_factor.cpp
   hierarchy.cpp

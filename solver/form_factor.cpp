@@ -106,9 +106,12 @@ UnoccludedFormFactor unoccluded_form_factor(const Surface& receiver, const Surfa
       result.value = point_to_polygon(receiver.centroid, receiver.normal, source);
     return result;
   }
-  // Touching the source's plane, as along a shared edge, F(x, S_j) varies fastest at the edge:
-  // there one and four samples can agree by chance, so the first comparison is of four and 16.
-  const int min_depth = touches ? 2 : 1;
+  // Within a receiver's size of the source, F(x, S_j) peaks inside the receiver, and one and four
+  // samples can agree by chance (a 200 mm floor sliver 15 mm from a wall read 21% high): the
+  // first comparison is of four and 16. Touching the source's plane, as along a shared edge, the
+  // peak is at the edge and four and 16 can agree too (a 65 x 236 mm sliver along a wall, 6%
+  // high): 16 and 64.
+  const int min_depth = touches ? 3 : distance - source_radius < 2 * receiver_radius ? 2 : 1;
   auto cell = [&](const Polygon& shape, int depth) {
     ++result.evaluations;
     return Cell{shape, area(shape), point_to_polygon(centroid(shape), receiver.normal, source), depth};

@@ -149,6 +149,36 @@ std::optional<Hit> RayCaster::closest_hit(const Vec3& origin, const Vec3& direct
   return Hit{geometry_.triangle_patch[query.hit.primID], origin + d * t, t};
 }
 
+namespace {
+
+struct NearQuery {
+  const std::vector<int>* triangle_patch;
+  std::vector<int> patches;
+};
+
+bool collect_patch(RTCPointQueryFunctionArguments* args) {
+  auto* query = static_cast<NearQuery*>(args->userPtr);
+  query->patches.push_back((*query->triangle_patch)[args->primID]);
+  return false;  // the query's radius is unchanged
+}
+
+}  // namespace
+
+std::vector<int> RayCaster::patches_near(const Vec3& center, double radius) const {
+  RTCPointQuery query{};
+  query.x = static_cast<float>(center.x);
+  query.y = static_cast<float>(center.y);
+  query.z = static_cast<float>(center.z);
+  query.radius = static_cast<float>(radius * (1 + 1e-6)) + static_cast<float>(offset_);  // float rounding
+  RTCPointQueryContext context;
+  rtcInitPointQueryContext(&context);
+  NearQuery near{&geometry_.triangle_patch, {}};
+  rtcPointQuery(scene_, &query, &context, collect_patch, &near);
+  std::sort(near.patches.begin(), near.patches.end());
+  near.patches.erase(std::unique(near.patches.begin(), near.patches.end()), near.patches.end());
+  return near.patches;
+}
+
 void RayCaster::init_segment(RTCRay& ray, const Vec3& from, const Vec3& to) const {
   Vec3 d = to - from;
   double pull = offset_ / std::max(length(d), offset_ * 4);  // parametric, d is not unit

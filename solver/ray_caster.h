@@ -52,6 +52,9 @@ class RayCaster {
   bool occluded(const Segment& segment) const;
   // The same for many segments, through Embree's stream interface; blocked[k] is 0 or 1.
   void occluded(std::span<const Segment> segments, std::span<std::uint8_t> blocked) const;
+  // The patches with a triangle whose bounding box meets the ball (a superset of those that
+  // meet it), each once, in increasing order: Embree's BVH as a range query.
+  std::vector<int> patches_near(const Vec3& center, double radius) const;
 
   // End offset in scene units: 1e-6 of the scene's diagonal, about 30 float ulps there.
   double offset() const { return offset_; }

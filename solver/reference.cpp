@@ -127,6 +127,7 @@ std::vector<ReferencePoint> reference_radiosity(const Scene& scene, const RayCas
     const Patch& p = scene.patches[patch];
     ReferencePoint& r = points[k];
     r.patch = patch;
+    r.face = scene.patches[static_cast<size_t>(patch)].face;
     r.normal = p.normal;
     r.position = sample_point(p.shape, surfaces.within(u, index), rng.next());
     const Material& m = scene.material(p);

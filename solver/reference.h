@@ -20,6 +20,7 @@ struct ReferenceOptions {
 struct ReferencePoint {
   Vec3 position, normal;
   int patch = -1;
+  int face = -1;  // the input face of the patch: the same whether or not contacts cut it
   Rgb radiosity;       // B = E + rho H, W/unit^2
   Rgb standard_error;  // of radiosity, from the paths' sample variance
 };

@@ -1,5 +1,7 @@
 #include "scene.h"
 
+#include "contacts.h"
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -38,7 +40,7 @@ std::string why_dropped(const std::vector<Vec3>& v) {
 }
 
 // Appends the patches of one face: planar convex triangles and quads as they are, others split.
-void add_face(const InputFace& face, const SceneBuildOptions& options, Scene& scene) {
+void add_face(const InputFace& face, int index, const SceneBuildOptions& options, Scene& scene) {
   const auto& v = face.vertices;
   auto add = [&](const Polygon& shape) {
     double a = area(shape);
@@ -48,6 +50,7 @@ void add_face(const InputFace& face, const SceneBuildOptions& options, Scene& sc
     Patch patch{make_surface(shape, static_cast<int>(scene.patches.size()))};
     patch.material = face.material;
     patch.group = face.group;
+    patch.face = index;
     scene.patches.push_back(patch);
     return true;
   };
@@ -90,7 +93,31 @@ void add_face(const InputFace& face, const SceneBuildOptions& options, Scene& sc
   }
 }
 
+// The totals that follow from the patches.
+void add_up(Scene& scene) {
+  scene.total_area = 0;
+  scene.emitted_power = {};
+  scene.emitter_count = 0;
+  scene.bounds = {};
+  for (const Patch& p : scene.patches) {
+    scene.total_area += p.area;
+    const Rgb& e = scene.material(p).emission;
+    scene.emitted_power += e * p.area;
+    if (!is_black(e)) ++scene.emitter_count;
+    for (const Vec3& q : p.shape.vertices()) scene.bounds.extend(q);
+  }
+}
+
 }  // namespace
+
+std::string describe(const ContactReport& c) {
+  if (!c.looked_for) return "not looked for (--no-contacts)";
+  std::ostringstream s;
+  s.precision(6);
+  s << c.cut_patches << " patches cut into " << c.pieces << " pieces where other geometry is within " << c.tolerance
+    << " of them; " << c.hidden << " pieces no light reaches, not modelled (area " << c.hidden_area << ")";
+  return s.str();
+}
 
 Scene build_scene(SceneInput input, const SceneBuildOptions& options) {
   Scene scene;
@@ -102,7 +129,8 @@ Scene build_scene(SceneInput input, const SceneBuildOptions& options) {
   for (const Material& m : scene.materials) check_material(m);
 
   scene.input_faces = static_cast<int>(input.faces.size());
-  for (const InputFace& face : input.faces) {
+  for (size_t index = 0; index < input.faces.size(); ++index) {
+    const InputFace& face = input.faces[index];
     if (face.vertices.size() < 3) throw SceneError(located(face.origin, "face with fewer than 3 vertices"));
     for (const Vec3& p : face.vertices)
       if (!is_finite(p)) throw SceneError(located(face.origin, "face has a NaN or infinite coordinate"));
@@ -110,18 +138,16 @@ Scene build_scene(SceneInput input, const SceneBuildOptions& options) {
       throw SceneError(located(face.origin, "face refers to an undefined material"));
     if (face.group < 0 || static_cast<size_t>(face.group) >= scene.groups.size())
       throw SceneError(located(face.origin, "face refers to an undefined group"));
-    add_face(face, options, scene);
+    add_face(face, static_cast<int>(index), options, scene);
   }
 
-  for (const Patch& p : scene.patches) {
-    scene.total_area += p.area;
-    const Rgb& e = scene.material(p).emission;
-    scene.emitted_power += e * p.area;
-    if (!is_black(e)) ++scene.emitter_count;
-    for (const Vec3& q : p.shape.vertices()) scene.bounds.extend(q);
-  }
   if (scene.patches.empty())
     throw SceneError(located(input.name, "scene has no faces of non-zero area (" + scene.first_dropped + ")"));
+  add_up(scene);
+  if (options.contacts.cut) {
+    cut_at_contacts(scene, options.contacts);
+    add_up(scene);
+  }
   if (options.require_emitter && scene.emitter_count == 0)
     throw SceneError(located(input.name, "scene has no emitter (no face has a material with Ke > 0)"));
   return scene;
@@ -137,6 +163,7 @@ std::string describe(const Scene& scene) {
     << "dropped faces   " << scene.dropped_faces
     << (scene.dropped_faces > 0 ? " (the first: " + scene.first_dropped + ")" : std::string(" (zero area)")) << "\n"
     << "two-sided faces " << scene.two_sided_faces << " (a patch for each side)\n"
+    << "contacts        " << describe(scene.contacts) << "\n"
     << "emitters        " << scene.emitter_count << "\n"
     << "materials       " << scene.materials.size() << "\n"
     << "total area A_T  " << scene.total_area << "\n"

@@ -24,6 +24,7 @@ struct Patch : Surface {
   int material = 0;
   int group = 0;  // index into Scene::groups (OBJ object or group name)
   int twin = -1;  // a two-sided surface is two patches back to back, each its own radiosity
+  int face = -1;  // the input face it was made of (a face may become several patches)
 };
 
 struct Camera {
@@ -60,11 +61,29 @@ struct SceneInput {
   std::vector<Unmodelled> unmodelled;
 };
 
+// Where other geometry touches or nearly touches a patch (a block standing on the floor, a light
+// hung just under the ceiling), radiosity is discontinuous and part of the patch may be out of
+// every light's reach. solver/contacts.h cuts patches along those outlines.
+struct ContactOptions {
+  bool cut = true;
+  double tolerance = -1;  // scene units: gaps up to this wide are contacts; negative: 1e-3 of the diagonal
+};
+
+struct ContactReport {
+  bool looked_for = false;
+  double tolerance = 0;  // as used, in scene units
+  int cut_patches = 0;   // patches cut along contact outlines
+  int pieces = 0;        // the pieces they became, hidden ones included
+  int hidden = 0;        // pieces (or whole patches) no light can reach: not modelled
+  double hidden_area = 0;
+};
+
 struct SceneBuildOptions {
   // A quad whose vertices leave its mean plane by more than this fraction of its longest
   // diagonal is split into two triangles.
   double planarity_tolerance = 1e-3;
   bool require_emitter = true;
+  ContactOptions contacts;
 };
 
 struct Scene {
@@ -85,6 +104,7 @@ struct Scene {
   int split_quads = 0;            // not planar within tolerance, or not convex
   int triangulated_polygons = 0;  // more than four vertices
   int two_sided_faces = 0;        // each made twice, once facing each way
+  ContactReport contacts;
 
   const Material& material(const Patch& p) const { return materials[static_cast<size_t>(p.material)]; }
   std::optional<Camera> camera() const { return views.empty() ? std::nullopt : std::optional(views.front()); }
@@ -104,5 +124,6 @@ Scene cut_quads(const Scene& scene, int n);
 
 // One line per fact, as `hrad info` prints it.
 std::string describe(const Scene& scene);
+std::string describe(const ContactReport& contacts);  // one line
 
 }  // namespace hrad

@@ -5,6 +5,7 @@ add_executable(hrad_tests
   support.cpp
   polygon_test.cpp
   scene_test.cpp
+  contacts_test.cpp
   obj_reader_test.cpp
   form_factor_test.cpp
   ray_caster_test.cpp

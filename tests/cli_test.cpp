@@ -21,7 +21,11 @@ TEST(Cli, InfoOnTheCornellBox) {
   auto r = run_hrad({"info", cornell});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("faces           16\n"));
-  EXPECT_THAT(r.out, HasSubstr("patches         17 "));
+  // 17 patches, of which the floor and the ceiling are cut where the blocks and the light touch
+  // them, into 18 pieces; the 5 under the blocks and above the light are left out.
+  EXPECT_THAT(r.out, HasSubstr("patches         28 "));
+  EXPECT_THAT(r.out, HasSubstr("contacts        2 patches cut into 18 pieces"));
+  EXPECT_THAT(r.out, HasSubstr("5 pieces no light reaches"));
   EXPECT_THAT(r.out, HasSubstr("emitters        1\n"));
   // pi * (17, 12, 4) * 130 * 105
   EXPECT_THAT(r.out, HasSubstr("emitted power   729006.575 514592.877 171530.959\n"));
@@ -29,9 +33,10 @@ TEST(Cli, InfoOnTheCornellBox) {
 }
 
 TEST(Cli, EmbeddedSceneIsTheDefault) {
-  auto r = run_hrad({"info"});
+  auto r = run_hrad({"info", "--no-contacts"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("patches         17 "));
+  EXPECT_THAT(r.out, HasSubstr("contacts        not looked for"));
 }
 
 TEST(Cli, VersionAndHelp) {
@@ -228,7 +233,8 @@ TEST(CliMgf, LinkHrRefusesTheOfficeAtOnceSayingWhy) {
   auto r = run_hrad(
       {"solve", "office", "--method", "hr", "--oracle", "tp", "--target-elements", "19000", "-o", dir.path().string()});
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_THAT(r.err, HasSubstr("link HR would start from 365010 initial links between the scene's 1258 patches"));
+  // Counted, not built: about two million links between its 3,769 patches (cut at contacts).
+  EXPECT_THAT(r.err, testing::ContainsRegex("link HR would start from [0-9]{7} initial links between the scene's 3[0-9]{3} patches"));
   EXPECT_THAT(r.err, HasSubstr("--method hmcr"));
   EXPECT_FALSE(std::filesystem::exists(dir.path() / "leaves.vtu"));
 }

@@ -27,13 +27,15 @@ SolveOptions deep(const std::string& oracle) {
   return o;
 }
 
-// Power each patch absorbs (green channel), from its leaves' irradiance.
-std::vector<double> absorbed_by_patch(const Scene& scene, const Solution& s) {
-  std::vector<double> absorbed(scene.patches.size(), 0);
+// Power each input face absorbs (green channel), from its leaves' irradiance: contacts may
+// have cut a face into several patches.
+std::vector<double> absorbed_by_face(const Scene& scene, const Solution& s) {
+  std::vector<double> absorbed(scene.input_faces, 0);
   for (const Element& e : s.hierarchy.elements) {
     if (!e.is_leaf()) continue;
-    const double rho = scene.material(scene.patches[e.surface.patch]).reflectance.g;
-    absorbed[e.surface.patch] += (1 - rho) * e.irradiance.g * e.surface.area;
+    const Patch& patch = scene.patches[e.surface.patch];
+    const double rho = scene.material(patch).reflectance.g;
+    absorbed[patch.face] += (1 - rho) * e.irradiance.g * e.surface.area;
   }
   return absorbed;
 }
@@ -80,7 +82,7 @@ TEST_P(HardCase, PerpendicularPatchesSharingAnEdge) {
   RayCaster caster(scene);
   Solution s = solve(scene, caster, deep(GetParam()));
   expect_sound(scene, s);
-  EXPECT_NEAR(absorbed_by_patch(scene, s)[0], 0.5 * test::perpendicular_rectangles(1, 1, 1), 0.01 * 0.1);
+  EXPECT_NEAR(absorbed_by_face(scene, s)[0], 0.5 * test::perpendicular_rectangles(1, 1, 1), 0.01 * 0.1);
 }
 
 TEST_P(HardCase, SliverTriangleOfAspectOneToTenThousand) {
@@ -91,7 +93,7 @@ TEST_P(HardCase, SliverTriangleOfAspectOneToTenThousand) {
   Solution s = solve(scene, caster, deep(GetParam()));
   expect_sound(scene, s);
   const double exact = 0.5 * delivered(scene.patches[0], scene.patches[1]);
-  EXPECT_NEAR(absorbed_by_patch(scene, s)[0], exact, 0.01 * exact);
+  EXPECT_NEAR(absorbed_by_face(scene, s)[0], exact, 0.01 * exact);
 }
 
 TEST_P(HardCase, EmitterTouchingItsReceiver) {
@@ -101,9 +103,9 @@ TEST_P(HardCase, EmitterTouchingItsReceiver) {
   RayCaster caster(scene);
   Solution s = solve(scene, caster, deep(GetParam()));
   expect_sound(scene, s);
-  EXPECT_NEAR(absorbed_by_patch(scene, s)[0], 0.5 * test::perpendicular_rectangles(1, 1, 1), 0.01 * 0.1);
+  EXPECT_NEAR(absorbed_by_face(scene, s)[0], 0.5 * test::perpendicular_rectangles(1, 1, 1), 0.01 * 0.1);
   for (const Element& e : s.hierarchy.elements) {
-    if (e.is_leaf() && e.surface.patch == 0 && e.surface.centroid.x < 0) {
+    if (e.is_leaf() && scene.patches[e.surface.patch].face == 0 && e.surface.centroid.x < 0) {
       EXPECT_EQ(e.irradiance.g, 0);
     }
   }
@@ -119,7 +121,7 @@ TEST_P(HardCase, AreasDifferingByTenToTheEight) {
   expect_sound(scene, s);
   const Surface& light = scene.patches[1];
   const double exact = 0.5 * light.area * point_to_polygon(light.centroid, light.normal, scene.patches[0]);
-  EXPECT_NEAR(absorbed_by_patch(scene, s)[0], exact, 0.01 * exact);
+  EXPECT_NEAR(absorbed_by_face(scene, s)[0], exact, 0.01 * exact);
 }
 
 TEST_P(HardCase, CoplanarOverlappingPatches) {
@@ -131,10 +133,14 @@ TEST_P(HardCase, CoplanarOverlappingPatches) {
   RayCaster caster(scene);
   Solution s = solve(scene, caster, deep(GetParam()));
   expect_sound(scene, s);
-  const auto absorbed = absorbed_by_patch(scene, s);
-  for (int p : {0, 1}) {
-    const double exact = 0.5 * delivered(scene.patches[p], scene.patches[2]);
-    EXPECT_NEAR(absorbed[p], exact, 0.01 * exact) << "floor " << p;
+  const auto absorbed = absorbed_by_face(scene, s);
+  const Patch& light = scene.patches.back();
+  ASSERT_EQ(light.face, 2);
+  for (int face : {0, 1}) {
+    double exact = 0;
+    for (const Patch& p : scene.patches)
+      if (p.face == face) exact += 0.5 * delivered(p, light);
+    EXPECT_NEAR(absorbed[face], exact, 0.01 * exact) << "floor " << face;
   }
 }
 

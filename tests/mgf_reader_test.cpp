@@ -40,9 +40,10 @@ SceneInput read(const std::string& text, int divisions = 4) {
   return read_mgf("t.mgf", files({{"t.mgf", text}}), {divisions});
 }
 
-Scene build(const std::string& text, int divisions = 4) {
+Scene build(const std::string& text, int divisions = 4, bool cut_contacts = true) {
   SceneBuildOptions options;
   options.require_emitter = false;
+  options.contacts.cut = cut_contacts;
   return build_scene(read(text, divisions), options);
 }
 
@@ -226,7 +227,8 @@ TEST(MgfReader, ClosedSolidsFaceOutAndAreOneSided) {
       "m\n\trd 0.5\nv c =\n\tp 0 0 0\n\tn 0 1 0\n"
       "sph c 1\n"
       "torus c 2 3\n" +
-      unit_square + "prism a b c d 1\n");  // the specification's unit cube: it extends to -z
+      unit_square + "prism a b c d 1\n",  // the specification's unit cube: it extends to -z
+      4, false);                           // the three solids cross each other: count them whole
   EXPECT_EQ(s.two_sided_faces, 0);
   EXPECT_EQ(s.unmodelled.front().count, 3);
   EXPECT_THAT(s.unmodelled.front().what, HasSubstr("closed solids"));

@@ -153,10 +153,14 @@ TEST_F(Output, GouraudRadiosityIsTheAreaWeightedMeanOfTheLeavesAround) {
       point_patch[ids[k]] = static_cast<int>(patch->GetComponent(c, 0));
     }
   }
-  // The floor is one patch with no coplanar neighbour: its points average its own leaves only.
+  // The back wall is one patch with no coplanar neighbour: its points average its own leaves only.
+  int back_wall = -1;
+  for (const Patch& p : scene_->patches)
+    if (scene_->groups[p.group] == "back_wall") back_wall = p.patch;
+  ASSERT_GE(back_wall, 0);
   int checked = 0;
   for (vtkIdType p = 0; p < grid->GetNumberOfPoints(); ++p) {
-    if (point_patch[p] != 0) continue;
+    if (point_patch[p] != back_wall) continue;
     ASSERT_NEAR(grid->GetPointData()->GetArray("radiosity")->GetComponent(p, 1), sum[p] / weight[p],
                 1e-12 * sum[p] / weight[p]);
     ++checked;
@@ -167,31 +171,31 @@ TEST_F(Output, GouraudRadiosityIsTheAreaWeightedMeanOfTheLeavesAround) {
 TEST_F(Output, LeavesShareTheirPointsAndDoNotCrack) {
   auto grid = leaves_grid(*scene_, *solution_);
   auto* patch = grid->GetCellData()->GetArray("patch_id");
-  std::vector<int> point_patch(grid->GetNumberOfPoints(), -1);
-  std::map<std::pair<vtkIdType, vtkIdType>, int> edge_uses;
+  // Per edge, its uses and the patch of the cells using it; per patch and place, one point.
+  std::map<std::pair<vtkIdType, vtkIdType>, std::pair<int, int>> edge_uses;
+  std::map<std::tuple<int, double, double, double>, vtkIdType> point_at;
   int polygons = 0;
   for (vtkIdType c = 0; c < grid->GetNumberOfCells(); ++c) {
     vtkIdType n;
     const vtkIdType* ids;
     grid->GetCellPoints(c, n, ids);
     polygons += grid->GetCellType(c) == VTK_POLYGON;
+    const int own = static_cast<int>(patch->GetComponent(c, 0));
     for (vtkIdType k = 0; k < n; ++k) {
-      point_patch[ids[k]] = static_cast<int>(patch->GetComponent(c, 0));
+      double x[3];
+      grid->GetPoint(ids[k], x);
+      const auto [it, inserted] = point_at.emplace(std::tuple{own, x[0], x[1], x[2]}, ids[k]);
+      EXPECT_EQ(it->second, ids[k]) << "two points of patch " << own << " at one place";
       const vtkIdType a = ids[k], b = ids[(k + 1) % n];
-      ++edge_uses[{std::min(a, b), std::max(a, b)}];
+      auto& use = edge_uses[{std::min(a, b), std::max(a, b)}];
+      ++use.first;
+      use.second = own;
     }
   }
   EXPECT_GT(polygons, 0) << "a refined mesh has T-vertices to show";
-  // No two points of a patch at the same place.
-  std::set<std::tuple<int, double, double, double>> places;
-  for (vtkIdType p = 0; p < grid->GetNumberOfPoints(); ++p) {
-    double x[3];
-    grid->GetPoint(p, x);
-    EXPECT_TRUE(places.insert({point_patch[p], x[0], x[1], x[2]}).second) << "point " << p << " duplicated";
-  }
   // Every edge is used twice, but for those on its patch's boundary.
-  auto on_boundary = [&](vtkIdType a, vtkIdType b) {
-    const Polygon& shape = scene_->patches[point_patch[a]].shape;
+  auto on_boundary = [&](vtkIdType a, vtkIdType b, int own) {
+    const Polygon& shape = scene_->patches[own].shape;
     double pa[3], pb[3];
     grid->GetPoint(a, pa);
     grid->GetPoint(b, pb);
@@ -205,10 +209,11 @@ TEST_F(Output, LeavesShareTheirPointsAndDoNotCrack) {
     return false;
   };
   int interior = 0;
-  for (const auto& [edge, uses] : edge_uses) {
-    ASSERT_LE(uses, 2);
-    if (uses == 1) {
-      ASSERT_TRUE(on_boundary(edge.first, edge.second)) << "crack at edge " << edge.first << "-" << edge.second;
+  for (const auto& [edge, use] : edge_uses) {
+    ASSERT_LE(use.first, 2) << edge.first << "-" << edge.second << " patch " << use.second;
+    if (use.first == 1) {
+      ASSERT_TRUE(on_boundary(edge.first, edge.second, use.second))
+          << "crack at edge " << edge.first << "-" << edge.second;
     } else {
       ++interior;
     }

@@ -12,9 +12,11 @@
 
 #include "io/reference_io.h"
 #include "io/solution_error.h"
+#include "io/scene_reader.h"
 #include "io/solution_writer.h"
 #include "solver/form_factor.h"
 #include "solver/ray_caster.h"
+#include "solver/solver.h"
 #include "tests/support.h"
 
 namespace hrad {
@@ -128,8 +130,8 @@ TEST_F(KnownError, TenPercentTooBrightIsTenPercentBiasAndRms) {
   EXPECT_NEAR(e.flat.rms, 0.1, 1e-9);
   EXPECT_NEAR(e.gouraud.rms, 0.1, 1e-9);
   for (int c = 0; c < 3; ++c) EXPECT_NEAR(e.flat_channels[c].rms, 0.1, 1e-9);
-  ASSERT_EQ(e.flat_by_patch.size(), 2u);
-  EXPECT_NEAR(e.flat_by_patch.at(1).bias, 0.1, 1e-9);
+  ASSERT_EQ(e.flat_by_face.size(), 2u);
+  EXPECT_NEAR(e.flat_by_face.at(1).bias, 0.1, 1e-9);
 }
 
 TEST_F(KnownError, TheReferencesNoiseIsSubtracted) {
@@ -163,7 +165,7 @@ TEST_F(KnownError, AnExactlySolvedEmitterLeavesTheErrorUnchanged) {
   EXPECT_DOUBLE_EQ(after.gouraud.rms, before.gouraud.rms);
   EXPECT_DOUBLE_EQ(after.flat.bias, before.flat.bias);
   EXPECT_NEAR(after.emitters.rms, 0, 1e-12);
-  EXPECT_FALSE(after.flat_by_patch.count(2));
+  EXPECT_FALSE(after.flat_by_face.count(2));
 }
 
 TEST_F(KnownError, PointsNoLightReachesAreReportedApart) {
@@ -192,6 +194,28 @@ TEST(ReferenceFile, RoundTrip) {
     EXPECT_EQ(back[k].standard_error.g, points[k].standard_error.g);
     EXPECT_EQ(back[k].position.x, points[k].position.x);
   }
+}
+
+TEST(ErrorMetric, MatchesByFaceAndCountsPointsWhereContactsCutTheFaceAwayApart) {
+  // The reference of the whole box, the solution of the box cut at its contacts: the patches
+  // differ, the faces do not. Points under the blocks and above the light are in no leaf.
+  SceneBuildOptions whole_options;
+  whole_options.contacts.cut = false;
+  const Scene whole = read_scene("cornell_box", whole_options);
+  const Scene cut = test::cornell_box();
+  RayCaster whole_caster(whole), cut_caster(cut);
+  const auto reference = reference_radiosity(whole, whole_caster, {.points = 2000, .paths = 16, .seed = 3});
+  SolveOptions o;
+  o.oracle = "none";
+  const auto leaves = leaves_grid(cut, solve(cut, cut_caster, o));
+  const SolutionError e = solution_error(leaves, reference);
+  EXPECT_EQ(e.located + e.outside_points, e.points);
+  // Stratified area-uniform points: their share of the area left out, 3.6%.
+  const double expected = e.points * cut.contacts.hidden_area / whole.total_area;
+  EXPECT_NEAR(e.outside_points, expected, 0.2 * expected);
+  // What no light reaches is what was left out: only a few dark points that 16 paths missed.
+  EXPECT_LT(e.unreached_points, 0.1 * expected);
+  EXPECT_EQ(e.flat_by_face.size(), 15u);  // every face but the light
 }
 
 }  // namespace

@@ -9,7 +9,9 @@ namespace hrad {
 namespace {
 
 TEST(CornellBox, FacesPatchesAndEmittedPower) {
-  Scene scene = read_scene("cornell_box");
+  SceneBuildOptions whole;
+  whole.contacts.cut = false;
+  Scene scene = read_scene("cornell_box", whole);
   EXPECT_EQ(scene.input_faces, 16);
   // The left wall is 3 mm out of plane over 559 mm (0.4% of its diagonal, above the 0.1%
   // tolerance), so it becomes two triangles: 17 patches.
@@ -53,7 +55,9 @@ TEST(SceneBuild, KeepsPlanarConvexQuadsAndSplitsTheRest) {
   face({{0, 0, 0}, {2, 0, 0}, {0.5, 0.5, 0}, {0, 2, 0}});          // dart: two triangles
   face({{0, 0, 0}, {2, 0, 0}, {3, 1, 0}, {1, 2, 0}, {-1, 1, 0}});  // pentagon: three
   face({{0, 0, 0}, {1, 1, 1}, {2, 2, 2}});                         // zero area: dropped
-  Scene scene = build_scene(input);
+  SceneBuildOptions options;
+  options.contacts.cut = false;  // they overlap in one plane
+  Scene scene = build_scene(input, options);
   EXPECT_EQ(scene.patches.size(), 1u + 2 + 2 + 3);
   EXPECT_EQ(scene.patches[0].shape.count, 4);
   EXPECT_EQ(scene.split_quads, 2);

@@ -132,7 +132,9 @@ TEST_P(EveryOracle, CornellBoxAtTheIssuesBudget) {
     const double own = unoccluded_form_factor(element, source, 1e-2).value;
     worst = std::max(worst, std::fabs(leaves - own) / std::max(own, 1e-3));
   }
-  EXPECT_LT(worst, 0.05);  // the cubature's tolerance is 1%; measured 2-4% (before the fix: 0.1 to 190)
+  // The cubature's tolerance is 1%: measured 0.5-1.1%; 2-4% before the first comparison next to
+  // the source was of more samples, 0.1 to 190 before the part behind the source was cut off.
+  EXPECT_LT(worst, 0.03);
 }
 
 INSTANTIATE_TEST_SUITE_P(Oracles, EveryOracle, testing::ValuesIn(all_oracles),

@@ -27,7 +27,7 @@ Polygon rectangle(int axis, double offset, double u0, double u1, double v0, doub
   return flip ? make_quad(a, d, c, b) : make_quad(a, b, c, d);
 }
 
-Scene make_scene(const std::vector<TestFace>& faces, bool require_emitter) {
+Scene make_scene(const std::vector<TestFace>& faces, bool require_emitter, const ContactOptions& contacts) {
   SceneInput input;
   input.name = "test scene";
   for (size_t i = 0; i < faces.size(); ++i) {
@@ -39,6 +39,7 @@ Scene make_scene(const std::vector<TestFace>& faces, bool require_emitter) {
   }
   SceneBuildOptions options;
   options.require_emitter = require_emitter;
+  options.contacts = contacts;
   return build_scene(std::move(input), options);
 }
 

@@ -21,7 +21,7 @@ struct TestFace {
   Rgb reflectance;
   Rgb emission;
 };
-Scene make_scene(const std::vector<TestFace>& faces, bool require_emitter = false);
+Scene make_scene(const std::vector<TestFace>& faces, bool require_emitter = false, const ContactOptions& contacts = {});
 
 // The embedded Cornell box.
 Scene cornell_box();
