@@ -249,8 +249,15 @@ void run_bench(BenchOptions o) {
   RayCaster caster(scene);
   const bool terminal = ::isatty(STDERR_FILENO);
 
+  // The reference traces the scene as given, not cut at its contacts (as `hrad reference`).
   std::cerr << "hrad bench: reference (" << o.reference_points << " points x " << o.reference_paths << " paths)\n";
-  const auto reference = reference_radiosity(scene, caster, {o.reference_points, o.reference_paths, o.seed + 1});
+  SceneBuildOptions as_given = o.build;
+  as_given.contacts.cut = false;
+  const Scene whole = read_scene(o.scene, as_given, o.mgf);
+  const auto reference = [&] {
+    const RayCaster whole_caster(whole);
+    return reference_radiosity(whole, whole_caster, {o.reference_points, o.reference_paths, o.seed + 1});
+  }();
   const double raw = raw_rays_per_second(scene, caster);
 
   std::vector<Row> rows;

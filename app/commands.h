@@ -12,11 +12,16 @@
 namespace hrad {
 
 // The options of every command that reads a scene.
-inline void add_scene_options(CLI::App* cmd, MgfOptions& mgf, SceneBuildOptions& build) {
+inline void add_scene_options(CLI::App* cmd, MgfOptions& mgf) {
   cmd->add_option("--curve-divisions", mgf.curve_divisions,
                   "MGF: polygons per quarter circle of sph, cyl, cone, ring and torus (RenderPark's default)")
       ->check(CLI::Range(1, 64))
       ->capture_default_str();
+}
+
+// The options of every command that meshes a scene (the path-traced reference does not).
+inline void add_scene_options(CLI::App* cmd, MgfOptions& mgf, SceneBuildOptions& build) {
+  add_scene_options(cmd, mgf);
   cmd->add_flag("--no-contacts", [&build](std::int64_t) { build.contacts.cut = false; },
                 "Do not cut patches where other geometry touches them, nor drop the parts no light reaches");
   cmd->add_option("--contact-tolerance", build.contacts.tolerance,

@@ -19,7 +19,6 @@ namespace {
 struct ReferenceCommandOptions {
   std::string scene = default_scene, output = "reference.vtp";
   MgfOptions mgf;
-  SceneBuildOptions build;
   int threads = 0;
   ReferenceOptions reference;
 };
@@ -28,7 +27,11 @@ void run_reference(const ReferenceCommandOptions& o) {
   require_writable_directory(std::filesystem::absolute(o.output).parent_path());
   const int threads = o.threads > 0 ? o.threads : static_cast<int>(std::thread::hardware_concurrency());
   tbb::global_control parallelism(tbb::global_control::max_allowed_parallelism, threads);
-  Scene scene = read_scene(o.scene, o.build, o.mgf);
+  // The scene as given, not cut at its contacts: a path tracer needs no mesh, and a reference
+  // must not share the solver's model of them.
+  SceneBuildOptions as_given;
+  as_given.contacts.cut = false;
+  Scene scene = read_scene(o.scene, as_given, o.mgf);
   RayCaster caster(scene);
   const auto points = reference_radiosity(scene, caster, o.reference);
   double relative = 0;
@@ -88,7 +91,7 @@ void add_reference_commands(CLI::App& app) {
   auto r = std::make_shared<ReferenceCommandOptions>();
   CLI::App* cmd = app.add_subcommand("reference", "Path-traced radiosity at surface points, independent of any mesh");
   cmd->add_option("scene", r->scene, "Scene file or embedded scene name")->capture_default_str();
-  add_scene_options(cmd, r->mgf, r->build);
+  add_scene_options(cmd, r->mgf);
   cmd->add_option("--points", r->reference.points, "Stratified surface points")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();

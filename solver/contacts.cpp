@@ -48,14 +48,14 @@ struct Cut {
 
 // Where patch q crosses the slab |height| <= tolerance about frame's plane: the cuts it makes
 // there (its outline if it lies in the slab, else the segment across it), in the plane.
-std::vector<Cut> trace(const Patch& q, const Frame& f, double tolerance, bool& in_plane) {
+std::vector<Cut> trace(const Patch& q, const Frame& f, double tolerance) {
   const auto corners = q.shape.vertices();
   std::vector<double> h;
   for (const Vec3& p : corners) {
     const double d = f.height(p);
     h.push_back(std::fabs(d) <= tolerance ? 0.0 : d);
   }
-  in_plane = std::all_of(h.begin(), h.end(), [](double d) { return d == 0; });
+  const bool in_plane = std::all_of(h.begin(), h.end(), [](double d) { return d == 0; });
   std::vector<Cut> cuts;
   const size_t n = corners.size();
   if (in_plane) {
@@ -95,26 +95,6 @@ double length_inside(const Piece& piece, const Point2& a, const Point2& b) {
   return t0 < t1 ? (t1 - t0) * std::hypot(b.x - a.x, b.y - a.y) : 0;
 }
 
-// Whether two convex polygons in the plane overlap by more than the tolerance: no edge of either
-// separates them (the separating axis theorem).
-bool overlap(const std::vector<Point2>& a, const std::vector<Point2>& b, double tolerance) {
-  auto separated_by_an_edge_of = [&](const std::vector<Point2>& p, const std::vector<Point2>& q) {
-    double twice_area = 0;  // p may turn either way: q faces either way
-    for (size_t i = 0; i < p.size(); ++i) twice_area += cross2(p[0], p[i], p[(i + 1) % p.size()]);
-    const double turn = twice_area < 0 ? -1 : 1;
-    for (size_t i = 0; i < p.size(); ++i) {
-      const Point2 &s = p[i], &t = p[(i + 1) % p.size()];
-      const double span = std::hypot(t.x - s.x, t.y - s.y);
-      if (span == 0) continue;
-      double nearest = INFINITY;  // q's deepest corner inside the edge's half-plane
-      for (const Point2& r : q) nearest = std::min(nearest, -turn * cross2(s, t, r) / span);
-      if (nearest >= -tolerance) return true;
-    }
-    return false;
-  };
-  return !separated_by_an_edge_of(a, b) && !separated_by_an_edge_of(b, a);
-}
-
 // Splits piece along the line through cut into the parts on each side, if each reaches beyond
 // the tolerance; otherwise returns false and leaves it whole.
 bool split(const Piece& piece, const Cut& cut, double tolerance, Piece& left, Piece& right) {
@@ -148,19 +128,13 @@ bool split(const Piece& piece, const Cut& cut, double tolerance, Piece& left, Pi
   return left.size() >= 3 && right.size() >= 3;
 }
 
-// The pieces of patch p along every other patch's trace, and whether anything lies in its
-// plane over it (then even an uncut patch may be hidden).
-struct Cutting {
-  std::vector<Piece> pieces;
-  bool covered = false;
-};
-
-Cutting cut_patch(const Scene& scene, const RayCaster& caster, int p, double tolerance) {
+// The pieces of patch p along every other patch's trace.
+std::vector<Piece> cut_patch(const Scene& scene, const RayCaster& caster, int p, double tolerance) {
   const Patch& patch = scene.patches[static_cast<size_t>(p)];
   const Frame f = frame_of(patch);
   Piece whole;
   for (const Vec3& v : patch.shape.vertices()) whole.push_back({f.project(v), v});
-  Cutting result{{whole}, false};
+  std::vector<Piece> pieces{whole};
 
   Box box;
   for (const Vec3& v : patch.shape.vertices()) box.extend(v);
@@ -168,16 +142,8 @@ Cutting cut_patch(const Scene& scene, const RayCaster& caster, int p, double tol
   std::vector<Cut> cuts;
   for (int q : caster.patches_near(center, box.diagonal() / 2 + tolerance)) {
     if (q == p || q == patch.twin) continue;
-    bool in_plane = false;
-    const std::vector<Cut> traced = trace(scene.patches[static_cast<size_t>(q)], f, tolerance, in_plane);
-    for (const Cut& c : traced)
+    for (const Cut& c : trace(scene.patches[static_cast<size_t>(q)], f, tolerance))
       if (length_inside(whole, c.a, c.b) > tolerance) cuts.push_back(c);
-    if (in_plane && !result.covered) {
-      std::vector<Point2> outline, other;
-      for (const Corner& c : whole) outline.push_back(c.at);
-      for (const Cut& c : traced) other.push_back(c.a);
-      result.covered = overlap(outline, other, tolerance);
-    }
   }
   std::stable_sort(cuts.begin(), cuts.end(), [](const Cut& x, const Cut& y) {
     return std::hypot(x.b.x - x.a.x, x.b.y - x.a.y) > std::hypot(y.b.x - y.a.x, y.b.y - y.a.y);
@@ -185,7 +151,7 @@ Cutting cut_patch(const Scene& scene, const RayCaster& caster, int p, double tol
   for (const Cut& c : cuts) {
     std::vector<Piece> next;
     Piece left, right;
-    for (const Piece& piece : result.pieces) {
+    for (const Piece& piece : pieces) {
       if (length_inside(piece, c.a, c.b) > tolerance && split(piece, c, tolerance, left, right)) {
         next.push_back(left);
         next.push_back(right);
@@ -193,9 +159,9 @@ Cutting cut_patch(const Scene& scene, const RayCaster& caster, int p, double tol
         next.push_back(piece);
       }
     }
-    result.pieces = std::move(next);
+    pieces = std::move(next);
   }
-  return result;
+  return pieces;
 }
 
 // A convex piece as patch shapes: its corners where it turns, then a fan of quads (any four
@@ -218,23 +184,26 @@ std::vector<Polygon> shapes_of(const Piece& piece) {
 }
 
 constexpr int kProbeDirections = 64;
-constexpr double kHiddenShare = 0.9;
+constexpr int kOpenAllowed = 2;  // of the directions, those that may leave: light through them is neglected
 
 bool hidden_from(const Scene& scene, const RayCaster& caster, const Vec3& x, const Vec3& normal, double tolerance) {
   const Vec3 origin = x + normal * (4 * caster.offset());
-  int blocked = 0;
-  for (int k = 0; k < kProbeDirections; ++k) {
+  int open = 0;
+  for (int k = 0; k < kProbeDirections && open <= kOpenAllowed; ++k) {
     const double u = (k + 0.5) / kProbeDirections;
     const double v = std::fmod(k * std::numbers::phi, 1.0);
     const Vec3 d = cosine_direction(normal, u, v);
     const auto hit = caster.closest_hit(origin, d);
-    if (!hit) continue;
+    if (!hit) {
+      ++open;
+      continue;
+    }
     const Patch& h = scene.patches[static_cast<size_t>(hit->patch)];
     const bool back = dot(d, h.normal) > 0;
     if (!back && !is_black(scene.material(h).emission)) return false;  // lit from within the gap
-    if (back || dot(hit->point - x, normal) <= tolerance) ++blocked;
+    if (!back && dot(hit->point - x, normal) > tolerance) ++open;
   }
-  return blocked >= kHiddenShare * kProbeDirections;
+  return open <= kOpenAllowed;
 }
 
 bool hidden(const Scene& scene, const RayCaster& caster, const Polygon& shape, const Vec3& normal, double tolerance) {
@@ -269,17 +238,19 @@ void cut_at_contacts(Scene& scene, const ContactOptions& options) {
   parallel_for_index(n, [&](size_t i) {
     const Patch& patch = scene.patches[i];
     if (patch.twin >= 0 && static_cast<size_t>(patch.twin) < i) return;  // its twin's task
-    const Cutting cutting = cut_patch(scene, caster, static_cast<int>(i), tolerance);
-    cut[i] = cutting.pieces.size() > 1;
+    const std::vector<Piece> pieces = cut_patch(scene, caster, static_cast<int>(i), tolerance);
+    cut[i] = pieces.size() > 1;
     if (cut[i]) {
-      for (const Piece& piece : cutting.pieces)
+      for (const Piece& piece : pieces)
         for (const Polygon& s : shapes_of(piece)) shapes[i].push_back(s);
     } else {
       shapes[i] = {patch.shape};
     }
     auto hidden_pieces = [&](size_t side, bool mirrored) {
       const Patch& own = scene.patches[side];
-      const bool testable = (cut[i] || cutting.covered) && is_black(scene.material(own).emission);
+      // Every piece, cut or not: a patch inside another solid touches nothing. A visible one
+      // is known after a few open directions.
+      const bool testable = is_black(scene.material(own).emission);
       for (const Polygon& s : shapes[i])
         hides[side].push_back(testable && hidden(scene, caster, mirrored ? reversed(s) : s, own.normal, tolerance));
     };

@@ -19,9 +19,10 @@ namespace hrad {
 // convex pieces it crosses along its line, a 2D BSP; cuts that would leave a piece thinner than
 // the tolerance are not made. Pieces of more than four corners become quads and a triangle.
 //
-// Hidden: seen from the piece's centroid and from three quarters of the way to each corner, at
-// least 90% of 64 cosine-distributed directions end within the slab or on the back of a one-sided
-// patch (inside a solid), and none on an emitter's front. An emitter is never hidden.
+// Hidden, tested for every piece and every uncut patch (a patch inside another solid touches
+// nothing): seen from its centroid and from three quarters of the way to each corner, all but
+// 2 of 64 cosine-distributed directions end within the slab or on the back of a one-sided patch
+// (inside a solid), and none on an emitter's front. An emitter is never hidden.
 void cut_at_contacts(Scene& scene, const ContactOptions& options);
 
 }  // namespace hrad

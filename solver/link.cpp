@@ -1,12 +1,14 @@
 #include "solver/link.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 
 #include "solver/information.h"
 #include "solver/random.h"
 #include "solver/ray_caster.h"
+#include "solver/sampling.h"
 
 namespace hrad {
 
@@ -42,6 +44,58 @@ std::vector<Vec3> stratified_points(const Surface& surface, int count, std::uint
   const AreaMap map = make_area_map(surface.shape);
   for (auto [u, v] : latin_hypercube(count, rng)) x.push_back(sample_point(map, u, v));
   return x;
+}
+double radius(const Surface& s) {
+  double r2 = 0;
+  for (const Vec3& v : s.shape.vertices()) r2 = std::max(r2, dot(v - s.centroid, v - s.centroid));
+  return std::sqrt(r2);
+}
+
+// Near each other, relative to their sizes (as along a shared edge), the kernel F(x, y) is
+// concentrated where the two come closest, and lines to area-uniform source points miss that
+// concentration: their kernel-weighted visible fraction is then the far part's. A wall leaf at
+// the floor, with blocks hiding part of the floor, gathered 3-7% too little of it, and a closed
+// Cornell box lost 3.5% of its power.
+bool near(const Surface& receiver, const Surface& source) {
+  return length(source.centroid - receiver.centroid) < 2 * (radius(receiver) + radius(source));
+}
+
+// The kernel-weighted visible fraction of the source seen from the receiver's points, from
+// directions uniform in the solid angle the source subtends at each (Arvo's sampling of its
+// triangles): a direction estimates the visible form factor from its point as Omega cos / pi,
+// the 1/r^2 of the kernel being in the sampling, so the lines fall where the form factor is and
+// their weights are bounded. The fraction is the ratio of the visible weights to all.
+double solid_angle_visibility(const Surface& receiver, const Surface& source, const std::vector<Vec3>& x,
+                              int directions_per_point, RandomStream& rng, const RayCaster& caster, int& rays) {
+  std::vector<Segment> segments;
+  std::vector<double> weight;
+  const auto corners = source.shape.vertices();
+  for (const Vec3& xp : x) {
+    if (dot(xp - source.centroid, source.normal) <= 0) continue;  // behind the source
+    std::array<double, 2> omega{};
+    for (size_t t = 0; t + 2 < corners.size(); ++t)
+      omega[t] = solid_angle(corners[0] - xp, corners[t + 1] - xp, corners[t + 2] - xp);
+    const double total = omega[0] + omega[1];
+    if (!(total > 0)) continue;
+    for (auto [u, v] : latin_hypercube(directions_per_point, rng)) {
+      // The first coordinate picks the triangle by its solid angle, then places within it.
+      const size_t t = u * total < omega[0] ? 0 : 1;
+      const double w = t == 0 ? u * total / omega[0] : (u * total - omega[0]) / omega[1];
+      const Vec3 d = spherical_triangle_direction(normalize(corners[0] - xp), normalize(corners[t + 1] - xp),
+                                                  normalize(corners[t + 2] - xp), std::clamp(w, 0.0, 1.0), v);
+      const double c = dot(d, receiver.normal), along = dot(d, source.normal);
+      if (c <= 0 || along >= 0) continue;
+      segments.push_back({xp, xp + d * (dot(source.centroid - xp, source.normal) / along), receiver.patch, source.patch});
+      weight.push_back(total * c);
+    }
+  }
+  if (segments.empty()) return 1;
+  std::vector<std::uint8_t> blocked(segments.size());
+  caster.occluded(segments, blocked);
+  rays += static_cast<int>(segments.size());
+  double all = 0, visible = 0;
+  for (size_t k = 0; k < segments.size(); ++k) all += weight[k], visible += blocked[k] ? 0 : weight[k];
+  return all > 0 ? visible / all : 1;
 }
 }  // namespace
 
@@ -106,6 +160,12 @@ LinkSamples sample_link(const Surface& receiver, int receiver_id, const Surface&
     for (int l = 0; l < lines_per_point; ++l) sum += s.kernel[p * lines_per_point + l];
     s.point_to_source[p] = source.area * sum / lines_per_point;
   }
+  // The kernel samples above stay area-uniform (the oracles and the information measures read
+  // them); only the visible fraction that the form factor takes is estimated anew, where the
+  // lines could not see the kernel's peak, with as many rays again. Always there: replacing
+  // only estimates below 1 would keep the lucky ones that missed every blocker, a bias up.
+  if (near(receiver, source))
+    s.visibility = solid_angle_visibility(receiver, source, x, lines_per_point, source_rng, caster, s.rays);
   return s;
 }
 

@@ -12,6 +12,7 @@
 #include "solver/link.h"
 #include "solver/random.h"
 #include "solver/ray_caster.h"
+#include "solver/sampling.h"
 #include "tests/closed_forms.h"
 #include "tests/support.h"
 
@@ -190,7 +191,8 @@ INSTANTIATE_TEST_SUITE_P(Methods, FormFactorMonteCarlo,
 TEST(FormFactorVisibility, ABlockerBetweenTwoSquaresHidesThem) {
   Scene scene = test::make_scene({{rectangle(2, 0, 0, 1, 0, 1), {0.5, 0.5, 0.5}, {}},
                                   {rectangle(2, 2, 0, 1, 0, 1, true), {0.5, 0.5, 0.5}, {}},
-                                  {rectangle(2, 1, -5, 6, -5, 6), {0.5, 0.5, 0.5}, {}}});
+                                  {rectangle(2, 1, -5, 6, -5, 6), {0.5, 0.5, 0.5}, {}}},
+                                 false, {.cut = false});  // the lower square sees only a back: left out
   RayCaster caster(scene);
   auto blocked = estimate_form_factor(scene.patches[0], scene.patches[1], 1000, 5, &caster);
   EXPECT_EQ(blocked.value, 0);
@@ -255,6 +257,40 @@ TEST(FormFactorMethods, ErrorAtTheSolversLineCount) {
             << " point_to_polygon " << blocked_polygon << "\n";
   EXPECT_LT(edge_polygon, 0.01 * edge_pairs);
   EXPECT_LT(blocked_polygon, 1.25 * blocked_pairs);  // measured: about equal
+}
+
+TEST(LinkVisibility, NextToASharedEdgeItWeighsWhereTheFormFactorIs) {
+  // A wall's bottom strip gathering from the floor it stands on, a block hiding part of the
+  // floor. The kernel peaks at the shared edge, where the floor is in view; lines to area-uniform
+  // floor points weighed by their kernel mostly see the far floor, and read the visible fraction
+  // too low (0.758 against 0.830, without the solid-angle lines). Truth: cosine rays.
+  std::vector<test::TestFace> faces = {{test::rectangle(1, 0, 0, 1, 0, 1), {0.5, 0.5, 0.5}, {}},
+                                       {test::rectangle(2, 1, 0, 1, 0, 1, true), {0.5, 0.5, 0.5}, {}}};
+  const double lo = 0.3, hi = 0.6;  // a closed box standing on the floor in front of the wall
+  faces.push_back({test::rectangle(1, 0.4, lo, hi, lo, hi), {0.5, 0.5, 0.5}, {}});
+  faces.push_back({test::rectangle(0, hi, 0, 0.4, lo, hi), {0.5, 0.5, 0.5}, {}});
+  faces.push_back({test::rectangle(0, lo, 0, 0.4, lo, hi, true), {0.5, 0.5, 0.5}, {}});
+  faces.push_back({test::rectangle(2, hi, lo, hi, 0, 0.4), {0.5, 0.5, 0.5}, {}});
+  faces.push_back({test::rectangle(2, lo, lo, hi, 0, 0.4, true), {0.5, 0.5, 0.5}, {}});
+  const Scene scene = test::make_scene(faces, false, {.cut = false});
+  const RayCaster caster(scene);
+  const Surface& floor = scene.patches[0];
+  const Surface strip = make_surface(test::rectangle(2, 1, 0, 0.25, 0, 1, true), 1);  // the wall's bottom quarter
+  RandomStream rng(5);
+  double hits = 0;
+  const int rays = 400000;
+  for (int k = 0; k < rays; ++k) {
+    const Vec3 x = sample_point(strip.shape, rng.next(), rng.next());
+    const auto h = caster.closest_hit(x + strip.normal * 1e-6, cosine_direction(strip.normal, rng.next(), rng.next()));
+    hits += h && h->patch == 0;
+  }
+  const double unoccluded = unoccluded_form_factor(strip, floor, 1e-5).value;
+  const double exact = hits / rays / unoccluded;
+  double mean = 0;
+  const int seeds = 200;
+  for (int seed = 0; seed < seeds; ++seed) mean += sample_link(strip, 1, floor, 0, 10, 1, seed, caster).visibility / seeds;
+  EXPECT_LT(exact, 0.95);  // the block hides a good part
+  EXPECT_NEAR(mean, exact, 0.01);
 }
 
 }  // namespace
