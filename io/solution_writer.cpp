@@ -128,11 +128,14 @@ vtkSmartPointer<vtkUnstructuredGrid> elements_grid(const Scene& scene, const Sol
 }
 
 // Whether two patches are one smooth surface for shading: same material, same plane (within a
-// degree and a millionth of the scene), so that radiosity may be averaged across their seam.
+// degree and a millionth of the scene), so that radiosity may be averaged across their seam. The
+// patches of one face are (the two triangles of a quad bent out of plane, as the Cornell box's
+// left wall, meet at a crease of 0.3 degrees, 1 mm off each other's plane).
 bool smooth_across(const Scene& scene, int p, int q) {
   if (p == q) return true;
   const Patch &a = scene.patches[p], &b = scene.patches[q];
   if (a.material != b.material || dot(a.normal, b.normal) < std::cos(std::numbers::pi / 180)) return false;
+  if (a.face == b.face) return true;
   const Vec3 size = scene.bounds.upper - scene.bounds.lower;
   return std::fabs(dot(a.normal, b.centroid - a.centroid)) <= 1e-6 * length(size);
 }
