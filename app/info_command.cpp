@@ -41,8 +41,18 @@ void run_info(const InfoOptions& options) {
     std::cerr << "hrad: warning: dropped " << scene.dropped_faces
               << " face(s) of which no patch could be made; the first: " << scene.first_dropped << "\n";
   if (!options.vtu.empty()) {
-    write_patches_vtu(scene, options.vtu, {.metadata = {{"scene", options.scene}, {"hrad_version", HRAD_VERSION}}});
+    const VtuOptions vtu{.metadata = {{"scene", options.scene}, {"hrad_version", HRAD_VERSION}}};
+    write_patches_vtu(scene, options.vtu, vtu);
     std::cout << "wrote           " << options.vtu << "\n";
+    if (!scene.left_out.empty()) {
+      // What contacts left out, in the same arrays, to see where in ParaView.
+      Scene left_out = scene;
+      left_out.patches = scene.left_out;
+      std::filesystem::path out(options.vtu);
+      out.replace_filename(out.stem().string() + "_left_out.vtu");
+      write_patches_vtu(left_out, out, vtu);
+      std::cout << "wrote           " << out.string() << " (the " << scene.left_out.size() << " pieces left out)\n";
+    }
   }
 }
 
@@ -54,7 +64,7 @@ void add_info_command(CLI::App& app) {
   info->add_option("scene", options->scene, "Scene file (.obj, .ply, .off, .stl, .om) or embedded scene name")
       ->capture_default_str();
   add_scene_options(info, options->mgf, options->build);
-  info->add_option("-o,--vtu", options->vtu, "Write the patches as a VTK unstructured grid (.vtu)");
+  info->add_option("-o,--vtu", options->vtu, "Write the patches as a VTK unstructured grid (.vtu), and those contacts left out beside it (NAME_left_out.vtu)");
   info->add_option("--planarity-tolerance", options->build.planarity_tolerance,
                    "Split quads whose vertices leave their plane by more than this fraction of the diagonal")
       ->capture_default_str()

@@ -263,7 +263,7 @@ void cut_at_contacts(Scene& scene, const ContactOptions& options) {
     }
   });
 
-  std::vector<Patch> patches;
+  std::vector<Patch> patches, left_out;
   std::vector<std::vector<int>> made(n);  // the new index of each piece, -1 if hidden
   ContactReport& report = scene.contacts;
   for (size_t i = 0; i < n; ++i) {
@@ -277,6 +277,10 @@ void cut_at_contacts(Scene& scene, const ContactOptions& options) {
         ++report.hidden;
         report.hidden_area += area(shapes[i][k]);
         made[i].push_back(-1);
+        Patch gone = old;
+        static_cast<Surface&>(gone) = make_surface(shapes[i][k], static_cast<int>(left_out.size()));
+        gone.twin = -1;
+        left_out.push_back(gone);
         continue;
       }
       Patch piece = old;
@@ -295,6 +299,7 @@ void cut_at_contacts(Scene& scene, const ContactOptions& options) {
         patches[static_cast<size_t>(made[i][k])].twin = made[static_cast<size_t>(t)][k];
   }
   scene.patches = std::move(patches);
+  scene.left_out = std::move(left_out);
 }
 
 }  // namespace hrad

@@ -105,6 +105,7 @@ struct Scene {
   int triangulated_polygons = 0;  // more than four vertices
   int two_sided_faces = 0;        // each made twice, once facing each way
   ContactReport contacts;
+  std::vector<Patch> left_out;  // the pieces contacts left out (no light reaches them), to show where
 
   const Material& material(const Patch& p) const { return materials[static_cast<size_t>(p.material)]; }
   std::optional<Camera> camera() const { return views.empty() ? std::nullopt : std::optional(views.front()); }

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 
 #include "tests/support.h"
@@ -30,6 +31,23 @@ TEST(Cli, InfoOnTheCornellBox) {
   // pi * (17, 12, 4) * 130 * 105
   EXPECT_THAT(r.out, HasSubstr("emitted power   729006.575 514592.877 171530.959\n"));
   EXPECT_THAT(r.out, HasSubstr("dropped faces   0"));
+}
+
+TEST(Cli, InfoWritesThePatchesAndThoseContactsLeftOut) {
+  test::TempDir dir;
+  auto r = run_hrad({"info", "-o", (dir.path() / "patches.vtu").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("patches_left_out.vtu (the 5 pieces left out)"));
+  EXPECT_TRUE(std::filesystem::exists(dir.path() / "patches.vtu"));
+  std::ifstream left_out(dir.path() / "patches_left_out.vtu");
+  std::stringstream text;
+  text << left_out.rdbuf();
+  EXPECT_THAT(text.str(), HasSubstr("NumberOfCells=\"5\""));
+  // Without contacts nothing is left out, and no second file is written.
+  test::TempDir whole;
+  r = run_hrad({"info", "--no-contacts", "-o", (whole.path() / "patches.vtu").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(whole.path() / "patches_left_out.vtu"));
 }
 
 TEST(Cli, EmbeddedSceneIsTheDefault) {
