@@ -59,6 +59,7 @@ SolutionError solution_error(vtkUnstructuredGrid* leaves, const std::vector<Refe
   std::vector<Vec3> cell_normal(static_cast<size_t>(leaves->GetNumberOfCells()));
   for (vtkIdType c = 0; c < leaves->GetNumberOfCells(); ++c) {
     cells_of[static_cast<int>((by_face ? face_id : patch_id)->GetComponent(c, 0))].push_back(c);
+    if (!by_face) continue;  // a patch has one side
     vtkIdType n;
     const vtkIdType* ids;
     leaves->GetCellPoints(c, n, ids);

@@ -246,20 +246,20 @@ void cut_at_contacts(Scene& scene, const ContactOptions& options) {
     } else {
       shapes[i] = {patch.shape};
     }
-    auto hidden_pieces = [&](size_t side, bool mirrored) {
+    auto hidden_pieces = [&](size_t side) {
       const Patch& own = scene.patches[side];
       // Every piece, cut or not: a patch inside another solid touches nothing. A visible one
       // is known after a few open directions.
       const bool testable = is_black(scene.material(own).emission);
-      for (const Polygon& s : shapes[i])
-        hides[side].push_back(testable && hidden(scene, caster, mirrored ? reversed(s) : s, own.normal, tolerance));
+      for (const Polygon& s : shapes[side])
+        hides[side].push_back(testable && hidden(scene, caster, s, own.normal, tolerance));
     };
-    hidden_pieces(i, false);
+    hidden_pieces(i);
     if (patch.twin >= 0) {
       const auto t = static_cast<size_t>(patch.twin);
       cut[t] = cut[i];
       for (const Polygon& s : shapes[i]) shapes[t].push_back(reversed(s));
-      hidden_pieces(t, true);
+      hidden_pieces(t);
     }
   });
 

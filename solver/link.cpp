@@ -79,7 +79,7 @@ double solid_angle_visibility(const Surface& receiver, const Surface& source, co
     if (!(total > 0)) continue;
     for (auto [u, v] : latin_hypercube(directions_per_point, rng)) {
       // The first coordinate picks the triangle by its solid angle, then places within it.
-      const size_t t = u * total < omega[0] ? 0 : 1;
+      const size_t t = corners.size() == 3 || u * total < omega[0] ? 0 : 1;  // rounding may reach omega[0]
       const double w = t == 0 ? u * total / omega[0] : (u * total - omega[0]) / omega[1];
       const Vec3 d = spherical_triangle_direction(normalize(corners[0] - xp), normalize(corners[t + 1] - xp),
                                                   normalize(corners[t + 2] - xp), std::clamp(w, 0.0, 1.0), v);

@@ -251,7 +251,7 @@ TEST(CliMgf, LinkHrRefusesTheOfficeAtOnceSayingWhy) {
   auto r = run_hrad(
       {"solve", "office", "--method", "hr", "--oracle", "tp", "--target-elements", "19000", "-o", dir.path().string()});
   EXPECT_EQ(r.exit_code, 1);
-  // Counted, not built: about two million links between its 3,733 patches (cut at contacts).
+  // Counted, not built: about two million links between its 3,750 patches (cut at contacts).
   EXPECT_THAT(r.err, testing::ContainsRegex("link HR would start from [0-9]{7} initial links between the scene's 3[0-9]{3} patches"));
   EXPECT_THAT(r.err, HasSubstr("--method hmcr"));
   EXPECT_FALSE(std::filesystem::exists(dir.path() / "leaves.vtu"));
