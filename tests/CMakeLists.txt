@@ -14,6 +14,7 @@ add_executable(hrad_tests
   display_test.cpp
   solver_test.cpp
   hard_cases_test.cpp
+  row_corrections_test.cpp
   output_test.cpp
   vis_test.cpp
   reference_test.cpp

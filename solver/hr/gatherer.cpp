@@ -11,13 +11,15 @@ namespace hrad {
 
 Gatherer::Gatherer(const Scene& scene, Hierarchy& h, const std::vector<Link>& links, const LinksByElement& by_receiver,
                    const RowScales& rows)
-    : scene_(scene), h_(h), links_(links), by_receiver_(by_receiver), rows_(rows), sent_(h.elements.size()) {
+    : scene_(scene), h_(h), links_(links), by_receiver_(by_receiver), rows_(rows), sent_(h.elements.size()), next_sent_(h.elements.size()) {
   for (size_t e = 0; e < h.elements.size(); ++e) sent_[e] = h.elements[e].radiosity;
+  if (rows.per_link()) carried_.resize(links.size());
 }
 
 Iteration Gatherer::solve(double tolerance, int max_iterations) {
   Iteration it;
   for (it.count = 1; it.count <= max_iterations; ++it.count) {
+    if (rows_.per_link()) send_along_links();
     gather();
     auto [change, largest] = tbb::parallel_reduce(
         tbb::blocked_range<int>(0, h_.patch_count), std::pair<double, double>{0, 0},
@@ -32,6 +34,7 @@ Iteration Gatherer::solve(double tolerance, int max_iterations) {
         [](std::pair<double, double> a, std::pair<double, double> b) {
           return std::pair<double, double>{std::max(a.first, b.first), std::max(a.second, b.second)};
         });
+    std::swap(sent_, next_sent_);
     it.residual = largest > 0 ? change / largest : 0;
     if (!(it.residual > tolerance)) {
       it.converged = std::isfinite(it.residual);
@@ -52,12 +55,27 @@ Rgb Gatherer::absorbed() const {
   return sum;
 }
 
+void Gatherer::send_along_links() {
+  parallel_for_index(links_.size(), [&](size_t l) {
+    const int source = links_[l].source;
+    if (h_.elements[source].is_leaf()) {
+      carried_[l] = h_.elements[source].radiosity * rows_.own_send[source];
+      return;
+    }
+    const int* leaf = rows_.leaves.data() + rows_.leaves_first[source];
+    Rgb sum;
+    for (std::size_t k = rows_.sent_first[l]; k < rows_.sent_first[l + 1]; ++k)
+      sum += h_.elements[*leaf++].radiosity * rows_.sent[k];
+    carried_[l] = sum;
+  });
+}
+
 void Gatherer::gather() {
   parallel_for_index(h_.elements.size(), [&](size_t e) {
     Rgb sum;
     for (int k = by_receiver_.offset[e]; k < by_receiver_.offset[e + 1]; ++k) {
-      const Link& l = links_[by_receiver_.order[k]];
-      sum += sent_[l.source] * l.form_factor;
+      const int l = by_receiver_.order[k];
+      sum += carried(l) * links_[l].form_factor;
     }
     h_.elements[e].gathered = sum;
   });
@@ -68,21 +86,31 @@ std::pair<double, double> Gatherer::push_pull(int e, std::vector<int>& path) {
   path.resize(el.level);
   if (el.is_leaf()) {
     el.irradiance = el.gathered * rows_.receiving(e, el.level);
-    for (int level = 0; level < el.level; ++level)
-      el.irradiance += h_.elements[path[level]].gathered * rows_.receiving(e, level);
+    if (rows_.per_link()) {
+      const float* received = rows_.received.data() + rows_.received_first[e];
+      for (int level = 0; level < el.level; ++level) {
+        const int ancestor = path[level];
+        for (int k = by_receiver_.offset[ancestor]; k < by_receiver_.offset[ancestor + 1]; ++k)
+          el.irradiance += carried_[by_receiver_.order[k]] * *received++;
+      }
+    } else {
+      for (int level = 0; level < el.level; ++level)
+        el.irradiance += h_.elements[path[level]].gathered * rows_.receiving(e, level);
+    }
     const Material& m = scene_.material(scene_.patches[el.surface.patch]);
     const Rgb b = m.emission + m.reflectance * el.irradiance;
     const Rgb d = b - el.radiosity;
     el.radiosity = b;
-    sent_[e] = b * rows_.sending(e, el.level);
+    if (rows_.per_link()) return {std::max({std::fabs(d.r), std::fabs(d.g), std::fabs(d.b)}), max_channel(b)};
+    next_sent_[e] = b * rows_.sending(e, el.level);
     for (int level = 0; level < el.level; ++level) {
       const int ancestor = path[level];
-      sent_[ancestor] += b * (rows_.sending(e, level) * el.surface.area / h_.elements[ancestor].surface.area);
+      next_sent_[ancestor] += b * (rows_.sending(e, level) * el.surface.area / h_.elements[ancestor].surface.area);
     }
     return {std::max({std::fabs(d.r), std::fabs(d.g), std::fabs(d.b)}), max_channel(b)};
   }
   el.irradiance = el.level > 0 ? h_.elements[el.parent].irradiance + el.gathered : el.gathered;
-  sent_[e] = Rgb{};
+  next_sent_[e] = Rgb{};
   Rgb b;
   double change = 0, largest = 0, area = 0;
   const int first = el.first_child;

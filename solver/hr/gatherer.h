@@ -1,7 +1,8 @@
 #pragma once
 // Jacobi iteration of B = E + rho H on a set of links: every element gathers along its links
 // from what the sources send, then each patch's quadtree pushes irradiance down and pulls
-// radiosity up, with the leaves' receiving and sending factors (rows.h).
+// radiosity up, with the leaves' receiving and sending factors (rows.h). With correction, a
+// leaf gathers along its ancestors' links itself, with its own form factors.
 
 #include <utility>
 #include <vector>
@@ -26,6 +27,9 @@ class Gatherer {
   Rgb absorbed() const;
 
  private:
+  // With correction: the radiosity each link carries, from its source's leaves.
+  void send_along_links();
+  Rgb carried(int link) const { return rows_.per_link() ? carried_[link] : sent_[links_[link].source]; }
   void gather();
   // Pushes irradiance down and pulls radiosity up through the quadtree below e; path holds e's
   // ancestors. Returns (largest change, largest B) of the leaves below e, as the max channel.
@@ -36,7 +40,10 @@ class Gatherer {
   const std::vector<Link>& links_;
   const LinksByElement& by_receiver_;
   const RowScales& rows_;
-  std::vector<Rgb> sent_;  // per element, the radiosity its links carry: its leaves' B, weighted by sending factors
+  // Per element, the radiosity its links carry: its leaves' B, weighted by sending factors; as of
+  // the last iteration, and as the current one builds it.
+  std::vector<Rgb> sent_, next_sent_;
+  std::vector<Rgb> carried_;  // per link, with correction
 };
 
 }  // namespace hrad

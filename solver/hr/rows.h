@@ -4,49 +4,73 @@
 // Hierarchical radiosity hands a leaf the links of its ancestors, with form factors averaged
 // over the ancestors, not over the leaf: a leaf's row then need not sum to what the leaf sees
 // (1 in a closed scene), and even a constant radiosity is not reproduced next to a shared
-// edge. Symmetrically, a source element's links carry its leaves' power in proportion to their
-// areas, not to how much of it each leaf sends along those links: power is created or lost
-// where radiosity varies inside a coarse source.
+// edge. Symmetrically, a source element's links carry its leaves' radiosity in proportion to
+// their areas, not to how much of it each leaf sends along each link: a face next to a coarse
+// floor element gets the element's mean, though it sees mostly the floor at its foot.
 //
-// Both are corrected per leaf and per level of its ancestry, from form factors of the leaf's
-// own, integrated exactly without visibility (unoccluded_form_factor) times the link's visible
-// fraction, so no new rays:
-// - receiving: what the ancestor at level k gathered reaches the leaf scaled by
-//   sum_j F(leaf, S_j) / sum_j F(ancestor, S_j) over that ancestor's links;
-// - sending: the leaf's radiosity enters the radiosity that its ancestor at level k sends with
-//   weight sum_a F(leaf, R_a) / sum_a (A_a F_a,ancestor / A_ancestor) over the links the ancestor
-//   is the source of (reciprocity: what the leaf sends to R_a, over what its ancestor sends).
+// Both are corrected per link and leaf, from form factors of the leaf's own, integrated exactly
+// without visibility (unoccluded_form_factor) times the link's visible fraction, so no new rays:
+// - receiving: each link of an ancestor reaches the leaf with F(leaf, S_j), not F(ancestor, S_j);
+// - sending: a link from a coarse source S to R carries sum_x B_x A_x F(x, R) / (A_R F_RS) over
+//   the leaves x of S: what they send to R, by reciprocity.
+// Together they approximate F(y, x) between the leaves y of R and x of S by the separable
+// F(y, S) F(R, x) / F(R, S). One ratio per ancestor and level instead, such as
+// sum_j F(leaf, S_j) / sum_j F(ancestor, S_j), would lump the links: at a corner, where a leaf
+// sees the adjacent wall far more than its ancestor does, the wall's weight would scale the
+// light's contribution too, and leaves of different depths would alternate (measured, with
+// the figures, in tests/row_corrections_test.cpp).
+//
 // The leaves of an element tile it, so each side's factors average to 1 over them (to
 // quadrature accuracy): the corrections move power between leaves, they do not make it, and in
 // a closed scene what is absorbed is what is emitted. A constant radiosity and a single
 // unoccluded source are reproduced exactly.
 
+#include <cstddef>
 #include <vector>
 
 #include "solver/link.h"
 
 namespace hrad {
 
-// Factors per leaf and level of its ancestry (the leaf's own level included).
 struct RowScales {
-  std::vector<int> first;       // per element: leaf e's factors are at first[e] + level; -1 if interior
+  // Factors per leaf and level of its ancestry (the leaf's own level included): leaf e's are at
+  // first[e] + level; first is -1 for an interior element. Without correction only rows that
+  // sum above 1 (quadrature or Monte Carlo error) differ from 1, scaled to 1, which keeps the
+  // iteration a contraction.
+  std::vector<int> first;
   std::vector<double> receive;  // on what the ancestor at that level gathered
-  std::vector<double> send;     // on the leaf's radiosity in what that ancestor sends
-  int clamped = 0;              // leaves whose row summed above 1 (quadrature or Monte Carlo error), scaled to 1
+  std::vector<double> send;     // on the leaf's radiosity in what that ancestor sends, by area
 
+  // With correction, per leaf: F(leaf, S_j) times the link's visible fraction for each link of
+  // its ancestors, root first and each ancestor's links in by_receiver order, from received_first[leaf].
+  std::vector<std::size_t> received_first;
+  std::vector<float> received;
+  // With correction, per link from an interior source: the weight of each leaf of the source
+  // (in the order of leaves, from leaves_first[source]) in the radiosity the link carries,
+  // from sent_first[link]. A leaf source sends its radiosity times own_send (below 1 only
+  // where its column sums above 1).
+  std::vector<int> leaves, leaves_first;
+  std::vector<std::size_t> sent_first;
+  std::vector<float> sent;
+  std::vector<double> own_send;
+
+  int clamped = 0;  // leaves whose row summed above 1, scaled to 1
+
+  bool per_link() const { return !received_first.empty(); }
   double receiving(int leaf, int level) const { return receive[first[leaf] + level]; }
   double sending(int leaf, int level) const { return send[first[leaf] + level]; }
+  std::size_t bytes() const;
 };
 
-// With correct = false every factor is 1 except on rows above 1, scaled to 1 (which keeps the
-// iteration a contraction), and by_source is not read; with correct = true the factors are as above, with form factors
-// integrated to `tolerance`.
+// Without correction (correct = false) by_source is not read; with it, the factors are as
+// above, with form factors integrated to `tolerance`.
 RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, const LinksByElement& by_receiver,
                      const LinksByElement& by_source, bool correct, double tolerance);
 
 // The sending correction for a mesh whose leaves gather from whole patches (the uniform
 // baseline), at the cost of one pass over the links: the receivers of a patch's links tile what
-// it sees, so a leaf's light reaches F(leaf, receivers) = its own row, by reciprocity.
+// it sees, so a leaf's light reaches F(leaf, receivers) = its own row, by reciprocity. It is one
+// factor per leaf (the per-link one would cost leaves x links).
 RowScales patch_source_scales(const Hierarchy& h, const std::vector<Link>& links, const LinksByElement& by_receiver,
                               const LinksByElement& by_source);
 
