@@ -60,15 +60,19 @@ bool near(const Surface& receiver, const Surface& source) {
   return length(source.centroid - receiver.centroid) < 2 * (radius(receiver) + radius(source));
 }
 
-// The kernel-weighted visible fraction of the source seen from the receiver's points, from
-// directions uniform in the solid angle the source subtends at each (Arvo's sampling of its
-// triangles): a direction estimates the visible form factor from its point as Omega cos / pi,
-// the 1/r^2 of the kernel being in the sampling, so the lines fall where the form factor is and
-// their weights are bounded. The fraction is the ratio of the visible weights to all.
-double solid_angle_visibility(const Surface& receiver, const Surface& source, const std::vector<Vec3>& x,
-                              int directions_per_point, RandomStream& rng, const RayCaster& caster, int& rays) {
-  std::vector<Segment> segments;
+// Lines from the receiver's points x in directions uniform in the solid angle Omega the source
+// subtends at each (Arvo's sampling of its triangles), `directions_per_point` from each: a
+// direction estimates the visible form factor from its point as Omega cos / pi, the 1/r^2 of
+// the kernel being in the sampling, so the lines fall where the form factor is and their
+// weights (Omega cos) are bounded.
+struct SolidAngleLines {
   std::vector<double> weight;
+  std::vector<std::uint8_t> blocked;
+};
+SolidAngleLines solid_angle_lines(const Surface& receiver, const Surface& source, const std::vector<Vec3>& x,
+                                  int directions_per_point, RandomStream& rng, const RayCaster& caster, int& rays) {
+  std::vector<Segment> segments;
+  SolidAngleLines lines;
   const auto corners = source.shape.vertices();
   for (const Vec3& xp : x) {
     if (dot(xp - source.centroid, source.normal) <= 0) continue;  // behind the source
@@ -86,15 +90,23 @@ double solid_angle_visibility(const Surface& receiver, const Surface& source, co
       const double c = dot(d, receiver.normal), along = dot(d, source.normal);
       if (c <= 0 || along >= 0) continue;
       segments.push_back({xp, xp + d * (dot(source.centroid - xp, source.normal) / along), receiver.patch, source.patch});
-      weight.push_back(total * c);
+      lines.weight.push_back(total * c);
     }
   }
-  if (segments.empty()) return 1;
-  std::vector<std::uint8_t> blocked(segments.size());
-  caster.occluded(segments, blocked);
+  lines.blocked.assign(segments.size(), 0);
+  caster.occluded(segments, lines.blocked);
   rays += static_cast<int>(segments.size());
+  return lines;
+}
+
+// The kernel-weighted visible fraction of the source seen from the receiver's points: the
+// ratio of the visible lines' weights to all.
+double solid_angle_visibility(const Surface& receiver, const Surface& source, const std::vector<Vec3>& x,
+                              int directions_per_point, RandomStream& rng, const RayCaster& caster, int& rays) {
+  const SolidAngleLines lines = solid_angle_lines(receiver, source, x, directions_per_point, rng, caster, rays);
   double all = 0, visible = 0;
-  for (size_t k = 0; k < segments.size(); ++k) all += weight[k], visible += blocked[k] ? 0 : weight[k];
+  for (size_t k = 0; k < lines.weight.size(); ++k)
+    all += lines.weight[k], visible += lines.blocked[k] ? 0 : lines.weight[k];
   return all > 0 ? visible / all : 1;
 }
 }  // namespace
@@ -135,9 +147,13 @@ LinkSamples sample_link(const Surface& receiver, int receiver_id, const Surface&
       point_of_segment.push_back(p);
     }
   }
+  // A clear shaft needs no rays: its lines all see the source.
+  s.clear = caster.shaft_clear(receiver, source);
   std::vector<std::uint8_t> blocked(segments.size());
-  caster.occluded(segments, blocked);
-  s.rays = static_cast<int>(segments.size());
+  if (!s.clear) {
+    caster.occluded(segments, blocked);
+    s.rays = static_cast<int>(segments.size());
+  }
   double kernel_sum = 0, visible_kernel = 0;
   for (double f : s.kernel) kernel_sum += f;
   for (size_t k = 0; k < segments.size(); ++k)
@@ -164,9 +180,20 @@ LinkSamples sample_link(const Surface& receiver, int receiver_id, const Surface&
   // them); only the visible fraction that the form factor takes is estimated anew, where the
   // lines could not see the kernel's peak, with as many rays again. Always there: replacing
   // only estimates below 1 would keep the lucky ones that missed every blocker, a bias up.
-  if (near(receiver, source))
+  if (near(receiver, source) && !s.clear)
     s.visibility = solid_angle_visibility(receiver, source, x, lines_per_point, source_rng, caster, s.rays);
   return s;
+}
+
+double blocked_form_factor(const Surface& receiver, int receiver_id, const Surface& source, int source_id, int points,
+                           std::uint64_t seed, const RayCaster& caster, int& rays) {
+  // Keys of their own, apart from sample_link's, which may join the same two elements.
+  RandomStream rng(stream_key(seed, receiver_id, source_id + 1, 1));
+  const std::vector<Vec3> x = stratified_points(receiver, points, stream_key(seed, receiver_id, 0, 1));
+  const SolidAngleLines lines = solid_angle_lines(receiver, source, x, 1, rng, caster, rays);
+  double blocked = 0;
+  for (size_t k = 0; k < lines.weight.size(); ++k) blocked += lines.blocked[k] ? lines.weight[k] : 0;
+  return blocked / (std::numbers::pi * points);
 }
 
 double cheap_form_factor(const Surface& receiver, const Surface& source) {
@@ -186,6 +213,7 @@ void set_transport(Link& link, const LinkSamples& samples, const Surface& receiv
   }
   link.form_factor = f;
   link.visibility = samples.visibility;
+  link.clear = samples.clear;
   const LinkInformation info = link_information(f, samples.kernel, receiver.area, source.area, total_area);
   link.entropy = info.entropy;
   link.mutual_information = info.mutual_information;

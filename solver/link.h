@@ -23,6 +23,7 @@ struct Link {
   double oracle_factor = 0;        // the oracle's value divided by its radiometric factor rho_i B_j
   double oracle = 0;               // the oracle's value at the last refinement
   bool has_transport = false;      // form factor and information computed
+  bool clear = false;              // nothing can stand between the two (RayCaster::shaft_clear)
 };
 
 // Lines between a receiver and a source: `points` stratified points x_p on the receiver, each
@@ -32,6 +33,7 @@ struct LinkSamples {
   std::vector<double> kernel;           // F(x,y) V(x,y) per line, 1/unit^2 (eq. 2)
   std::vector<double> point_to_source;  // F_j(x_p) = A_j * mean over x_p's lines of kernel
   double visibility = 1;                // sum over the lines of F(x, y) V over the sum of F(x, y)
+  bool clear = false;                   // nothing can stand between the two ends: no rays were cast
   int rays = 0;                         // visibility rays cast
 };
 
@@ -49,6 +51,15 @@ bool can_interact(const Surface& receiver, const Surface& source);
 // see the same points; source points by (seed, receiver, source).
 LinkSamples sample_link(const Surface& receiver, int receiver_id, const Surface& source, int source_id, int points,
                         int lines_per_point, std::uint64_t seed, const RayCaster& caster);
+
+// The part of F_ij that other surfaces block, estimated without bias: from `points` stratified
+// points on the receiver, one line each, in a direction uniform in the solid angle the source
+// subtends there, each blocked line counting its Omega cos / pi. F_ij without visibility minus
+// this is exact where nothing blocks, unlike a visible fraction (a ratio of two sums, whose
+// bias at 8 lines lost 1% of a closed box's power). Reproducible for (seed, ids); adds the
+// rays cast to `rays`.
+double blocked_form_factor(const Surface& receiver, int receiver_id, const Surface& source, int source_id, int points,
+                           std::uint64_t seed, const RayCaster& caster, int& rays);
 
 // A form factor estimate with one point and no rays: the exact inner integral F(c_i, S_j) at
 // the receiver's centroid; where that is 0 (the centroid in the source's plane, as when the two

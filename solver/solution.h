@@ -24,6 +24,7 @@ struct SolveOptions {
   // have infinite variance (see the README for the measurement).
   FormFactorMethod form_factor = FormFactorMethod::point_to_polygon;
   bool correct_rows = true;  // hr: finally, correct each leaf's row and column (rows.h) and solve again
+  int correction_lines = 8;  // hr: lines per leaf and partly visible link in the corrections; 0: the link's fraction
   double min_area = 1e-5;    // no element below this fraction of A_T is split
   int max_depth = 12;
   std::uint64_t seed = 1;
@@ -62,7 +63,7 @@ struct SolveStats {
   bool rows_corrected = false;
   double residual = 0;
   bool converged = false;
-  int clamped_rows = 0;            // leaves whose form factors summed above 1 (Monte Carlo noise), scaled to 1
+  int clamped_rows = 0;  // leaves whose row (uncorrected) or column (corrected) summed above 1, scaled to 1
   Rgb emitted, absorbed, escaped;  // W
   double entropy = 0;              // H_dv (6), bits
   double mutual_information = 0;   // I_dv (7), bits

@@ -53,7 +53,7 @@ Solution solve(const Scene& scene, const RayCaster& caster, const SolveOptions& 
       throw std::invalid_argument("give --eps > 0 or --target-elements for oracle " + options.oracle);
     s = *trial(options.eps, 0, 0, on_pass);
   }
-  if (!hmcr) correct_rows_and_solve(scene, s, options, progress);
+  if (!hmcr) correct_rows_and_solve(scene, caster, s, options, progress);
   SolveStats& st = s.stats;
   const McEstimate iv = estimate_continuous_mi(scene, caster, options.information_samples, options.seed);
   st.continuous_mi = iv.value;

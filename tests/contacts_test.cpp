@@ -85,11 +85,13 @@ TEST(Contacts, TheCeilingAboveAHangingLightIsNotModelledAndNoPowerLeaksThere) {
   EXPECT_EQ(cut.contacts.hidden, 1);
   EXPECT_NEAR(cut.contacts.hidden_area, 0.04, 1e-12);
   // An element straddling the light's outline pushed the light it gathered on its visible part
-  // out of its hidden part, into the light's back: measured 1.1% lost at 1,000 leaves, 0.03% cut.
+  // out of its hidden part, into the light's back: measured 1.1% lost at 1,000 leaves (0.27%
+  // since the row corrections take each leaf's own visibility and conserve per link), 0.015% cut.
   const Scene whole = test::make_scene(room_with_hanging_light(), true, no_contacts);
   const double lost_whole = power_lost(whole, 1000), lost_cut = power_lost(cut, 1000);
-  EXPECT_GT(lost_whole, 0.005);
+  EXPECT_GT(lost_whole, 0.002);
   EXPECT_LT(std::fabs(lost_cut), 0.001);
+  EXPECT_LT(std::fabs(lost_cut), lost_whole / 5);
 }
 
 TEST(Contacts, AGapLitFromWithinIsKept) {

@@ -6,7 +6,10 @@
 #include <algorithm>
 #include <cmath>
 
+#include "solver/form_factor.h"
+#include "solver/random.h"
 #include "solver/ray_caster.h"
+#include "solver/sampling.h"
 #include "solver/solver.h"
 #include "tests/support.h"
 
@@ -57,8 +60,9 @@ double alternation(const std::vector<double>& v) {
 
 TEST(RowCorrections, NoBeadsAlongACorner) {
   // Measured: 1.2% (KS), 1.6% (RS), 0.9% (MI), 0.7% (TI); without corrections 2.7-6.5% (the
-  // steps between coarse and fine leaves); with one receiving ratio per ancestor instead of a
-  // form factor per link, 7-40%, the leaves along the edge alternating by up to a factor of 4.
+  // steps between coarse and fine leaves); with one receiving ratio per ancestor and level
+  // instead of a form factor per link, 15-35% (KS, RS, MI), the leaves along the edge
+  // alternating by up to a factor of 4.
   Scene scene = corner();
   RayCaster caster(scene);
   for (std::string oracle : {"ks", "rs", "mi", "ti"}) {
@@ -70,6 +74,92 @@ TEST(RowCorrections, NoBeadsAlongACorner) {
     ASSERT_GE(values.size(), 20u) << oracle << " did not refine along the edge";
     EXPECT_LT(alternation(values), 0.02) << oracle;
   }
+}
+
+// A closed room with a block on its floor and a light under its ceiling: every power it emits
+// is absorbed, and only the block's visibility is estimated.
+Scene room_with_block() {
+  const Rgb grey{0.6, 0.6, 0.6};
+  std::vector<test::TestFace> faces;
+  for (const Polygon& p : test::cube_faces(1)) faces.push_back({p, grey, {}});
+  faces.push_back({rectangle(0, 0.3, 0.3, 0.6, 0, 0.4, true), grey, {}});
+  faces.push_back({rectangle(0, 0.6, 0.3, 0.6, 0, 0.4), grey, {}});
+  faces.push_back({rectangle(1, 0.3, 0, 0.4, 0.3, 0.6, true), grey, {}});
+  faces.push_back({rectangle(1, 0.6, 0, 0.4, 0.3, 0.6), grey, {}});
+  faces.push_back({rectangle(2, 0.4, 0.3, 0.6, 0.3, 0.6), grey, {}});
+  faces.push_back({rectangle(2, 0.999, 0.4, 0.6, 0.4, 0.6, true), {}, {10, 10, 10}});
+  return test::make_scene(faces, true);
+}
+
+TEST(RowCorrections, AClosedRoomWithABlockAbsorbsWhatItEmits) {
+  // Measured at 2,000 leaves: 0.2% lost (TP, MI), 0.7% (KS). Each link delivers exactly what is
+  // sent along it, so only the leaves' columns lose power, where they are kept to 1 (so that
+  // none is created); with one factor per ancestor and level and the links' own visibility,
+  // 1.6% (TP, MI) and 4.9% (KS) were lost.
+  Scene scene = room_with_block();
+  RayCaster caster(scene);
+  for (std::string oracle : {"tp", "ks", "mi"}) {
+    SolveOptions o;
+    o.oracle = oracle;
+    o.target_elements = 2000;
+    const Solution s = solve(scene, caster, o);
+    const double lost = 1 - s.stats.absorbed.g / s.stats.emitted.g;
+    EXPECT_GE(lost, -1e-9) << oracle;
+    EXPECT_LT(lost, 0.01) << oracle;
+  }
+}
+
+// A leaf's irradiance (green) gathered anew from the solution's own leaves: cosine-weighted
+// rays for the reflected light, the emitters' areas sampled for the direct light.
+double final_gather(const Scene& scene, const RayCaster& caster, const Solution& s, int leaf, int rays) {
+  const Hierarchy& h = s.hierarchy;
+  const Surface& x = h.elements[leaf].surface;
+  RandomStream rng(stream_key(17, leaf));
+  double reflected = 0, direct = 0;
+  for (int k = 0; k < rays; ++k) {
+    const Vec3 p = sample_point(x.shape, rng.next(), rng.next());
+    const Vec3 d = cosine_direction(x.normal, rng.next(), rng.next());
+    if (auto hit = caster.closest_hit(p, d)) {
+      const Patch& patch = scene.patches[hit->patch];
+      if (dot(patch.normal, d) < 0 && is_black(scene.material(patch).emission)) {
+        int e = hit->patch;
+        while (!h.elements[e].is_leaf()) e = child_containing(h, e, hit->point);
+        reflected += h.elements[e].radiosity.g;
+      }
+    }
+    for (int light = 0; light < static_cast<int>(scene.patches.size()); ++light) {
+      const Patch& l = scene.patches[light];
+      if (is_black(scene.material(l).emission)) continue;
+      const Vec3 y = sample_point(l.shape, rng.next(), rng.next());
+      const double f = point_kernel(p, x.normal, y, l.normal);
+      if (f > 0 && !caster.occluded(Segment{p, y, x.patch, light}))
+        direct += f * l.area * scene.material(l).emission.g;
+    }
+  }
+  return (reflected + direct) / rays;
+}
+
+TEST(RowCorrections, TheFloorsLeavesGatherWhatAFinalGatherOfTheSolutionSees) {
+  // Measured at 2,000 leaves (TP): 2.2% RMS over the floor, the final gather's own noise
+  // included; 5.7% with each link's visible fraction for all the leaves below it, where a
+  // coarse floor element straddling a block's shadow gave its leaves in the shadow the light
+  // of its lit part (a floor strip at the short block's foot gathered 0.039 for 0.021).
+  Scene scene = test::cornell_box();
+  RayCaster caster(scene);
+  SolveOptions o;
+  o.oracle = "tp";
+  o.target_elements = 2000;
+  const Solution s = solve(scene, caster, o);
+  double area = 0, squares = 0, gathered = 0;
+  for (int e = 0; e < static_cast<int>(s.hierarchy.elements.size()); ++e) {
+    const Element& el = s.hierarchy.elements[e];
+    if (!el.is_leaf() || scene.patches[el.surface.patch].face != 0) continue;
+    const double again = final_gather(scene, caster, s, e, 512);
+    area += el.surface.area;
+    squares += el.surface.area * std::pow(el.irradiance.g - again, 2);
+    gathered += el.surface.area * again;
+  }
+  EXPECT_LT(std::sqrt(squares / area) / (gathered / area), 0.035);
 }
 
 }  // namespace

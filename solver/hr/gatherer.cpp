@@ -58,10 +58,6 @@ Rgb Gatherer::absorbed() const {
 void Gatherer::send_along_links() {
   parallel_for_index(links_.size(), [&](size_t l) {
     const int source = links_[l].source;
-    if (h_.elements[source].is_leaf()) {
-      carried_[l] = h_.elements[source].radiosity * rows_.own_send[source];
-      return;
-    }
     const int* leaf = rows_.leaves.data() + rows_.leaves_first[source];
     Rgb sum;
     for (std::size_t k = rows_.sent_first[l]; k < rows_.sent_first[l + 1]; ++k)

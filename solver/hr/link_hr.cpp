@@ -16,17 +16,24 @@ namespace {
 enum class Correction { none, full, patch_sources };
 
 // Solves the linear system on the current links, with the leaves' row corrections (rows.h).
-void solve_links(const Scene& scene, Solution& s, const SolveOptions& options, Correction correction) {
+void solve_links(const Scene& scene, const RayCaster& caster, Solution& s, const SolveOptions& options,
+                 Correction correction) {
   const auto t = Clock::now();
   SolveStats& st = s.stats;
   const LinksByElement by_receiver = group_by_receiver(s.hierarchy, s.links);
   // Only the corrections read the links by source.
   const LinksByElement by_source =
       correction == Correction::none ? LinksByElement{} : group_by_source(s.hierarchy, s.links);
+  const RowCorrection how{.correct = correction == Correction::full,
+                    .tolerance = options.quadrature_tolerance,
+                    .caster = &caster,
+                    .lines = options.correction_lines,
+                    .seed = options.seed};
+  CorrectionCost cost;
   const RowScales rows = correction == Correction::patch_sources
                              ? patch_source_scales(s.hierarchy, s.links, by_receiver, by_source)
-                             : row_scales(s.hierarchy, s.links, by_receiver, by_source, correction == Correction::full,
-                                          options.quadrature_tolerance);
+                             : row_scales(s.hierarchy, s.links, by_receiver, by_source, how, &cost);
+  st.rays += cost.rays;
   if (correction != Correction::none) st.correction_seconds = seconds_since(t);
   Gatherer gatherer(scene, s.hierarchy, s.links, by_receiver, rows);
   const Iteration it = gatherer.solve(options.tolerance, options.max_iterations);
@@ -80,7 +87,7 @@ std::optional<Solution> solve_link_hr(const Scene& scene, const RayCaster& caste
     if (progress)
       progress("pass " + std::to_string(pass) + ": " + std::to_string(count_leaves(s.hierarchy)) + " leaves, " +
                std::to_string(s.links.size()) + " links; solving");
-    solve_links(scene, s, options, Correction::none);
+    solve_links(scene, caster, s, options, Correction::none);
     if (on_pass) {
       complete_stats(scene, caster, s, rays_before, eps);
       on_pass(s);
@@ -91,12 +98,14 @@ std::optional<Solution> solve_link_hr(const Scene& scene, const RayCaster& caste
   return s;
 }
 
-void correct_rows_and_solve(const Scene& scene, Solution& s, const SolveOptions& options, const Progress& progress) {
+void correct_rows_and_solve(const Scene& scene, const RayCaster& caster, Solution& s, const SolveOptions& options,
+                            const Progress& progress) {
   if (!options.correct_rows) return;
   if (progress) progress("correcting rows and solving again");
   // The uniform baseline's receivers are leaves, its sources whole patches: its rows need no
   // correction, and its sending one has a shortcut (the full one would cost leaves x links).
-  solve_links(scene, s, options, options.oracle == "uniform" ? Correction::patch_sources : Correction::full);
+  solve_links(scene, caster, s, options,
+              options.oracle == "uniform" ? Correction::patch_sources : Correction::full);
 }
 
 std::uint64_t count_initial_links(const Scene& scene) {

@@ -19,7 +19,7 @@ std::optional<Solution> solve_link_hr(const Scene& scene, const RayCaster& caste
                                       int leaf_limit);
 
 // Corrects each leaf's row and column (rows.h) and solves again, if options.correct_rows.
-void correct_rows_and_solve(const Scene& scene, Solution& solution, const SolveOptions& options,
+void correct_rows_and_solve(const Scene& scene, const RayCaster& caster, Solution& solution, const SolveOptions& options,
                             const Progress& progress);
 
 // The largest oracle value on the initial links: where the epsilon search starts.

@@ -5,7 +5,9 @@
 #include <algorithm>
 #include <atomic>
 
+
 #include "solver/form_factor.h"
+#include "solver/link.h"
 
 namespace hrad {
 
@@ -49,13 +51,14 @@ void order_leaves(const Hierarchy& h, std::vector<int>& leaves, std::vector<int>
 }  // namespace
 
 std::size_t RowScales::bytes() const {
-  return first.size() * sizeof(int) + (receive.size() + send.size() + own_send.size()) * sizeof(double) +
+  return first.size() * sizeof(int) + (receive.size() + send.size()) * sizeof(double) +
          (received_first.size() + sent_first.size()) * sizeof(std::size_t) +
          (received.size() + sent.size()) * sizeof(float) + (leaves.size() + leaves_first.size()) * sizeof(int);
 }
 
 RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, const LinksByElement& by_receiver,
-                     const LinksByElement& by_source, bool correct, double tolerance) {
+                     const LinksByElement& by_source, const RowCorrection& how, CorrectionCost* cost) {
+  const bool correct = how.correct;
   const int n = static_cast<int>(h.elements.size());
   RowScales rows;
   rows.first.assign(n, -1);
@@ -71,7 +74,7 @@ RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, const L
   });
   std::vector<std::size_t> above;  // per element, the links of its strict ancestors
   std::vector<int> leaf_count;
-  std::vector<double> sends;  // per leaf and level: what the leaf sends along that ancestor's links
+  std::vector<double> column;  // per leaf: the share of its light that reaches its links' receivers
   if (correct) {
     above.assign(n, 0);
     rows.received_first.assign(n, 0);
@@ -84,14 +87,26 @@ RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, const L
     rows.received.assign(pairs, 0);
     order_leaves(h, rows.leaves, rows.leaves_first, leaf_count);
     rows.sent_first.assign(links.size() + 1, 0);
-    for (std::size_t l = 0; l < links.size(); ++l) {
-      const int source = links[l].source;
-      rows.sent_first[l + 1] = rows.sent_first[l] + (h.elements[source].is_leaf() ? 0 : leaf_count[source]);
-    }
+    for (std::size_t l = 0; l < links.size(); ++l)
+      rows.sent_first[l + 1] = rows.sent_first[l] + leaf_count[links[l].source];
     rows.sent.assign(rows.sent_first.back(), 0);
-    sends.assign(size, 0);
-    // The slot of a level, a leaf's form factors to an ancestor's sources and the weights of a
-    // link's source leaves are each filled by one element, so elements fill theirs in parallel.
+    std::vector<double> sends(size, 0);  // per leaf and level: what reaches that ancestor's receivers
+    std::atomic<std::uint64_t> rays = 0;
+    // The visible form factor from leaf x of a link's receiver to its source, or from leaf x of
+    // its source to its receiver: the link's visible fraction of the exact unoccluded one, or
+    // where its lines found it partly blocked, what x's own lines find blocked subtracted.
+    auto visible_form_factor = [&](const Link& l, int x, int other) {
+      const Surface &from = h.elements[x].surface, &to = h.elements[other].surface;
+      const double unoccluded = unoccluded_form_factor(from, to, how.tolerance).value;
+      if (!how.caster || how.lines <= 0 || l.visibility <= 0 || l.visibility >= 1) return l.visibility * unoccluded;
+      int cast = 0;
+      const double blocked = blocked_form_factor(from, x, to, other, how.lines, how.seed, *how.caster, cast);
+      rays += static_cast<std::uint64_t>(cast);
+      return std::max(0.0, unoccluded - blocked);
+    };
+    // The slot of a level, a leaf's form factors to an ancestor's sources and the power a
+    // link's source leaves send along it are each filled by one element, so elements fill
+    // theirs in parallel.
     parallel_over(n, [&](int e) {
       const Element& el = h.elements[e];
       const int received_from = by_receiver.offset[e], received_to = by_receiver.offset[e + 1];
@@ -105,63 +120,88 @@ RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, const L
           float* received = rows.received.data() + rows.received_first[leaf] + above[e];
           for (int k = received_from; k < received_to; ++k) {
             const Link& l = links[by_receiver.order[k]];
-            const Surface& source = h.elements[l.source].surface;
-            *received++ = static_cast<float>(l.visibility * unoccluded_form_factor(x, source, tolerance).value);
+            *received++ = static_cast<float>(visible_form_factor(l, leaf, l.source));
           }
         }
         double& sent = sends[rows.first[leaf] + el.level];
         for (int k = sent_from; k < sent_to; ++k) {
           const int index = by_source.order[k];
           const Link& l = links[index];
-          const Surface& receiver = h.elements[l.receiver].surface;
-          const double reaching = l.visibility * unoccluded_form_factor(x, receiver, tolerance).value;
+          const double reaching =
+              leaf == e ? l.visibility * unoccluded_form_factor(x, h.elements[l.receiver].surface, how.tolerance).value
+                        : visible_form_factor(l, leaf, l.receiver);
           sent += reaching;
-          if (leaf != e && l.form_factor > 0)
-            rows.sent[rows.sent_first[index] + i] =
-                static_cast<float>(reaching * x.area / (receiver.area * l.form_factor));
+          rows.sent[rows.sent_first[index] + i] = static_cast<float>(reaching * x.area);  // power per unit B
         }
       });
     });
-    rows.own_send.assign(n, 1);
+    column.assign(n, 0);
+    parallel_over(n, [&](int leaf) {
+      if (h.elements[leaf].is_leaf())
+        for (int level = 0; level <= h.elements[leaf].level; ++level) column[leaf] += sends[rows.first[leaf] + level];
+    });
+    if (cost) cost->rays = rays;
   }
 
   std::atomic<int> clamped = 0;
+  std::vector<double> send_scale(correct ? n : 0, 1);
   parallel_over(n, [&](int leaf) {
     const Element& el = h.elements[leaf];
     if (!el.is_leaf()) return;
     const int first = rows.first[leaf];
-    double row = 0, column = 0;  // what the leaf sees, and what its light reaches
-    float* received = correct ? rows.received.data() + rows.received_first[leaf] : nullptr;
-    if (correct) {
-      row = linked[leaf];
-      for (std::size_t k = 0; k < above[leaf]; ++k) row += received[k];
-      for (int level = 0; level <= el.level; ++level) column += sends[first + level];
-    } else {
+    double row = 0;  // what the leaf sees, without correction
+    if (!correct)
       for (int e = leaf; e >= 0; e = h.elements[e].parent) row += linked[e];
-    }
-    // Neither can exceed 1 but by quadrature or Monte Carlo error, which a reflectance near 1
-    // would amplify into created power.
-    if (row > 1) {
+    // Neither can exceed 1 but by quadrature or Monte Carlo error. Without correction, rows
+    // are kept to 1, which keeps the iteration a contraction. With it, every link delivers
+    // what is sent along it (below), so the columns decide: kept to 1, no power is created,
+    // and the iteration contracts in the area-weighted sum of |B| by the largest reflectance.
+    // Rows are then left as they are: keeping them to 1 too cut the errors' upper half only,
+    // and lost 1.3% of a closed Cornell box's power.
+    if (!correct && row > 1) {
       for (int level = 0; level <= el.level; ++level) rows.receive[first + level] /= row;
-      if (correct)
-        for (std::size_t k = 0; k < above[leaf]; ++k) received[k] = static_cast<float>(received[k] / row);
       ++clamped;
     }
-    if (column > 1) rows.own_send[leaf] = 1 / column;
+    if (correct && column[leaf] > 1) send_scale[leaf] = 1 / column[leaf], ++clamped;
   });
   rows.clamped = clamped;
-  if (correct)
-    parallel_over(links.size(), [&](std::size_t l) {
-      const int* leaves = rows.leaves.data() + rows.leaves_first[links[l].source];
-      for (std::size_t k = rows.sent_first[l]; k < rows.sent_first[l + 1]; ++k)
-        rows.sent[k] = static_cast<float>(rows.sent[k] * rows.own_send[*leaves++]);
-    });
+  if (!correct) return rows;
+
+  // What a link delivers to its receiver's leaves, per unit of the radiosity it carries: the
+  // sum of their areas times their form factors to its source (A_R F_RS for a leaf receiver).
+  // The power its source leaves send along it is divided by this, not by A_R F_RS, so that
+  // each link delivers exactly what is sent along it: the two ends' estimates of F_RS differ
+  // by their quadrature and visibility errors, and a closed Cornell box created 0.4-1.8% of
+  // its power from the difference.
+  std::vector<double> delivered(links.size(), 0);
+  parallel_over(n, [&](int e) {
+    const Element& el = h.elements[e];
+    const int from = by_receiver.offset[e], to = by_receiver.offset[e + 1];
+    if (from == to) return;
+    if (el.is_leaf()) {
+      for (int k = from; k < to; ++k)
+        delivered[by_receiver.order[k]] = el.surface.area * links[by_receiver.order[k]].form_factor *
+                                          rows.receive[rows.first[e] + el.level];
+      return;
+    }
+    for (int i = 0; i < leaf_count[e]; ++i) {
+      const int leaf = rows.leaves[rows.leaves_first[e] + i];
+      const float* received = rows.received.data() + rows.received_first[leaf] + above[e];
+      for (int k = from; k < to; ++k) delivered[by_receiver.order[k]] += h.elements[leaf].surface.area * *received++;
+    }
+  });
+  parallel_over(links.size(), [&](std::size_t l) {
+    const int* leaves = rows.leaves.data() + rows.leaves_first[links[l].source];
+    const double per_delivered = delivered[l] > 0 ? 1 / delivered[l] : 0;
+    for (std::size_t k = rows.sent_first[l]; k < rows.sent_first[l + 1]; ++k)
+      rows.sent[k] = static_cast<float>(rows.sent[k] * send_scale[*leaves++] * per_delivered);
+  });
   return rows;
 }
 
 RowScales patch_source_scales(const Hierarchy& h, const std::vector<Link>& links, const LinksByElement& by_receiver,
                               const LinksByElement& by_source) {
-  RowScales rows = row_scales(h, links, by_receiver, by_source, false, 0);
+  RowScales rows = row_scales(h, links, by_receiver, by_source, RowCorrection{.correct = false});
   std::vector<double> sent(h.patch_count, 0);  // sum of A_a F_a,patch / A_patch
   for (int p = 0; p < h.patch_count; ++p)
     for (int k = by_source.offset[p]; k < by_source.offset[p + 1]; ++k) {

@@ -8,24 +8,29 @@
 // their areas, not to how much of it each leaf sends along each link: a face next to a coarse
 // floor element gets the element's mean, though it sees mostly the floor at its foot.
 //
-// Both are corrected per link and leaf, from form factors of the leaf's own, integrated exactly
-// without visibility (unoccluded_form_factor) times the link's visible fraction, so no new rays:
+// Both are corrected per link and leaf, with visible form factors of the leaf's own: the
+// unoccluded one integrated exactly (unoccluded_form_factor) times the link's visible fraction,
+// or, where the link's lines found it partly blocked, minus what the leaf's own few lines find
+// blocked (otherwise a floor leaf in a block's shadow takes the visibility of its coarse
+// ancestor's links: a strip at the short block's foot gathered 0.039 for 0.021):
 // - receiving: each link of an ancestor reaches the leaf with F(leaf, S_j), not F(ancestor, S_j);
-// - sending: a link from a coarse source S to R carries sum_x B_x A_x F(x, R) / (A_R F_RS) over
-//   the leaves x of S: what they send to R, by reciprocity.
+// - sending: a link from source S to R carries sum_x B_x A_x F(x, R) / (A_R F_RS) over the
+//   leaves x of S: what they send to R, by reciprocity, with A_R F_RS as R's leaves sum it, so
+//   that every link delivers exactly what is sent along it.
 // Together they approximate F(y, x) between the leaves y of R and x of S by the separable
 // F(y, S) F(R, x) / F(R, S). One ratio per ancestor and level instead, such as
 // sum_j F(leaf, S_j) / sum_j F(ancestor, S_j), would lump the links: at a corner, where a leaf
 // sees the adjacent wall far more than its ancestor does, the wall's weight would scale the
-// light's contribution too, and leaves of different depths would alternate (measured, with
-// the figures, in tests/row_corrections_test.cpp).
+// light's contribution too, and leaves of different depths would alternate.
 //
-// The leaves of an element tile it, so each side's factors average to 1 over them (to
-// quadrature accuracy): the corrections move power between leaves, they do not make it, and in
-// a closed scene what is absorbed is what is emitted. A constant radiosity and a single
-// unoccluded source are reproduced exactly.
+// Power is then conserved link by link, and what a leaf sends in all sums to its column,
+// sum_R F(x, R) over its links' receivers: 1 in a closed scene, to quadrature and visibility
+// error. Columns above 1 are scaled to 1, so no power is created and the iteration contracts.
+// A constant radiosity and a single unoccluded source are reproduced to quadrature accuracy.
+// The figures are measured in tests/row_corrections_test.cpp.
 
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include "solver/link.h"
@@ -45,16 +50,13 @@ struct RowScales {
   // its ancestors, root first and each ancestor's links in by_receiver order, from received_first[leaf].
   std::vector<std::size_t> received_first;
   std::vector<float> received;
-  // With correction, per link from an interior source: the weight of each leaf of the source
-  // (in the order of leaves, from leaves_first[source]) in the radiosity the link carries,
-  // from sent_first[link]. A leaf source sends its radiosity times own_send (below 1 only
-  // where its column sums above 1).
+  // With correction, per link: the weight of each leaf of its source (in the order of leaves,
+  // from leaves_first[source]) in the radiosity the link carries, from sent_first[link].
   std::vector<int> leaves, leaves_first;
   std::vector<std::size_t> sent_first;
   std::vector<float> sent;
-  std::vector<double> own_send;
 
-  int clamped = 0;  // leaves whose row summed above 1, scaled to 1
+  int clamped = 0;  // leaves whose row (without correction) or column (with) summed above 1, scaled to 1
 
   bool per_link() const { return !received_first.empty(); }
   double receiving(int leaf, int level) const { return receive[first[leaf] + level]; }
@@ -62,10 +64,22 @@ struct RowScales {
   std::size_t bytes() const;
 };
 
-// Without correction (correct = false) by_source is not read; with it, the factors are as
-// above, with form factors integrated to `tolerance`.
+struct RowCorrection {
+  bool correct = true;  // false: only rows above 1 are scaled, and by_source is not read
+  double tolerance = 1e-2;  // of the unoccluded form factors' cubature
+  // With a caster: lines per leaf for each partly visible link of its ancestry, and for each
+  // partly visible link its leaves are a coarse source of; without, the links' fractions.
+  const RayCaster* caster = nullptr;
+  int lines = 8;
+  std::uint64_t seed = 1;
+};
+
+struct CorrectionCost {
+  std::uint64_t rays = 0;
+};
+
 RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, const LinksByElement& by_receiver,
-                     const LinksByElement& by_source, bool correct, double tolerance);
+                     const LinksByElement& by_source, const RowCorrection& how, CorrectionCost* cost = nullptr);
 
 // The sending correction for a mesh whose leaves gather from whole patches (the uniform
 // baseline), at the cost of one pass over the links: the receivers of a patch's links tile what
