@@ -147,13 +147,9 @@ LinkSamples sample_link(const Surface& receiver, int receiver_id, const Surface&
       point_of_segment.push_back(p);
     }
   }
-  // A clear shaft needs no rays: its lines all see the source.
-  s.clear = caster.shaft_clear(receiver, source);
   std::vector<std::uint8_t> blocked(segments.size());
-  if (!s.clear) {
-    caster.occluded(segments, blocked);
-    s.rays = static_cast<int>(segments.size());
-  }
+  caster.occluded(segments, blocked);
+  s.rays = static_cast<int>(segments.size());
   double kernel_sum = 0, visible_kernel = 0;
   for (double f : s.kernel) kernel_sum += f;
   for (size_t k = 0; k < segments.size(); ++k)
@@ -180,7 +176,7 @@ LinkSamples sample_link(const Surface& receiver, int receiver_id, const Surface&
   // them); only the visible fraction that the form factor takes is estimated anew, where the
   // lines could not see the kernel's peak, with as many rays again. Always there: replacing
   // only estimates below 1 would keep the lucky ones that missed every blocker, a bias up.
-  if (near(receiver, source) && !s.clear)
+  if (near(receiver, source))
     s.visibility = solid_angle_visibility(receiver, source, x, lines_per_point, source_rng, caster, s.rays);
   return s;
 }
@@ -213,7 +209,6 @@ void set_transport(Link& link, const LinkSamples& samples, const Surface& receiv
   }
   link.form_factor = f;
   link.visibility = samples.visibility;
-  link.clear = samples.clear;
   const LinkInformation info = link_information(f, samples.kernel, receiver.area, source.area, total_area);
   link.entropy = info.entropy;
   link.mutual_information = info.mutual_information;

@@ -23,7 +23,6 @@ struct Link {
   double oracle_factor = 0;        // the oracle's value divided by its radiometric factor rho_i B_j
   double oracle = 0;               // the oracle's value at the last refinement
   bool has_transport = false;      // form factor and information computed
-  bool clear = false;              // nothing can stand between the two (RayCaster::shaft_clear)
 };
 
 // Lines between a receiver and a source: `points` stratified points x_p on the receiver, each
@@ -33,7 +32,6 @@ struct LinkSamples {
   std::vector<double> kernel;           // F(x,y) V(x,y) per line, 1/unit^2 (eq. 2)
   std::vector<double> point_to_source;  // F_j(x_p) = A_j * mean over x_p's lines of kernel
   double visibility = 1;                // sum over the lines of F(x, y) V over the sum of F(x, y)
-  bool clear = false;                   // nothing can stand between the two ends: no rays were cast
   int rays = 0;                         // visibility rays cast
 };
 

@@ -141,30 +141,4 @@ std::vector<std::array<int, 3>> triangulate(std::span<const Vec3> polygon, const
   return triangles;
 }
 
-std::vector<Plane> hull_planes(std::span<const Vec3> points, double tolerance) {
-  std::vector<Plane> planes;
-  const size_t n = points.size();
-  for (size_t i = 0; i < n; ++i)
-    for (size_t j = i + 1; j < n; ++j)
-      for (size_t k = j + 1; k < n; ++k) {
-        const Vec3 c = cross(points[j] - points[i], points[k] - points[i]);
-        const double c_length = length(c);
-        // Nearly collinear triples give no reliable plane; the hull's faces have others.
-        if (!(c_length > tolerance * (length(points[j] - points[i]) + length(points[k] - points[i])))) continue;
-        Plane plane{c / c_length, dot(c, points[i]) / c_length};
-        bool above = false, below = false;
-        for (const Vec3& p : points) {
-          const double h = dot(plane.normal, p) - plane.offset;
-          above |= h > tolerance, below |= h < -tolerance;
-        }
-        if (above == below) continue;  // inside the hull, or all points in it
-        if (above) plane = {-plane.normal, -plane.offset};
-        const bool known = std::any_of(planes.begin(), planes.end(), [&](const Plane& q) {
-          return dot(q.normal, plane.normal) > 1 - 1e-12 && std::fabs(q.offset - plane.offset) <= tolerance;
-        });
-        if (!known) planes.push_back(plane);
-      }
-  return planes;
-}
-
 }  // namespace hrad

@@ -54,17 +54,6 @@ Vec3 sample_point(const AreaMap& map, double u, double v);
 // keep the parent's orientation and tile it exactly.
 std::array<Polygon, 4> subdivide(const Polygon& p);
 
-// The points p with dot(normal, p) > offset are outside it; normal is unit.
-struct Plane {
-  Vec3 normal;
-  double offset = 0;
-};
-
-// The planes of the faces of the convex hull of a few points, facing out, found from every
-// triple of them (so only for a few: two elements' corners); empty if the points are coplanar
-// within `tolerance`.
-std::vector<Plane> hull_planes(std::span<const Vec3> points, double tolerance);
-
 // Largest distance of a vertex from the polygon's mean plane, relative to its longest diagonal.
 double planarity_deviation(std::span<const Vec3> polygon);
 bool is_convex(std::span<const Vec3> polygon, const Vec3& normal);

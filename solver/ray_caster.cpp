@@ -86,7 +86,6 @@ void RayCaster::build(const Scene& scene) {
   for (const Patch& p : scene.patches) {
     geometry_.twin.push_back(p.twin);
     geometry_.normal.push_back(p.normal);
-    geometry_.shape.push_back(p.shape);
     twins = twins || p.twin >= 0;
   }
   unsigned next = 0;
@@ -154,21 +153,18 @@ namespace {
 
 struct NearQuery {
   const std::vector<int>* triangle_patch;
-  std::size_t most_triangles;
   std::vector<int> patches;
 };
 
 bool collect_patch(RTCPointQueryFunctionArguments* args) {
   auto* query = static_cast<NearQuery*>(args->userPtr);
   query->patches.push_back((*query->triangle_patch)[args->primID]);
-  if (query->patches.size() <= query->most_triangles) return false;  // the query's radius is unchanged
-  args->query->radius = 0;  // enough: what is left to visit is what holds the centre
-  return true;
+  return false;  // the query's radius is unchanged
 }
 
 }  // namespace
 
-std::vector<int> RayCaster::patches_near(const Vec3& center, double radius, std::size_t most_triangles) const {
+std::vector<int> RayCaster::patches_near(const Vec3& center, double radius) const {
   RTCPointQuery query{};
   query.x = static_cast<float>(center.x);
   query.y = static_cast<float>(center.y);
@@ -176,50 +172,11 @@ std::vector<int> RayCaster::patches_near(const Vec3& center, double radius, std:
   query.radius = static_cast<float>(radius * (1 + 1e-6)) + static_cast<float>(offset_);  // float rounding
   RTCPointQueryContext context;
   rtcInitPointQueryContext(&context);
-  NearQuery near{&geometry_.triangle_patch, most_triangles, {}};
+  NearQuery near{&geometry_.triangle_patch, {}};
   rtcPointQuery(scene_, &query, &context, collect_patch, &near);
-  if (near.patches.size() > most_triangles) return {};
   std::sort(near.patches.begin(), near.patches.end());
   near.patches.erase(std::unique(near.patches.begin(), near.patches.end()), near.patches.end());
   return near.patches;
-}
-
-bool RayCaster::shaft_clear(const Surface& a, const Surface& b, int most) const {
-  std::array<Vec3, 8> corners;
-  size_t count = 0;
-  Vec3 low = a.shape.vertex[0], high = low;
-  for (const Surface* s : {&a, &b})
-    for (const Vec3& v : s->shape.vertices()) {
-      corners[count++] = v;
-      low = {std::min(low.x, v.x), std::min(low.y, v.y), std::min(low.z, v.z)};
-      high = {std::max(high.x, v.x), std::max(high.y, v.y), std::max(high.z, v.z)};
-    }
-  const std::span<const Vec3> points(corners.data(), count);
-  // Triangles: two per quad, and the two ends' own patches and twins among them.
-  const std::size_t most_triangles = 2 * (static_cast<std::size_t>(most) + 4);
-  const std::vector<int> near = patches_near((low + high) * 0.5, length(high - low) * 0.5, most_triangles);
-  if (near.empty()) return false;  // too many (the ends' own patches are always there)
-  const std::vector<Plane> planes = hull_planes(points, offset_);
-  if (planes.empty()) return false;
-  auto own = [&](int p) {
-    const int twin = geometry_.twin[static_cast<size_t>(p)];
-    return p == a.patch || p == b.patch || (twin >= 0 && (twin == a.patch || twin == b.patch));
-  };
-  // Touching the hull's boundary blocks no line between the two: tolerance on the outer side.
-  auto outside = [&](const Plane& plane, std::span<const Vec3> of) {
-    return std::all_of(of.begin(), of.end(), [&](const Vec3& v) { return dot(plane.normal, v) - plane.offset >= -offset_; });
-  };
-  for (int p : near) {
-    if (own(p)) continue;
-    const Polygon& shape = geometry_.shape[static_cast<size_t>(p)];
-    if (std::any_of(planes.begin(), planes.end(), [&](const Plane& plane) { return outside(plane, shape.vertices()); }))
-      continue;
-    const Vec3& n = geometry_.normal[static_cast<size_t>(p)];
-    const Plane own_plane{n, dot(n, shape.vertex[0])};
-    if (outside(own_plane, points) || outside({-own_plane.normal, -own_plane.offset}, points)) continue;
-    return false;
-  }
-  return true;
 }
 
 void RayCaster::init_segment(RTCRay& ray, const Vec3& from, const Vec3& to) const {

@@ -6,7 +6,6 @@
 #include <tbb/enumerable_thread_specific.h>
 
 #include <cstdint>
-#include <limits>
 #include <optional>
 #include <span>
 #include <string>
@@ -55,15 +54,7 @@ class RayCaster {
   void occluded(std::span<const Segment> segments, std::span<std::uint8_t> blocked) const;
   // The patches with a triangle whose bounding box meets the ball (a superset of those that
   // meet it), each once, in increasing order: Embree's BVH as a range query.
-  // Empty if more than most_triangles triangles meet it.
-  std::vector<int> patches_near(const Vec3& center, double radius,
-                                std::size_t most_triangles = std::numeric_limits<std::size_t>::max()) const;
-
-  // Whether no patch but the two surfaces' own (and their twins) meets the convex hull of the
-  // two: then every line between them is unoccluded. Conservative: false where a patch may meet
-  // it (separating planes are sought among the hull's faces and the patch's plane only), and
-  // where more than `most` patches are near it.
-  bool shaft_clear(const Surface& a, const Surface& b, int most = 64) const;
+  std::vector<int> patches_near(const Vec3& center, double radius) const;
 
   // End offset in scene units: 1e-6 of the scene's diagonal, about 30 float ulps there.
   double offset() const { return offset_; }
@@ -74,7 +65,6 @@ class RayCaster {
     std::vector<int> triangle_patch;  // Embree primitive id -> patch index
     std::vector<int> twin;            // per patch
     std::vector<Vec3> normal;         // per patch
-    std::vector<Polygon> shape;       // per patch
   };
 
  private:

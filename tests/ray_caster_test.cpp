@@ -5,7 +5,6 @@
 #include <tbb/parallel_for.h>
 
 #include "io/scene_reader.h"
-#include "solver/link.h"
 #include "solver/random.h"
 #include "tests/support.h"
 
@@ -28,33 +27,6 @@ TEST(RayCaster, ClosestHitInACube) {
   EXPECT_NEAR(hit->point.x, 1, 1e-6);
   EXPECT_FALSE(caster.closest_hit({0.5, 0.5, 0.5}, {1, 0, 0}, 0.4));  // beyond max_distance
   EXPECT_FALSE(caster.closest_hit({5, 5, 5}, {1, 0, 0}));             // outside, pointing away
-}
-
-TEST(RayCaster, AShaftIsClearOnlyWhereNothingCanStandInIt) {
-  // A cube with a small block on its floor (patch 4, z = 0) under the middle of its ceiling (5).
-  std::vector<test::TestFace> faces;
-  for (const Polygon& p : test::cube_faces(1)) faces.push_back({p, {0.5, 0.5, 0.5}, {}});
-  faces.push_back({test::rectangle(2, 0.2, 0.4, 0.6, 0.4, 0.6), {0.5, 0.5, 0.5}, {}});  // the block's top
-  const Scene scene = test::make_scene(faces, false, ContactOptions{.cut = false});
-  RayCaster caster(scene);
-  auto quad = [](int patch, Vec3 a, Vec3 b, Vec3 c, Vec3 d) { return make_surface(make_quad(a, b, c, d), patch); };
-  const Surface floor_corner = quad(4, {0, 0, 0}, {0.2, 0, 0}, {0.2, 0.2, 0}, {0, 0.2, 0});
-  const Surface ceiling_corner = quad(5, {0, 0, 1}, {0, 0.2, 1}, {0.2, 0.2, 1}, {0.2, 0, 1});
-  const Surface floor = make_surface(scene.patches[4].shape, 4), ceiling = make_surface(scene.patches[5].shape, 5);
-  EXPECT_TRUE(caster.shaft_clear(floor_corner, ceiling_corner));
-  EXPECT_FALSE(caster.shaft_clear(floor, ceiling));  // the block's top is in between
-  // The walls, met along the shaft's boundary or touching the floor's edge, block nothing.
-  EXPECT_TRUE(caster.shaft_clear(floor_corner, make_surface(scene.patches[0].shape, 0)));
-  // Nor do the floor and the ceiling for two walls' parts along their shared edge, touching both.
-  const Surface wall_part = quad(0, {0, 0, 0}, {0, 0.3, 0}, {0, 0.3, 1}, {0, 0, 1});
-  const Surface other_wall_part = quad(2, {0, 0, 0}, {0, 0, 1}, {0.3, 0, 1}, {0.3, 0, 0});
-  EXPECT_TRUE(caster.shaft_clear(wall_part, other_wall_part));
-  // Clear pairs need no rays: their links see the whole source.
-  const auto rays = caster.rays_cast();
-  const LinkSamples samples = sample_link(floor_corner, 0, ceiling_corner, 1, 4, 4, 1, caster);
-  EXPECT_TRUE(samples.clear);
-  EXPECT_EQ(samples.visibility, 1);
-  EXPECT_EQ(caster.rays_cast(), rays);
 }
 
 TEST(RayCaster, SegmentsBetweenSurfacePointsDoNotHitTheirOwnSurfaces) {
