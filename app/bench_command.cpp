@@ -79,7 +79,8 @@ double raw_rays_per_second(const Scene& scene, const RayCaster& caster) {
 // The radiosity rays of hmcr over its whole time; the visibility rays of hr's refinement over its time.
 double rays_per_second(const SolveStats& s) {
   const double seconds = s.method == "hmcr" ? s.refine_seconds + s.solve_seconds : s.refine_seconds;
-  return seconds > 0 ? static_cast<double>(s.method == "hmcr" ? s.radiosity_rays : s.rays) / seconds : 0;
+  const std::uint64_t rays = s.method == "hmcr" ? s.radiosity_rays : s.rays - s.correction_rays;
+  return seconds > 0 ? static_cast<double>(rays) / seconds : 0;
 }
 
 // hr: 1 KiB per leaf and 256 B per link; hmcr, which stores no links: 1 KiB per element.

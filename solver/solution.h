@@ -60,6 +60,7 @@ struct SolveStats {
   std::uint64_t pairs_evaluated = 0;  // hmcr: oracle evaluations (cache misses)
   double refine_seconds = 0, solve_seconds = 0, search_seconds = 0;
   double correction_seconds = 0;  // part of solve_seconds
+  std::uint64_t correction_rays = 0;  // part of rays: the row corrections' own lines
   bool rows_corrected = false;
   double residual = 0;
   bool converged = false;

@@ -82,7 +82,9 @@ std::string describe(const SolveStats& s) {
       << "solve time      " << s.solve_seconds << " s (tracing, deposits, push-pull, fields)\n";
   } else {
     o << "links           " << s.links << "\n"
-      << "rays            " << s.rays << "\n"
+      << "rays            " << s.rays
+      << (s.correction_rays > 0 ? " (" + std::to_string(s.correction_rays) + " of them the row corrections')" : "")
+      << "\n"
       << "passes          " << s.passes << " (" << s.iterations << " iterations, residual " << s.residual
       << (s.converged ? "" : ", NOT CONVERGED") << ")\n"
       << "refine time     " << s.refine_seconds << " s\n"

@@ -34,6 +34,7 @@ void solve_links(const Scene& scene, const RayCaster& caster, Solution& s, const
                              ? patch_source_scales(s.hierarchy, s.links, by_receiver, by_source)
                              : row_scales(s.hierarchy, s.links, by_receiver, by_source, how, &cost);
   st.rays += cost.rays;
+  st.correction_rays += cost.rays;
   if (correction != Correction::none) st.correction_seconds = seconds_since(t);
   Gatherer gatherer(scene, s.hierarchy, s.links, by_receiver, rows);
   const Iteration it = gatherer.solve(options.tolerance, options.max_iterations);
