@@ -37,6 +37,8 @@ std::vector<std::pair<std::string, std::string>> run_metadata(const RunDescripti
       {"solve_seconds", str(s.solve_seconds)},
       {"search_seconds", str(s.search_seconds)},
       {"row_correction", s.rows_corrected ? "yes" : "no"},
+      {"correction_lines", str(run.options.correction_lines)},
+      {"correction_rays", str(s.correction_rays)},
       {"contacts", describe(run.contacts)},
       {"emitted_power", vec(Vec3{s.emitted.r, s.emitted.g, s.emitted.b})},
       {"absorbed_power", vec(Vec3{s.absorbed.r, s.absorbed.g, s.absorbed.b})},
