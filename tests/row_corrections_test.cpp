@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "solver/form_factor.h"
 #include "solver/random.h"
@@ -72,6 +73,7 @@ TEST(RowCorrections, NoBeadsAlongACorner) {
     Solution s = solve(scene, caster, o);
     const auto values = along_the_edge(scene, s, 0.002);
     ASSERT_GE(values.size(), 20u) << oracle << " did not refine along the edge";
+    std::printf("measured: %s alternates by %.2f%% along the edge\n", oracle.c_str(), 100 * alternation(values));
     EXPECT_LT(alternation(values), 0.02) << oracle;
   }
 }
@@ -104,6 +106,7 @@ TEST(RowCorrections, AClosedRoomWithABlockAbsorbsWhatItEmits) {
     o.target_elements = 2000;
     const Solution s = solve(scene, caster, o);
     const double lost = 1 - s.stats.absorbed.g / s.stats.emitted.g;
+    std::printf("measured: %s loses %.2f%% of the power\n", oracle.c_str(), 100 * lost);
     EXPECT_GE(lost, -1e-9) << oracle;
     EXPECT_LT(lost, 0.01) << oracle;
   }
@@ -159,7 +162,9 @@ TEST(RowCorrections, TheFloorsLeavesGatherWhatAFinalGatherOfTheSolutionSees) {
     squares += el.surface.area * std::pow(el.irradiance.g - again, 2);
     gathered += el.surface.area * again;
   }
-  EXPECT_LT(std::sqrt(squares / area) / (gathered / area), 0.035);
+  const double rms = std::sqrt(squares / area) / (gathered / area);
+  std::printf("measured: the floor's leaves are %.2f%% RMS from a final gather\n", 100 * rms);
+  EXPECT_LT(rms, 0.035);
 }
 
 }  // namespace

@@ -97,11 +97,12 @@ std::pair<double, double> Gatherer::push_pull(int e, std::vector<int>& path) {
     const Rgb b = m.emission + m.reflectance * el.irradiance;
     const Rgb d = b - el.radiosity;
     el.radiosity = b;
-    if (rows_.per_link()) return {std::max({std::fabs(d.r), std::fabs(d.g), std::fabs(d.b)}), max_channel(b)};
-    next_sent_[e] = b * rows_.sending(e, el.level);
-    for (int level = 0; level < el.level; ++level) {
-      const int ancestor = path[level];
-      next_sent_[ancestor] += b * (rows_.sending(e, level) * el.surface.area / h_.elements[ancestor].surface.area);
+    if (!rows_.per_link()) {
+      next_sent_[e] = b * rows_.sending(e, el.level);
+      for (int level = 0; level < el.level; ++level) {
+        const int ancestor = path[level];
+        next_sent_[ancestor] += b * (rows_.sending(e, level) * el.surface.area / h_.elements[ancestor].surface.area);
+      }
     }
     return {std::max({std::fabs(d.r), std::fabs(d.g), std::fabs(d.b)}), max_channel(b)};
   }

@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <atomic>
 
-
 #include "solver/form_factor.h"
 #include "solver/link.h"
 
@@ -50,12 +49,6 @@ void order_leaves(const Hierarchy& h, std::vector<int>& leaves, std::vector<int>
 
 }  // namespace
 
-std::size_t RowScales::bytes() const {
-  return first.size() * sizeof(int) + (receive.size() + send.size()) * sizeof(double) +
-         (received_first.size() + sent_first.size()) * sizeof(std::size_t) +
-         (received.size() + sent.size()) * sizeof(float) + (leaves.size() + leaves_first.size()) * sizeof(int);
-}
-
 RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, const LinksByElement& by_receiver,
                      const LinksByElement& by_source, const RowCorrection& how, CorrectionCost* cost) {
   const bool correct = how.correct;
@@ -67,11 +60,14 @@ RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, const L
     if (h.elements[e].is_leaf()) rows.first[e] = size, size += h.elements[e].level + 1;
   rows.receive.assign(size, 1);
   rows.send.assign(size, 1);
-  std::vector<double> linked(n, 0);  // per element, the sum of its links' form factors
-  parallel_over(n, [&](int e) {
-    for (int k = by_receiver.offset[e]; k < by_receiver.offset[e + 1]; ++k)
-      linked[e] += links[by_receiver.order[k]].form_factor;
-  });
+  std::vector<double> linked;  // without correction, per element: the sum of its links' form factors
+  if (!correct) {
+    linked.assign(n, 0);
+    parallel_over(n, [&](int e) {
+      for (int k = by_receiver.offset[e]; k < by_receiver.offset[e + 1]; ++k)
+        linked[e] += links[by_receiver.order[k]].form_factor;
+    });
+  }
   std::vector<std::size_t> above;  // per element, the links of its strict ancestors
   std::vector<int> leaf_count;
   std::vector<double> column;  // per leaf: the share of its light that reaches its links' receivers

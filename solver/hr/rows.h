@@ -61,7 +61,6 @@ struct RowScales {
   bool per_link() const { return !received_first.empty(); }
   double receiving(int leaf, int level) const { return receive[first[leaf] + level]; }
   double sending(int leaf, int level) const { return send[first[leaf] + level]; }
-  std::size_t bytes() const;
 };
 
 struct RowCorrection {
