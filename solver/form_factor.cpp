@@ -18,6 +18,26 @@ double point_kernel(const Vec3& x, const Vec3& nx, const Vec3& y, const Vec3& ny
   return cos_x * cos_y / (std::numbers::pi * r2 * r2);
 }
 
+namespace {
+// atan2(y, x) for y > 0, to within 2e-11: point_to_polygon takes one per edge, and libm's
+// atan2 was a quarter of a solve's time. atan is reduced to |u| <= tan(15 deg), where its
+// alternating series converges fast: the first term left out, u^17 / 17, is 1.1e-11 at most.
+double angle(double y, double x) {
+  constexpr double pi = std::numbers::pi, sqrt3 = std::numbers::sqrt3, tan15 = 2 - sqrt3;
+  const double ax = std::fabs(x);
+  const bool steep = y > ax;
+  double t = steep ? ax / y : y / ax;  // in [0, 1]
+  double a = 0;
+  if (t > tan15) t = (sqrt3 * t - 1) / (t + sqrt3), a = pi / 6;  // atan t = pi/6 + atan of this
+  const double t2 = t * t;
+  a +=
+      t * (1 + t2 * (-1.0 / 3 +
+                     t2 * (1.0 / 5 + t2 * (-1.0 / 7 + t2 * (1.0 / 9 + t2 * (-1.0 / 11 + t2 * (1.0 / 13 - t2 / 15)))))));
+  if (steep) a = pi / 2 - a;
+  return x < 0 ? pi - a : a;
+}
+}  // namespace
+
 double point_to_polygon(const Vec3& x, const Vec3& nx, const Surface& polygon) {
   if (dot(polygon.normal, x - polygon.shape.vertex[0]) <= 0) return 0;  // x sees its back
 
@@ -41,7 +61,7 @@ double point_to_polygon(const Vec3& x, const Vec3& nx, const Surface& polygon) {
     Vec3 c = cross(a, b);
     double c_length = length(c);
     if (c_length == 0) continue;  // x on the edge's line: the edge subtends no area
-    double gamma = std::atan2(c_length, dot(a, b));
+    double gamma = angle(c_length, dot(a, b));
     sum += gamma * dot(nx, c) / c_length;
   }
   return std::fabs(sum) / (2 * std::numbers::pi);
@@ -53,6 +73,7 @@ UnoccludedFormFactor unoccluded_form_factor(const Surface& receiver, const Surfa
     Polygon shape;
     double area, value;  // value: F(x, S_j) at the centroid
     int depth;
+    bool touches;  // the source's plane
   };
   UnoccludedFormFactor result;
   auto radius = [](const Surface& s) {
@@ -90,10 +111,12 @@ UnoccludedFormFactor unoccluded_form_factor(const Surface& receiver, const Surfa
     return result;
   }
   // Far from the source, relative to the receiver's size r, F(x, S_j) is smooth: the midpoint
-  // rule's relative error is of order (r / distance)^2, here below 0.25%.
+  // rule's relative error is of order (r / distance)^2, here below 0.25%. The distance that
+  // counts is to the source's nearest point, not its centroid: that is where F(x, S_j) changes.
   const Vec3 between = source.centroid - receiver.centroid;
   const double distance = length(between), receiver_radius = radius(receiver);
-  if (distance - source_radius > 20 * receiver_radius) {
+  const double gap = std::max(0.0, hrad::distance(receiver.centroid, source) - receiver_radius);
+  if (gap > 20 * receiver_radius) {
     result.evaluations = 1;
     // Far from both ends' sizes, the kernel at the centroids, with the same order of error;
     // where a horizon may cut the source, the exact inner integral.
@@ -110,11 +133,15 @@ UnoccludedFormFactor unoccluded_form_factor(const Surface& receiver, const Surfa
   // samples can agree by chance (a 200 mm floor sliver 15 mm from a wall read 21% high): the
   // first comparison is of four and 16. Touching the source's plane, as along a shared edge, the
   // peak is at the edge and four and 16 can agree too (a 65 x 236 mm sliver along a wall, 6%
-  // high): 16 and 64.
-  const int min_depth = touches ? 3 : distance - source_radius < 2 * receiver_radius ? 2 : 1;
+  // high): there, 16 and 64. Only the cells along the edge hold the peak, so only they are held
+  // to that depth; the others are judged as cells near the source.
+  const bool close = gap < 2 * receiver_radius;
+  auto min_depth = [&](const Cell& c) { return close ? (c.touches ? 3 : 2) : 1; };
   auto cell = [&](const Polygon& shape, int depth) {
     ++result.evaluations;
-    return Cell{shape, area(shape), point_to_polygon(centroid(shape), receiver.normal, source), depth};
+    bool on_the_plane = false;
+    for (const Vec3& v : shape.vertices()) on_the_plane |= std::fabs(height(v)) <= on_plane;
+    return Cell{shape, area(shape), point_to_polygon(centroid(shape), receiver.normal, source), depth, on_the_plane};
   };
   std::vector<Cell> open{cell(receiver.shape, 0)};
   double allowed = 0;   // error allowed per unit area of the receiver, from the first estimate that is not 0
@@ -129,7 +156,7 @@ UnoccludedFormFactor unoccluded_form_factor(const Surface& receiver, const Surfa
       children[k] = cell(shapes[k], parent.depth + 1), fine += children[k].area * children[k].value;
     if (allowed == 0) allowed = tolerance * fine / receiver.area;
     const double coarse = parent.area * parent.value;
-    const bool agree = parent.depth + 1 >= min_depth && std::fabs(fine - coarse) <= allowed * parent.area;
+    const bool agree = parent.depth + 1 >= min_depth(parent) && std::fabs(fine - coarse) <= allowed * parent.area;
     if (parent.depth + 1 >= max_depth || agree) {
       integral += fine + (fine - coarse) / 3;  // Richardson: the midpoint rule's error is O(h^2)
       continue;

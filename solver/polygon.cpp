@@ -36,6 +36,21 @@ Vec3 centroid(const Polygon& p) {
   return (c0 * area0 + c1 * area1) / (area0 + area1);
 }
 
+double distance(const Vec3& x, const Surface& s) {
+  const auto v = s.shape.vertices();
+  bool inside = true;
+  double nearest_edge2 = INFINITY;
+  for (size_t k = 0; k < v.size(); ++k) {
+    const Vec3 &a = v[k], &b = v[(k + 1) % v.size()];
+    const Vec3 edge = b - a, to_x = x - a;
+    inside &= dot(cross(edge, to_x), s.normal) >= 0;  // counter-clockwise: x's projection left of every edge
+    const double t = std::clamp(dot(to_x, edge) / dot(edge, edge), 0.0, 1.0);
+    const Vec3 off = to_x - edge * t;
+    nearest_edge2 = std::min(nearest_edge2, dot(off, off));
+  }
+  return inside ? std::fabs(dot(x - s.centroid, s.normal)) : std::sqrt(nearest_edge2);
+}
+
 namespace {
 // x in [0, 1] where the integral of the linear density (1 - s) f0 + s f1 reaches the fraction t.
 double invert_linear_density(double f0, double f1, double t) {

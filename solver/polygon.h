@@ -37,6 +37,9 @@ double area(const Polygon& p);
 Vec3 unit_normal(const Polygon& p);
 Vec3 centroid(const Polygon& p);  // area centroid
 
+// Euclidean distance from x to the nearest point of a surface (its polygon, boundary included).
+double distance(const Vec3& x, const Surface& s);
+
 // Uniform area sampling: (u, v) in [0,1)^2 maps to a point with density 1/area, by a map that
 // is monotone in u and in v, so that points well spread in the square are well spread on the
 // polygon (a triangle is a quad with its last two vertices equal).

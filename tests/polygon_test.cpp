@@ -49,6 +49,15 @@ TEST(Polygon, SamplingIsAreaUniform) {
   EXPECT_NEAR(mean.y, c.y, 0.006);
 }
 
+TEST(Polygon, DistanceToTheNearestPoint) {
+  const Surface s = make_surface(make_quad({0, 0, 0}, {2, 0, 0}, {2, 1, 0}, {0, 1, 0}));
+  EXPECT_DOUBLE_EQ(distance({1, 0.5, 3}, s), 3);     // over the inside: the height
+  EXPECT_DOUBLE_EQ(distance({1, 0.5, -3}, s), 3);    // under it too
+  EXPECT_DOUBLE_EQ(distance({1, 4, 4}, s), 5);       // beyond an edge: to the edge
+  EXPECT_DOUBLE_EQ(distance({-3, -4, 0}, s), 5);     // beyond a corner: to the corner
+  EXPECT_DOUBLE_EQ(distance({1.5, 0.25, 0}, s), 0);  // in it
+}
+
 TEST(Polygon, PlanarityAndConvexity) {
   std::vector<Vec3> flat{{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
   std::vector<Vec3> bent{{0, 0, 0}, {1, 0, 0}, {1, 1, 0.1}, {0, 1, 0}};
