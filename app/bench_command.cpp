@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <thread>
+#include <tuple>
 
 #include "app/commands.h"
 #include "io/atomic_file.h"
@@ -89,6 +90,14 @@ double memory_budget_bytes(const Row& r) {
 }
 double compute_seconds(const Row& r) { return r.stats.refine_seconds + r.stats.solve_seconds; }
 
+// The error a run is judged by: link HR's through the linear reconstruction, the least error;
+// hmcr's through Gouraud, since its leaves' values are Monte Carlo estimates and gradients
+// through them spread their noise (MI at 5,000 leaves: linear 9.0%, Gouraud 5.4%).
+const ErrorMeasures& judged(const Row& r) { return r.method == "hmcr" ? r.error.gouraud : r.error.linear; }
+const std::map<int, ErrorMeasures>& judged_by_face(const Row& r) {
+  return r.method == "hmcr" ? r.error.gouraud_by_face : r.error.linear_by_face;
+}
+
 // The targets, each with what this run measured and whether it is met.
 std::string series_name(const Row& r) { return r.method == "hr" ? r.oracle : r.oracle + " (hmcr)"; }
 
@@ -131,16 +140,75 @@ std::string targets(const std::vector<Row>& rows, double raw, double bench_secon
   for (auto [error, seconds] : {std::pair{0.023, 0.16}, {0.014, 1.9}, {0.011, 19.0}}) {
     const Row *fastest = nullptr, *best = &rows.front();
     for (const Row& r : rows) {
-      if (r.error.gouraud.rms < best->error.gouraud.rms) best = &r;
-      if (r.error.gouraud.rms <= error && (!fastest || compute_seconds(r) < compute_seconds(*fastest))) fastest = &r;
+      if (judged(r).rms < judged(*best).rms) best = &r;
+      if (judged(r).rms <= error && (!fastest || compute_seconds(r) < compute_seconds(*fastest))) fastest = &r;
     }
     md << "- " << std::setprecision(1) << 100 * error << "% in " << std::setprecision(2) << seconds << " s: ";
     if (fastest)
-      md << series_name(*fastest) << " at " << fastest->budget << " reaches " << 100 * fastest->error.gouraud.rms
-         << "% in " << compute_seconds(*fastest) << " s\n";
+      md << series_name(*fastest) << " at " << fastest->budget << " reaches " << 100 * judged(*fastest).rms << "% in "
+         << compute_seconds(*fastest) << " s\n";
     else
       md << "not reached at these budgets (the least error: " << series_name(*best) << " at " << best->budget << ", "
-         << 100 * best->error.gouraud.rms << "% in " << compute_seconds(*best) << " s)\n";
+         << 100 * judged(*best).rms << "% in " << compute_seconds(*best) << " s)\n";
+  }
+  return md.str();
+}
+
+// The accuracy targets of a faithful instrument (link HR on the Cornell box): every oracle within
+// 2.5% at 20,000 leaves and the best within 1.5%; the best within 2.5% at 5,000; and the best
+// oracle's error against time. Judged on the linear reconstruction, with Gouraud beside it.
+std::string accuracy_targets(const std::vector<Row>& rows) {
+  std::ostringstream md;
+  // An rms below the reference's resolution is only known to be below it.
+  auto linear = [](const Row& r) {
+    std::ostringstream text;
+    text << std::fixed << std::setprecision(2);
+    if (r.error.linear.rms < r.error.linear.resolution)
+      text << "below " << 100 * r.error.linear.resolution << "% (the reference's resolution)";
+    else
+      text << 100 * r.error.linear.rms << "%";
+    text << " (Gouraud " << 100 * r.error.gouraud.rms << "%)";
+    return text.str();
+  };
+  // Met only where the reference resolves the target: below its resolution, nothing is known.
+  auto verdict = [](const Row& r, double target) {
+    if (r.error.linear.rms > target) return "not met";
+    return r.error.linear.resolution > target ? "not resolved by the reference" : "met";
+  };
+  md << std::fixed << std::setprecision(2) << "\nLink HR's accuracy (linear reconstruction):\n";
+  auto at = [&](int budget) {
+    std::vector<const Row*> found;
+    for (const Row& r : rows)
+      if (r.method == "hr" && r.budget == budget && r.oracle != "uniform" && r.oracle != "none") found.push_back(&r);
+    return found;
+  };
+  for (auto [budget, every, best] : {std::tuple{20000, 0.025, 0.015}, {5000, 0.0, 0.025}}) {
+    const auto found = at(budget);
+    if (found.empty()) continue;
+    const Row *worst = found.front(), *least = found.front();
+    for (const Row* r : found) {
+      if (r->error.linear.rms > worst->error.linear.rms) worst = r;
+      if (r->error.linear.rms < least->error.linear.rms) least = r;
+    }
+    if (every > 0)
+      md << "- every oracle at " << budget << " leaves within " << 100 * every << "%: the worst " << worst->oracle
+         << " " << linear(*worst) << ", " << verdict(*worst, every) << "\n";
+    md << "- the best at " << budget << " leaves within " << 100 * best << "%: " << least->oracle << " "
+       << linear(*least) << ", " << verdict(*least, best) << "\n";
+  }
+  for (auto [error, seconds] : {std::pair{0.023, 1.0}, {0.014, 3.0}}) {
+    const Row* fastest = nullptr;
+    for (const Row& r : rows)
+      if (r.method == "hr" && r.oracle != "uniform" && r.oracle != "none" && r.error.linear.rms <= error &&
+          (!fastest || compute_seconds(r) < compute_seconds(*fastest)))
+        fastest = &r;
+    md << "- " << std::setprecision(1) << 100 * error << "% within " << seconds << " s: ";
+    if (fastest)
+      md << fastest->oracle << " at " << fastest->budget << " reaches " << linear(*fastest) << " in "
+         << std::setprecision(2) << compute_seconds(*fastest) << " s, "
+         << (compute_seconds(*fastest) <= seconds ? verdict(*fastest, error) : "not met") << "\n";
+    else
+      md << "not reached at these budgets, not met\n";
   }
   return md.str();
 }
@@ -191,8 +259,8 @@ std::string hmcr_targets(const std::vector<Row>& rows, const Scene& scene, const
   return md.str();
 }
 
-// Each face's Gouraud error and bias (by its own mean) at the largest budget, per method and
-// oracle: a global RMS hides where the errors sit, at contacts, edges and emitters.
+// Each face's error and bias, as judged() reads them, by the face's own mean, at the largest
+// budget, per method and oracle: a global RMS hides where the errors sit, at contacts, edges and emitters.
 std::string per_face_table(const std::vector<Row>& rows, const Scene& scene) {
   std::ostringstream md;
   int largest = 0;
@@ -202,35 +270,46 @@ std::string per_face_table(const std::vector<Row>& rows, const Scene& scene) {
     if (r.budget == largest) at_largest.push_back(&r);
   if (at_largest.empty()) return {};
   md << "\n## Per face, at " << largest
-     << " leaves\n\nGouraud RMS (bias) of reflected luminance, each face by its own mean; emitters and points "
-        "no light reaches are left out.\n\n| face |";
+     << " leaves\n\nRMS (bias) of reflected luminance (link HR: linear reconstruction; hmcr: Gouraud), each face by "
+        "its own mean; emitters and points no light reaches are left out. The smallest RMS the reference resolves on "
+        "each face is in the last column: an RMS below it is within the reference's noise (0.0%: its noise-removed "
+        "mean square fell below 0).\n\n| face |";
   for (const Row* r : at_largest) md << " " << r->oracle << (r->method == "hmcr" ? " (hmcr)" : "") << " |";
-  md << "\n|---|";
-  for (size_t k = 0; k < at_largest.size(); ++k) md << "---|";
+  md << " resolved to |\n|---|";
+  for (size_t k = 0; k <= at_largest.size(); ++k) md << "---|";
   md << "\n";
-  double worst_bias = 0;
-  std::string worst;
+  double worst_bias = 0, baseline_bias = 0;  // of an oracle; of the uniform baseline
+  std::string worst, baseline;
   std::map<int, int> group_of_face;
   for (const Patch& p : scene.patches) group_of_face.emplace(p.face, p.group);
   for (const auto& [face, points] : at_largest.front()->error.points_by_face) {
-    md << "| " << face << " " << scene.groups[static_cast<size_t>(group_of_face[face])] << " (" << points << " points) |";
+    md << "| " << face << " " << scene.groups[static_cast<size_t>(group_of_face[face])] << " (" << points
+       << " points) |";
     for (const Row* r : at_largest) {
-      const auto it = r->error.gouraud_by_face.find(face);
-      if (it == r->error.gouraud_by_face.end()) {
+      const auto it = judged_by_face(*r).find(face);
+      if (it == judged_by_face(*r).end()) {
         md << " - |";
         continue;
       }
       md << std::fixed << std::setprecision(1) << " " << 100 * it->second.rms << "% (" << std::showpos
          << 100 * it->second.bias << std::noshowpos << "%) |";
-      if (std::fabs(it->second.bias) > std::fabs(worst_bias)) {
-        worst_bias = it->second.bias;
-        worst = r->oracle + (r->method == "hmcr" ? " (hmcr)" : "") + " on face " + std::to_string(face);
+      const bool oracle = r->oracle != "uniform" && r->oracle != "none";
+      double& largest_bias = oracle ? worst_bias : baseline_bias;
+      if (std::fabs(it->second.bias) > std::fabs(largest_bias)) {
+        largest_bias = it->second.bias;
+        (oracle ? worst : baseline) = series_name(*r) + " on face " + std::to_string(face);
       }
     }
+    const auto noise = at_largest.front()->error.linear_by_face.find(face);
+    if (noise != at_largest.front()->error.linear_by_face.end()) md << " " << 100 * noise->second.resolution << "% |";
     md << "\n";
   }
-  md << "\nThe largest bias on a face: " << std::setprecision(1) << 100 * worst_bias << "%, " << worst
+  md << "\nThe largest bias of an oracle on a face: " << std::setprecision(1) << 100 * worst_bias << "%, " << worst
      << " (target: none beyond 3%): " << (std::fabs(worst_bias) <= 0.03 ? "met" : "not met") << "\n";
+  if (!baseline.empty()) md << "The uniform baseline's largest: " << 100 * baseline_bias << "%, " << baseline << "\n";
+  const ErrorMeasures& whole = at_largest.front()->error.linear;
+  md << "\nOver all reflecting points the reference resolves an RMS down to " << std::setprecision(2)
+     << 100 * whole.resolution << "%.\n";
   return md.str();
 }
 
@@ -298,10 +377,10 @@ void run_bench(BenchOptions o) {
   std::ostringstream csv, md;
   csv << "method,oracle,budget,leaves,links,rays,radiosity_rays,refine_seconds,solve_seconds,search_seconds,wall_"
          "seconds,peak_bytes,"
-         "memory_budget_bytes,rays_per_second,raw_rays_per_second,rms_flat,rms_gouraud,bias\n";
+         "memory_budget_bytes,rays_per_second,raw_rays_per_second,rms_flat,rms_gouraud,rms_linear,bias\n";
   md << "| method | oracle | budget | leaves | links | rays | refine + solve s | wall s | peak MiB (budget) | rays/s "
         "vs raw | "
-        "RMS flat | RMS Gouraud | bias |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+        "RMS flat | RMS Gouraud | RMS linear | bias |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   nlohmann::json json;
   json["machine"] = {{"threads", threads}, {"hardware_concurrency", std::thread::hardware_concurrency()}};
   json["seed"] = o.seed;
@@ -316,12 +395,14 @@ void run_bench(BenchOptions o) {
     csv << r.method << "," << r.oracle << "," << r.budget << "," << s.leaves << "," << s.links << "," << s.rays << ","
         << s.radiosity_rays << "," << s.refine_seconds << "," << s.solve_seconds << "," << s.search_seconds << ","
         << r.wall_seconds << "," << r.peak_bytes << "," << memory_budget << "," << r.rays_per_second << "," << raw
-        << "," << r.error.flat.rms << "," << r.error.gouraud.rms << "," << r.error.flat.bias << "\n";
+        << "," << r.error.flat.rms << "," << r.error.gouraud.rms << "," << r.error.linear.rms << ","
+        << r.error.flat.bias << "\n";
     md << std::fixed << "| " << r.method << " | " << r.oracle << " | " << r.budget << " | " << s.leaves << " | "
        << s.links << " | " << s.rays << " | " << std::setprecision(3) << compute_seconds(r) << " | "
        << std::setprecision(1) << r.wall_seconds << " | " << r.peak_bytes / 1048576 << " (" << memory_budget / 1048576
        << ") | " << std::setprecision(0) << 100 * r.rays_per_second / raw << "% | " << std::setprecision(2)
-       << 100 * r.error.flat.rms << "% | " << 100 * r.error.gouraud.rms << "% | " << 100 * r.error.flat.bias << "% |\n";
+       << 100 * r.error.flat.rms << "% | " << 100 * r.error.gouraud.rms << "% | " << 100 * r.error.linear.rms << "% | "
+       << 100 * r.error.flat.bias << "% |\n";
     json["runs"].push_back({{"method", r.method},
                             {"oracle", r.oracle},
                             {"radiosity_rays", s.radiosity_rays},
@@ -339,6 +420,7 @@ void run_bench(BenchOptions o) {
                             {"rays_per_second", r.rays_per_second},
                             {"rms_flat", r.error.flat.rms},
                             {"rms_gouraud", r.error.gouraud.rms},
+                            {"rms_linear", r.error.linear.rms},
                             {"bias", r.error.flat.bias}});
   }
   md << per_face_table(rows, scene);
@@ -347,7 +429,7 @@ void run_bench(BenchOptions o) {
   if (std::find(o.methods.begin(), o.methods.end(), "hmcr") != o.methods.end())
     md << hmcr_targets(rows, scene, caster, o, threads);
   const double bench_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - bench_start).count();
-  md << targets(rows, raw, bench_seconds);
+  md << targets(rows, raw, bench_seconds) << accuracy_targets(rows);
   json["bench_seconds"] = bench_seconds;
   write_atomically(dir / "bench.csv", [&](const fs::path& tmp) { std::ofstream(tmp) << csv.str(); });
   write_atomically(dir / "bench.md", [&](const fs::path& tmp) { std::ofstream(tmp) << md.str(); });
@@ -360,17 +442,18 @@ void run_bench(BenchOptions o) {
       for (const std::string& oracle : o.oracles) {
         PlotSeries line{method == "hr" ? oracle : oracle + " (hmcr)", {}, {}, method == "hr"};
         for (const Row& r : rows)
-          if (r.method == method && r.oracle == oracle && r.error.gouraud.rms > 0)
-            line.x.push_back(x_of(r)), line.y.push_back(r.error.gouraud.rms);
+          if (r.method == method && r.oracle == oracle && judged(r).rms > 0)
+            line.x.push_back(x_of(r)), line.y.push_back(judged(r).rms);
         all.push_back(line);
       }
     return all;
   };
   write_line_plot(series(compute_seconds),
-                  {"Error against time", "refine + solve time (s)", "relative RMS error (Gouraud)"},
+                  {"Error against time", "refine + solve time (s)", "relative RMS error (hr linear, hmcr Gouraud)"},
                   dir / "error_vs_time.png");
   write_line_plot(series([](const Row& r) { return static_cast<double>(r.stats.leaves); }),
-                  {"Error against leaves", "leaves", "relative RMS error (Gouraud)"}, dir / "error_vs_leaves.png");
+                  {"Error against leaves", "leaves", "relative RMS error (hr linear, hmcr Gouraud)"},
+                  dir / "error_vs_leaves.png");
   std::cout << md.str();
   for (const char* f : {"bench.csv", "bench.json", "bench.md", "error_vs_time.png", "error_vs_leaves.png"})
     std::cout << "wrote " << (dir / f).string() << "\n";

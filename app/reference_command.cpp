@@ -74,15 +74,21 @@ void run_error(const ErrorCommandOptions& o) {
             << "relative error of reflected luminance, the reference's noise removed:\n";
   print("flat", e.flat);
   print("gouraud", e.gouraud);
+  print("linear", e.linear);
+  std::cout << std::left << std::setw(22) << "resolved down to" << std::right << " " << std::setprecision(4)
+            << e.linear.resolution << " (the reference's noise: an rms below it is within that)\n";
   const char* channel[3] = {"flat R", "flat G", "flat B"};
   for (int c = 0; c < 3; ++c) print(channel[c], e.flat_channels[c]);
   std::cout << "apart:\n";
   print("emitters, flat", e.emitters);
   std::cout << std::left << std::setw(22) << "unreached, leaked" << std::right << " " << std::setprecision(4)
             << e.unreached_leak << " of the reflecting mean\n";
-  std::cout << "per face (its own mean), gouraud:\n";
-  for (const auto& [face, m] : e.gouraud_by_face)
-    print(("face " + std::to_string(face) + " (" + std::to_string(e.points_by_face.at(face)) + " points)").c_str(), m);
+  for (const auto& [name, by_face] : {std::pair{"gouraud", &e.gouraud_by_face}, {"linear", &e.linear_by_face}}) {
+    std::cout << "per face (its own mean), " << name << ":\n";
+    for (const auto& [face, m] : *by_face)
+      print(("face " + std::to_string(face) + " (" + std::to_string(e.points_by_face.at(face)) + " points)").c_str(),
+            m);
+  }
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "solver/polygon.h"
+#include "solver/reconstruction.h"
 
 namespace hrad {
 
@@ -24,15 +25,37 @@ ErrorMeasures measures(const Samples& s) {
   ErrorMeasures m;
   const double n = static_cast<double>(s.reference.size());
   if (n == 0) return m;
-  double mean_ref = 0, mean_diff = 0, mean_sq = 0, mean_noise = 0;
+  double mean_ref = 0, mean_diff = 0, mean_sq = 0, mean_noise = 0, mean_noise2 = 0;
   for (size_t k = 0; k < s.reference.size(); ++k) {
-    const double d = s.solution[k] - s.reference[k];
-    mean_ref += s.reference[k] / n, mean_diff += d / n, mean_sq += d * d / n, mean_noise += s.noise_variance[k] / n;
+    const double d = s.solution[k] - s.reference[k], v = s.noise_variance[k];
+    mean_ref += s.reference[k] / n, mean_diff += d / n, mean_sq += d * d / n;
+    mean_noise += v / n, mean_noise2 += v * v / n;
   }
   if (!(mean_ref > 0)) return m;
   m.rms = std::sqrt(std::max(0.0, mean_sq - mean_noise)) / mean_ref;
   m.bias = mean_diff / mean_ref;
+  m.resolution = std::sqrt(std::sqrt(2 * mean_noise2 / n)) / mean_ref;
   return m;
+}
+
+// The linear fits of the leaves' cell values, each leaf on its own face (or patch).
+std::vector<LinearLeaf> fit_leaves(vtkUnstructuredGrid* leaves, vtkDataArray* face, vtkDataArray* radiosity,
+                                   double slack) {
+  std::vector<LeafValue> values(static_cast<size_t>(leaves->GetNumberOfCells()));
+  for (vtkIdType c = 0; c < leaves->GetNumberOfCells(); ++c) {
+    LeafValue& v = values[static_cast<size_t>(c)];
+    vtkIdType n;
+    const vtkIdType* ids;
+    leaves->GetCellPoints(c, n, ids);
+    for (vtkIdType k = 0; k < n; ++k) {
+      const double* x = leaves->GetPoint(ids[k]);
+      v.corners.push_back({x[0], x[1], x[2]});
+    }
+    v.face = static_cast<int>(face->GetComponent(c, 0));
+    const double* b = radiosity->GetTuple3(c);
+    v.radiosity = {b[0], b[1], b[2]};
+  }
+  return linear_fits(values, slack);
 }
 
 void add(Samples& s, double solution, double reference, double standard_error) {
@@ -54,7 +77,8 @@ SolutionError solution_error(vtkUnstructuredGrid* leaves, const std::vector<Refe
   // whether or not contacts cut the scene of the reference or of the solution. A reference
   // without faces (written before hrad had contacts) is matched by patch.
   vtkDataArray* face_id = leaves->GetCellData()->GetArray("face_id");
-  const bool by_face = face_id && std::all_of(reference.begin(), reference.end(), [](const auto& p) { return p.face >= 0; });
+  const bool by_face =
+      face_id && std::all_of(reference.begin(), reference.end(), [](const auto& p) { return p.face >= 0; });
   std::map<int, std::vector<vtkIdType>> cells_of;
   std::vector<Vec3> cell_normal(static_cast<size_t>(leaves->GetNumberOfCells()));
   for (vtkIdType c = 0; c < leaves->GetNumberOfCells(); ++c) {
@@ -77,11 +101,13 @@ SolutionError solution_error(vtkUnstructuredGrid* leaves, const std::vector<Refe
   leaves->GetBounds(bounds);
   const double outside = 1e-5 * std::hypot(bounds[1] - bounds[0], bounds[3] - bounds[2], bounds[5] - bounds[4]);
 
+  const std::vector<LinearLeaf> fits = fit_leaves(leaves, by_face ? face_id : patch_id, cell_b, 1e-2 * outside);
+
   SolutionError e;
   e.points = static_cast<int>(reference.size());
-  Samples flat, gouraud, emitters;
+  Samples flat, gouraud, linear, emitters;
   std::array<Samples, 3> flat_channel, gouraud_channel;
-  std::map<int, Samples> flat_face, gouraud_face;
+  std::map<int, Samples> flat_face, gouraud_face, linear_face;
   double leaked = 0;
   vtkNew<vtkGenericCell> cell;
   std::vector<double> weights(64);
@@ -135,6 +161,9 @@ SolutionError solution_error(vtkUnstructuredGrid* leaves, const std::vector<Refe
     }
     add(flat, luminance(flat_b), luminance(p.radiosity), se_luminance);
     add(gouraud, luminance(smooth_b), luminance(p.radiosity), se_luminance);
+    const double linear_b = luminance(evaluate(fits[static_cast<size_t>(best)], flat_b, p.position));
+    add(linear, linear_b, luminance(p.radiosity), se_luminance);
+    add(linear_face[key], linear_b, luminance(p.radiosity), se_luminance);
     add(flat_face[key], luminance(flat_b), luminance(p.radiosity), se_luminance);
     add(gouraud_face[key], luminance(smooth_b), luminance(p.radiosity), se_luminance);
     for (int c = 0; c < 3; ++c) {
@@ -144,11 +173,13 @@ SolutionError solution_error(vtkUnstructuredGrid* leaves, const std::vector<Refe
   }
   e.flat = measures(flat);
   e.gouraud = measures(gouraud);
+  e.linear = measures(linear);
   for (int c = 0; c < 3; ++c)
     e.flat_channels[c] = measures(flat_channel[c]), e.gouraud_channels[c] = measures(gouraud_channel[c]);
   for (const auto& [face, samples] : flat_face) {
     e.flat_by_face[face] = measures(samples);
     e.gouraud_by_face[face] = measures(gouraud_face.at(face));
+    e.linear_by_face[face] = measures(linear_face.at(face));
     e.points_by_face[face] = static_cast<int>(samples.reference.size());
   }
   e.reflecting_points = static_cast<int>(flat.reference.size());

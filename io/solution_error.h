@@ -14,17 +14,23 @@ namespace hrad {
 struct ErrorMeasures {
   double rms = 0;   // sqrt(mean((Y_sol - Y_ref)^2) - mean(stderr_ref^2)) / mean(Y_ref): the reference's noise removed
   double bias = 0;  // mean(Y_sol - Y_ref) / mean(Y_ref)
+  // The smallest rms the reference resolves: removing its noise leaves a mean square uncertain
+  // by sqrt(2 mean(stderr_ref^4) / N) (Gaussian noise, N points), here as an rms by mean(Y_ref).
+  // An rms below it is within the reference's noise; one whose mean square falls below 0 reads 0.
+  double resolution = 0;
 };
 
 // The statistics are of reflected light: points on emitting patches (whose E is known exactly
 // and, being about a hundred times brighter, would swell the mean that normalises every error)
 // and points that no light reaches are reported apart.
 struct SolutionError {
-  ErrorMeasures flat, gouraud;  // luminance; cell values, and point data interpolated in the cell
+  // Luminance: cell values; point data interpolated in the cell; the cell's linear fit
+  // (reconstruction.h).
+  ErrorMeasures flat, gouraud, linear;
   std::array<ErrorMeasures, 3> flat_channels{}, gouraud_channels{};  // R, G, B
   // Per input face (per patch for a reference without faces), normalised by the face's own
   // mean: how wrong each face is.
-  std::map<int, ErrorMeasures> flat_by_face, gouraud_by_face;
+  std::map<int, ErrorMeasures> flat_by_face, gouraud_by_face, linear_by_face;
   std::map<int, int> points_by_face;
   int points = 0, located = 0;  // reference points, and those found in a leaf of their face
   int reflecting_points = 0;    // located, not on an emitter, reached by light: the statistics above

@@ -17,6 +17,7 @@
 #include <tuple>
 
 #include "io/atomic_file.h"
+#include "solver/reconstruction.h"
 
 namespace hrad {
 
@@ -39,7 +40,8 @@ class ElementArrays {
     radiosity_->SetComponentName(0, "R");
     radiosity_->SetComponentName(1, "G");
     radiosity_->SetComponentName(2, "B");
-    for (vtkIntArray* a : {level_.Get(), patch_id_.Get(), face_id_.Get(), element_id_.Get(), parent_id_.Get(), n_links_.Get()})
+    for (vtkIntArray* a :
+         {level_.Get(), patch_id_.Get(), face_id_.Get(), element_id_.Get(), parent_id_.Get(), n_links_.Get()})
       a->SetNumberOfTuples(cells);
     level_->SetName("level");
     patch_id_->SetName("patch_id");
@@ -77,8 +79,8 @@ class ElementArrays {
 
   void add_to(vtkUnstructuredGrid* grid) {
     for (vtkAbstractArray* a : std::initializer_list<vtkAbstractArray*>{
-             radiosity_, luminance_, emission_, reflectance_, area_, level_, patch_id_, face_id_, element_id_, parent_id_,
-             n_links_, entropy_, mutual_information_, delta_, delta_density_, oracle_})
+             radiosity_, luminance_, emission_, reflectance_, area_, level_, patch_id_, face_id_, element_id_,
+             parent_id_, n_links_, entropy_, mutual_information_, delta_, delta_density_, oracle_})
       grid->GetCellData()->AddArray(a);
     if (stochastic_) grid->GetCellData()->AddArray(stderr_);
   }
@@ -207,7 +209,8 @@ vtkSmartPointer<vtkUnstructuredGrid> leaves_grid(const Scene& scene, const Solut
 
   // A finer neighbour's vertices on an edge are its recursive midpoints (subdivision is by
   // midpoints, computed identically on both sides), so they are found exactly.
-  auto add_midpoints = [&](int patch, const Vec3& a, const Vec3& b, std::vector<vtkIdType>& on_edge, auto& self) -> void {
+  auto add_midpoints = [&](int patch, const Vec3& a, const Vec3& b, std::vector<vtkIdType>& on_edge,
+                           auto& self) -> void {
     const Vec3 m = midpoint(a, b);
     auto it = point_id.find(PointKey{patch, m.x, m.y, m.z});
     if (it == point_id.end()) return;
@@ -229,7 +232,8 @@ vtkSmartPointer<vtkUnstructuredGrid> leaves_grid(const Scene& scene, const Solut
     for (int other : patches_of_face[scene.patches[own].face]) {
       if (other == own || point_id.count({other, x, y, z}) || !smooth_across(scene, own, other)) continue;
       auto& seam = seam_points[other];
-      const bool placed = std::any_of(seam.begin(), seam.end(), [&](const auto& q) { return length(q.first - p) <= near; });
+      const bool placed =
+          std::any_of(seam.begin(), seam.end(), [&](const auto& q) { return length(q.first - p) <= near; });
       if (!placed && on_outline(p, scene.patches[other].shape, near)) seam.push_back({p, id});
     }
   }
@@ -249,7 +253,8 @@ vtkSmartPointer<vtkUnstructuredGrid> leaves_grid(const Scene& scene, const Solut
       const double t = along(p);
       // Strictly inside: a corner computed another way may differ from this edge's ends in its last bits.
       if (t * length(ab) > near && (1 - t) * length(ab) > near && length(p - (a + ab * t)) <= near &&
-          std::none_of(ordered.begin(), ordered.end(), [&](const auto& o) { return std::fabs(o.first - t) * length(ab) <= near; }))
+          std::none_of(ordered.begin(), ordered.end(),
+                       [&](const auto& o) { return std::fabs(o.first - t) * length(ab) <= near; }))
         ordered.push_back({t, id});
     }
     std::sort(ordered.begin(), ordered.end());
@@ -262,12 +267,13 @@ vtkSmartPointer<vtkUnstructuredGrid> leaves_grid(const Scene& scene, const Solut
   grid->Allocate(cells);
   ElementArrays arrays(cells, !s.radiosity_stderr.empty());
   const std::vector<int> n_links = links_per_receiver(s);
-  std::vector<double> weighted(3 * points->GetNumberOfPoints(), 0), weight(points->GetNumberOfPoints(), 0);
+  std::vector<std::vector<vtkIdType>> loops(static_cast<size_t>(cells));
+  std::vector<LeafValue> values(static_cast<size_t>(cells));
   for (vtkIdType c = 0; c < cells; ++c) {
     const Element& el = elements[leaves[c]];
     const Polygon& shape = el.surface.shape;
     const int patch = el.surface.patch;
-    std::vector<vtkIdType> loop;
+    std::vector<vtkIdType>& loop = loops[static_cast<size_t>(c)];
     for (int k = 0; k < shape.count; ++k) {
       const Vec3 &a = shape.vertex[k], &b = shape.vertex[(k + 1) % shape.count];
       loop.push_back(point_id.at(PointKey{patch, a.x, a.y, a.z}));
@@ -277,9 +283,27 @@ vtkSmartPointer<vtkUnstructuredGrid> leaves_grid(const Scene& scene, const Solut
     grid->InsertNextCell(plain ? (shape.count == 3 ? VTK_TRIANGLE : VTK_QUAD) : VTK_POLYGON,
                          static_cast<vtkIdType>(loop.size()), loop.data());
     arrays.set(c, scene, s, leaves[c], n_links[leaves[c]]);
+    LeafValue& value = values[static_cast<size_t>(c)];
     for (vtkIdType p : loop) {
-      for (int k = 0; k < 3; ++k) weighted[3 * p + k] += el.surface.area * el.radiosity[k];
-      weight[p] += el.surface.area;
+      const double* x = points->GetPoint(p);
+      value.corners.push_back({x[0], x[1], x[2]});
+    }
+    value.face = scene.patches[patch].face;
+    value.radiosity = el.radiosity;
+  }
+  // A point's value is the area-weighted mean of what its leaves' linear fits give there: on
+  // the Cornell box at 5,000 leaves (TP), 2.4% against 3.6% for the mean of their constants.
+  // Not where the leaves' values are Monte Carlo estimates (hmcr): their differences are then
+  // mostly noise, which gradients spread (MI at 5,000 leaves, 10^6 rays: 5.46% against 5.38%).
+  const std::vector<LinearLeaf> fits =
+      s.radiosity_stderr.empty() ? linear_fits(values, near) : std::vector<LinearLeaf>(values.size());
+  std::vector<double> weighted(3 * points->GetNumberOfPoints(), 0), weight(points->GetNumberOfPoints(), 0);
+  for (size_t c = 0; c < values.size(); ++c) {
+    const double area = elements[leaves[c]].surface.area;
+    for (size_t k = 0; k < loops[c].size(); ++k) {
+      const Rgb b = evaluate(fits[c], values[c].radiosity, values[c].corners[k]);
+      for (int channel = 0; channel < 3; ++channel) weighted[3 * loops[c][k] + channel] += area * b[channel];
+      weight[loops[c][k]] += area;
     }
   }
 

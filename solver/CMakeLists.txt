@@ -17,6 +17,7 @@ add_library(solver
   epsilon_search.cpp
   solver.cpp
   reference.cpp
+  reconstruction.cpp
   hr/refiner.cpp
   hr/gatherer.cpp
   hr/rows.cpp

@@ -4,6 +4,7 @@ include(GoogleTest)
 add_executable(hrad_tests
   support.cpp
   polygon_test.cpp
+  reconstruction_test.cpp
   scene_test.cpp
   contacts_test.cpp
   obj_reader_test.cpp

@@ -26,6 +26,7 @@
 
 #include "io/solution_writer.h"
 #include "solver/ray_caster.h"
+#include "solver/reconstruction.h"
 #include "tests/support.h"
 
 namespace hrad {
@@ -136,23 +137,40 @@ TEST_F(Output, LeavesRoundTrip) {
   }
 }
 
-TEST_F(Output, GouraudRadiosityIsTheAreaWeightedMeanOfTheLeavesAround) {
+TEST_F(Output, GouraudRadiosityIsTheAreaWeightedMeanOfTheLeavesLinearFitsAround) {
   auto grid = leaves_grid(*scene_, *solution_);
   auto* cell = grid->GetCellData()->GetArray("radiosity");
   auto* area = grid->GetCellData()->GetArray("area");
   auto* patch = grid->GetCellData()->GetArray("patch_id");
-  std::vector<double> sum(grid->GetNumberOfPoints(), 0), weight(grid->GetNumberOfPoints(), 0);
-  std::vector<int> point_patch(grid->GetNumberOfPoints(), -1);
+  auto* face = grid->GetCellData()->GetArray("face_id");
+  std::vector<LeafValue> values(static_cast<size_t>(grid->GetNumberOfCells()));
   for (vtkIdType c = 0; c < grid->GetNumberOfCells(); ++c) {
     vtkIdType n;
     const vtkIdType* ids;
     grid->GetCellPoints(c, n, ids);
     for (vtkIdType k = 0; k < n; ++k) {
-      sum[ids[k]] += area->GetComponent(c, 0) * cell->GetComponent(c, 1);
+      const double* x = grid->GetPoint(ids[k]);
+      values[c].corners.push_back({x[0], x[1], x[2]});
+    }
+    values[c].face = static_cast<int>(face->GetComponent(c, 0));
+    values[c].radiosity = {cell->GetComponent(c, 0), cell->GetComponent(c, 1), cell->GetComponent(c, 2)};
+  }
+  const std::vector<LinearLeaf> fits = linear_fits(values, 1e-9 * scene_->bounds.diagonal());
+  std::vector<double> sum(grid->GetNumberOfPoints(), 0), weight(grid->GetNumberOfPoints(), 0);
+  std::vector<int> point_patch(grid->GetNumberOfPoints(), -1);
+  int sloped = 0;
+  for (vtkIdType c = 0; c < grid->GetNumberOfCells(); ++c) {
+    vtkIdType n;
+    const vtkIdType* ids;
+    grid->GetCellPoints(c, n, ids);
+    sloped += length(fits[c].gradient[1]) > 0;
+    for (vtkIdType k = 0; k < n; ++k) {
+      sum[ids[k]] += area->GetComponent(c, 0) * evaluate(fits[c], values[c].radiosity, values[c].corners[k]).g;
       weight[ids[k]] += area->GetComponent(c, 0);
       point_patch[ids[k]] = static_cast<int>(patch->GetComponent(c, 0));
     }
   }
+  EXPECT_GT(sloped, grid->GetNumberOfCells() / 2);
   // The back wall is one patch with no coplanar neighbour: its points average its own leaves only.
   int back_wall = -1;
   for (const Patch& p : scene_->patches)

@@ -11,8 +11,8 @@
 #include <cmath>
 
 #include "io/reference_io.h"
-#include "io/solution_error.h"
 #include "io/scene_reader.h"
+#include "io/solution_error.h"
 #include "io/solution_writer.h"
 #include "solver/form_factor.h"
 #include "solver/ray_caster.h"
@@ -129,6 +129,7 @@ TEST_F(KnownError, TenPercentTooBrightIsTenPercentBiasAndRms) {
   EXPECT_NEAR(e.flat.bias, 0.1, 1e-9);
   EXPECT_NEAR(e.flat.rms, 0.1, 1e-9);
   EXPECT_NEAR(e.gouraud.rms, 0.1, 1e-9);
+  EXPECT_NEAR(e.linear.rms, 0.1, 1e-9);  // a constant field has no gradient
   for (int c = 0; c < 3; ++c) EXPECT_NEAR(e.flat_channels[c].rms, 0.1, 1e-9);
   ASSERT_EQ(e.flat_by_face.size(), 2u);
   EXPECT_NEAR(e.flat_by_face.at(1).bias, 0.1, 1e-9);
@@ -163,6 +164,7 @@ TEST_F(KnownError, AnExactlySolvedEmitterLeavesTheErrorUnchanged) {
   EXPECT_EQ(after.reflecting_points, before.reflecting_points);
   EXPECT_DOUBLE_EQ(after.flat.rms, before.flat.rms);
   EXPECT_DOUBLE_EQ(after.gouraud.rms, before.gouraud.rms);
+  EXPECT_DOUBLE_EQ(after.linear.rms, before.linear.rms);
   EXPECT_DOUBLE_EQ(after.flat.bias, before.flat.bias);
   EXPECT_NEAR(after.emitters.rms, 0, 1e-12);
   EXPECT_FALSE(after.flat_by_face.count(2));

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "io/scene_reader.h"
 #include "solver/form_factor.h"
 #include "solver/random.h"
 #include "solver/ray_caster.h"
@@ -110,6 +111,22 @@ TEST(RowCorrections, AClosedRoomWithABlockAbsorbsWhatItEmits) {
     EXPECT_GE(lost, -1e-9) << oracle;
     EXPECT_LT(lost, 0.01) << oracle;
   }
+}
+
+TEST(RowCorrections, TheClosedCornellBoxAbsorbsWhatItEmits) {
+  // The embedded cornell_box_closed (a black front wall facing in), TP at 2,000 leaves:
+  // measured 0.53% lost, what the leaves' columns kept to 1 cut off their visibility noise next
+  // to the blocks (the README's known limits; the target is 0.5% at 5,000 leaves).
+  Scene scene = read_scene("cornell_box_closed");
+  RayCaster caster(scene);
+  SolveOptions o;
+  o.oracle = "tp";
+  o.target_elements = 2000;
+  const Solution s = solve(scene, caster, o);
+  const double lost = 1 - s.stats.absorbed.g / s.stats.emitted.g;
+  std::printf("measured: tp loses %.2f%% of the power\n", 100 * lost);
+  EXPECT_GE(lost, -1e-9);
+  EXPECT_LT(lost, 0.0075);
 }
 
 // A leaf's irradiance (green) gathered anew from the solution's own leaves: cosine-weighted

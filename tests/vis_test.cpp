@@ -247,7 +247,11 @@ TEST(Bench, WritesTablesAndPlots) {
   EXPECT_THAT(md, HasSubstr("## Per face, at 3000 leaves"));
   EXPECT_THAT(md, HasSubstr("| 0 floor ("));
   EXPECT_THAT(md, HasSubstr("| face | ks | is | uniform | ks (hmcr) | is (hmcr) | uniform (hmcr) |"));
-  EXPECT_THAT(md, HasSubstr("The largest bias on a face: "));
+  EXPECT_THAT(md, HasSubstr("| is (hmcr) | uniform (hmcr) | resolved to |"));
+  EXPECT_THAT(md, HasSubstr("The largest bias of an oracle on a face: "));
+  EXPECT_THAT(md, HasSubstr("The uniform baseline's largest: "));
+  EXPECT_THAT(md, HasSubstr("Link HR's accuracy (linear reconstruction):"));
+  EXPECT_THAT(md, HasSubstr("- 1.4% within 3.0 s: "));
   for (const char* plot : {"error_vs_time.png", "error_vs_leaves.png"}) {
     auto image = read_png(dir.path() / plot);
     double range[2];

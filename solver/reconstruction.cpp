@@ -1,0 +1,119 @@
+#include "solver/reconstruction.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "solver/polygon.h"
+
+namespace hrad {
+
+namespace {
+
+struct Leaf {
+  Vec3 normal, centroid;
+  Box bounds;
+};
+
+Leaf describe(const LeafValue& v) {
+  Leaf leaf;
+  for (const Vec3& c : v.corners) leaf.bounds.extend(c);
+  if (v.corners.size() < 3) return leaf;
+  leaf.normal = normalize(newell_normal(v.corners));
+  double area = 0;  // the area centroid, by a fan of triangles
+  for (size_t k = 1; k + 1 < v.corners.size(); ++k) {
+    const double a = length(cross(v.corners[k] - v.corners[0], v.corners[k + 1] - v.corners[0]));
+    leaf.centroid += (v.corners[0] + v.corners[k] + v.corners[k + 1]) * (a / 3), area += a;
+  }
+  leaf.centroid = area > 0 ? leaf.centroid / area : v.corners[0];
+  return leaf;
+}
+
+bool overlap(const Box& a, const Box& b, double slack) {
+  for (int axis = 0; axis < 3; ++axis)
+    if (a.lower[axis] > b.upper[axis] + slack || b.lower[axis] > a.upper[axis] + slack) return false;
+  return true;
+}
+
+bool on_boundary(const Vec3& x, const std::vector<Vec3>& corners, double slack) {
+  for (size_t k = 0; k < corners.size(); ++k) {
+    const Vec3 &a = corners[k], edge = corners[(k + 1) % corners.size()] - a;
+    const double t = std::clamp(dot(x - a, edge) / dot(edge, edge), 0.0, 1.0);
+    if (length(x - a - edge * t) <= slack) return true;
+  }
+  return false;
+}
+
+bool touch(const LeafValue& a, const LeafValue& b, double slack) {
+  for (const Vec3& v : a.corners)
+    if (on_boundary(v, b.corners, slack)) return true;
+  for (const Vec3& v : b.corners)
+    if (on_boundary(v, a.corners, slack)) return true;
+  return false;
+}
+
+}  // namespace
+
+std::vector<LinearLeaf> linear_fits(const std::vector<LeafValue>& leaves, double slack) {
+  std::vector<Leaf> shape(leaves.size());
+  std::map<int, std::vector<int>> leaves_of_face;
+  for (size_t k = 0; k < leaves.size(); ++k)
+    shape[k] = describe(leaves[k]), leaves_of_face[leaves[k].face].push_back(static_cast<int>(k));
+
+  std::vector<std::vector<int>> neighbours(leaves.size());
+  for (auto& [face, members] : leaves_of_face) {
+    // Sorted by their lowest x, the leaves that may touch one follow it in a window.
+    std::sort(members.begin(), members.end(),
+              [&](int a, int b) { return shape[a].bounds.lower.x < shape[b].bounds.lower.x; });
+    for (size_t i = 0; i < members.size(); ++i) {
+      const int a = members[i];
+      for (size_t j = i + 1; j < members.size() && shape[members[j]].bounds.lower.x <= shape[a].bounds.upper.x + slack;
+           ++j) {
+        const int b = members[j];
+        if (dot(shape[a].normal, shape[b].normal) <= 0) continue;  // the face's other side
+        if (!overlap(shape[a].bounds, shape[b].bounds, slack) || !touch(leaves[a], leaves[b], slack)) continue;
+        neighbours[a].push_back(b);
+        neighbours[b].push_back(a);
+      }
+    }
+  }
+
+  std::vector<LinearLeaf> fits(leaves.size());
+  for (size_t i = 0; i < leaves.size(); ++i) {
+    const Leaf& a = shape[i];
+    const Rgb& b = leaves[i].radiosity;
+    fits[i].centroid = a.centroid;
+    if (leaves[i].corners.size() < 3) continue;
+    // Least squares in the leaf's plane: minimise sum w (g . d - (B_n - B))^2, w = 1 / |d|^2.
+    const Vec3 u = normalize(leaves[i].corners[1] - leaves[i].corners[0]), v = cross(a.normal, u);
+    double m00 = 0, m01 = 0, m11 = 0;
+    std::array<double, 3> r0{}, r1{};
+    for (int n : neighbours[i]) {
+      const Vec3 d = shape[n].centroid - a.centroid;
+      const double du = dot(d, u), dv = dot(d, v), w = 1 / (du * du + dv * dv);
+      const Rgb& bn = leaves[n].radiosity;
+      m00 += w * du * du, m01 += w * du * dv, m11 += w * dv * dv;
+      for (int c = 0; c < 3; ++c) r0[c] += w * du * (bn[c] - b[c]), r1[c] += w * dv * (bn[c] - b[c]);
+    }
+    const double det = m00 * m11 - m01 * m01;
+    if (!(det > 1e-9 * (m00 + m11) * (m00 + m11))) continue;  // neighbours along one line at most: constant
+    for (int c = 0; c < 3; ++c) {
+      const Vec3 g = u * ((m11 * r0[c] - m01 * r1[c]) / det) + v * ((m00 * r1[c] - m01 * r0[c]) / det);
+      double limit = 1;
+      for (const Vec3& corner : leaves[i].corners) {
+        const double change = dot(g, corner - a.centroid);
+        if (change < 0) limit = std::min(limit, -b[c] / change);
+      }
+      fits[i].gradient[c] = g * std::max(0.0, limit);
+    }
+  }
+  return fits;
+}
+
+Rgb evaluate(const LinearLeaf& fit, const Rgb& leaf_radiosity, const Vec3& x) {
+  const Vec3 d = x - fit.centroid;
+  return {leaf_radiosity.r + dot(fit.gradient[0], d), leaf_radiosity.g + dot(fit.gradient[1], d),
+          leaf_radiosity.b + dot(fit.gradient[2], d)};
+}
+
+}  // namespace hrad
