@@ -36,7 +36,7 @@ struct BenchOptions {
   std::vector<std::string> oracles = {"all"};
   std::vector<std::string> methods = {"hr", "hmcr"};
   int rays_per_leaf = 200;  // hmcr's budget at each leaf budget
-  std::vector<int> elements = {500, 1000, 2000, 5000, 10000, 20000};
+  std::vector<int> elements = {500, 1000, 2000, 3000, 5000, 7000, 10000, 20000};
   int threads = 0, reference_points = 4000, reference_paths = 1024;
   std::uint64_t seed = 1;
 };
