@@ -62,13 +62,18 @@ std::vector<LinearLeaf> linear_fits(const std::vector<LeafValue>& leaves, double
 
   std::vector<std::vector<int>> neighbours(leaves.size());
   for (auto& [face, members] : leaves_of_face) {
-    // Sorted by their lowest x, the leaves that may touch one follow it in a window.
+    // Sorted along the face's longest axis, the leaves that may touch one follow it in a window
+    // (along an axis the face is perpendicular to, the window would hold them all).
+    Box extent;
+    for (int k : members) extent.extend(shape[k].bounds.lower), extent.extend(shape[k].bounds.upper);
+    const Vec3 size = extent.upper - extent.lower;
+    const int axis = size.x >= size.y && size.x >= size.z ? 0 : size.y >= size.z ? 1 : 2;
     std::sort(members.begin(), members.end(),
-              [&](int a, int b) { return shape[a].bounds.lower.x < shape[b].bounds.lower.x; });
+              [&](int a, int b) { return shape[a].bounds.lower[axis] < shape[b].bounds.lower[axis]; });
     for (size_t i = 0; i < members.size(); ++i) {
       const int a = members[i];
-      for (size_t j = i + 1; j < members.size() && shape[members[j]].bounds.lower.x <= shape[a].bounds.upper.x + slack;
-           ++j) {
+      for (size_t j = i + 1;
+           j < members.size() && shape[members[j]].bounds.lower[axis] <= shape[a].bounds.upper[axis] + slack; ++j) {
         const int b = members[j];
         if (dot(shape[a].normal, shape[b].normal) <= 0) continue;  // the face's other side
         if (!overlap(shape[a].bounds, shape[b].bounds, slack) || !touch(leaves[a], leaves[b], slack)) continue;
