@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <numbers>
+#include <span>
 
 #include "solver/information.h"
 #include "solver/random.h"
@@ -74,14 +75,19 @@ SolidAngleLines solid_angle_lines(const Surface& receiver, const Surface& source
   std::vector<Segment> segments;
   SolidAngleLines lines;
   const auto corners = source.shape.vertices();
-  for (const Vec3& xp : x) {
+  // One direction per point: the directions are stratified across the points, as the points
+  // are across the receiver.
+  const auto across_points = latin_hypercube(directions_per_point == 1 ? static_cast<int>(x.size()) : 0, rng);
+  for (size_t p = 0; p < x.size(); ++p) {
+    const Vec3& xp = x[p];
     if (dot(xp - source.centroid, source.normal) <= 0) continue;  // behind the source
     std::array<double, 2> omega{};
     for (size_t t = 0; t + 2 < corners.size(); ++t)
       omega[t] = solid_angle(corners[0] - xp, corners[t + 1] - xp, corners[t + 2] - xp);
     const double total = omega[0] + omega[1];
     if (!(total > 0)) continue;
-    for (auto [u, v] : latin_hypercube(directions_per_point, rng)) {
+    const auto own = latin_hypercube(directions_per_point == 1 ? 0 : directions_per_point, rng);
+    for (auto [u, v] : directions_per_point == 1 ? std::span(&across_points[p], 1) : std::span(own)) {
       // The first coordinate picks the triangle by its solid angle, then places within it.
       const size_t t = corners.size() == 3 || u * total < omega[0] ? 0 : 1;  // rounding may reach omega[0]
       const double w = t == 0 ? u * total / omega[0] : (u * total - omega[0]) / omega[1];
@@ -89,7 +95,8 @@ SolidAngleLines solid_angle_lines(const Surface& receiver, const Surface& source
                                                   normalize(corners[t + 2] - xp), std::clamp(w, 0.0, 1.0), v);
       const double c = dot(d, receiver.normal), along = dot(d, source.normal);
       if (c <= 0 || along >= 0) continue;
-      segments.push_back({xp, xp + d * (dot(source.centroid - xp, source.normal) / along), receiver.patch, source.patch});
+      segments.push_back(
+          {xp, xp + d * (dot(source.centroid - xp, source.normal) / along), receiver.patch, source.patch});
       lines.weight.push_back(total * c);
     }
   }

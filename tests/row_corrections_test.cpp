@@ -115,7 +115,8 @@ TEST(RowCorrections, AClosedRoomWithABlockAbsorbsWhatItEmits) {
 
 TEST(RowCorrections, TheClosedCornellBoxAbsorbsWhatItEmits) {
   // The embedded cornell_box_closed (a black front wall facing in), TP at 2,000 leaves:
-  // measured 0.53% lost, what the leaves' columns kept to 1 cut off their visibility noise next
+  // measured 0.41% lost (0.53% with directions drawn independently at each point of a leaf's
+  // correction lines), what the leaves' columns kept to 1 cut off their visibility noise next
   // to the blocks (the README's known limits; the target is 0.5% at 5,000 leaves).
   Scene scene = read_scene("cornell_box_closed");
   RayCaster caster(scene);
@@ -126,7 +127,7 @@ TEST(RowCorrections, TheClosedCornellBoxAbsorbsWhatItEmits) {
   const double lost = 1 - s.stats.absorbed.g / s.stats.emitted.g;
   std::printf("measured: tp loses %.2f%% of the power\n", 100 * lost);
   EXPECT_GE(lost, -1e-9);
-  EXPECT_LT(lost, 0.0075);
+  EXPECT_LT(lost, 0.006);
 }
 
 // A leaf's irradiance (green) gathered anew from the solution's own leaves: cosine-weighted
