@@ -177,12 +177,7 @@ void write_collection(const std::filesystem::path& path, const std::string& type
 
 // Whether p lies on the polygon's outline: at a corner or on an edge, within rounding.
 bool on_outline(const Vec3& p, const Polygon& shape, double near) {
-  for (int k = 0; k < shape.count; ++k) {
-    const Vec3 &a = shape.vertex[k], ab = shape.vertex[(k + 1) % shape.count] - a;
-    const double t = std::clamp(dot(p - a, ab) / dot(ab, ab), 0.0, 1.0);
-    if (length(p - (a + ab * t)) <= near) return true;
-  }
-  return false;
+  return distance_to_outline(p, shape.vertices()) <= near;
 }
 
 }  // namespace

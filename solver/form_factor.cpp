@@ -139,8 +139,9 @@ UnoccludedFormFactor unoccluded_form_factor(const Surface& receiver, const Surfa
   auto min_depth = [&](const Cell& c) { return close ? (c.touches ? 3 : 2) : 1; };
   auto cell = [&](const Polygon& shape, int depth) {
     ++result.evaluations;
-    bool on_the_plane = false;
-    for (const Vec3& v : shape.vertices()) on_the_plane |= std::fabs(height(v)) <= on_plane;
+    bool on_the_plane = false;  // matters only close to the source
+    if (close)
+      for (const Vec3& v : shape.vertices()) on_the_plane |= std::fabs(height(v)) <= on_plane;
     return Cell{shape, area(shape), point_to_polygon(centroid(shape), receiver.normal, source), depth, on_the_plane};
   };
   std::vector<Cell> open{cell(receiver.shape, 0)};

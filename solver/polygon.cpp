@@ -36,19 +36,21 @@ Vec3 centroid(const Polygon& p) {
   return (c0 * area0 + c1 * area1) / (area0 + area1);
 }
 
+double distance_to_outline(const Vec3& x, std::span<const Vec3> polygon) {
+  double nearest2 = INFINITY;
+  for (size_t k = 0; k < polygon.size(); ++k) {
+    const Vec3 &a = polygon[k], edge = polygon[(k + 1) % polygon.size()] - a, to_x = x - a;
+    const Vec3 off = to_x - edge * std::clamp(dot(to_x, edge) / dot(edge, edge), 0.0, 1.0);
+    nearest2 = std::min(nearest2, dot(off, off));
+  }
+  return std::sqrt(nearest2);
+}
+
 double distance(const Vec3& x, const Surface& s) {
   const auto v = s.shape.vertices();
-  bool inside = true;
-  double nearest_edge2 = INFINITY;
-  for (size_t k = 0; k < v.size(); ++k) {
-    const Vec3 &a = v[k], &b = v[(k + 1) % v.size()];
-    const Vec3 edge = b - a, to_x = x - a;
-    inside &= dot(cross(edge, to_x), s.normal) >= 0;  // counter-clockwise: x's projection left of every edge
-    const double t = std::clamp(dot(to_x, edge) / dot(edge, edge), 0.0, 1.0);
-    const Vec3 off = to_x - edge * t;
-    nearest_edge2 = std::min(nearest_edge2, dot(off, off));
-  }
-  return inside ? std::fabs(dot(x - s.centroid, s.normal)) : std::sqrt(nearest_edge2);
+  bool inside = true;  // counter-clockwise: x's projection left of every edge
+  for (size_t k = 0; k < v.size(); ++k) inside &= dot(cross(v[(k + 1) % v.size()] - v[k], x - v[k]), s.normal) >= 0;
+  return inside ? std::fabs(dot(x - s.centroid, s.normal)) : distance_to_outline(x, v);
 }
 
 namespace {

@@ -39,6 +39,8 @@ Vec3 centroid(const Polygon& p);  // area centroid
 
 // Euclidean distance from x to the nearest point of a surface (its polygon, boundary included).
 double distance(const Vec3& x, const Surface& s);
+// Euclidean distance from x to the nearest point of a closed polygon's outline (its edges).
+double distance_to_outline(const Vec3& x, std::span<const Vec3> polygon);
 
 // Uniform area sampling: (u, v) in [0,1)^2 maps to a point with density 1/area, by a map that
 // is monotone in u and in v, so that points well spread in the square are well spread on the

@@ -35,20 +35,12 @@ bool overlap(const Box& a, const Box& b, double slack) {
   return true;
 }
 
-bool on_boundary(const Vec3& x, const std::vector<Vec3>& corners, double slack) {
-  for (size_t k = 0; k < corners.size(); ++k) {
-    const Vec3 &a = corners[k], edge = corners[(k + 1) % corners.size()] - a;
-    const double t = std::clamp(dot(x - a, edge) / dot(edge, edge), 0.0, 1.0);
-    if (length(x - a - edge * t) <= slack) return true;
-  }
-  return false;
-}
-
+// Where a corner of one lies on the other's outline: across T-vertices, and at single corners.
 bool touch(const LeafValue& a, const LeafValue& b, double slack) {
   for (const Vec3& v : a.corners)
-    if (on_boundary(v, b.corners, slack)) return true;
+    if (distance_to_outline(v, b.corners) <= slack) return true;
   for (const Vec3& v : b.corners)
-    if (on_boundary(v, a.corners, slack)) return true;
+    if (distance_to_outline(v, a.corners) <= slack) return true;
   return false;
 }
 

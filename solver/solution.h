@@ -21,9 +21,9 @@ struct SolveOptions {
   int transport_samples = 10;          // lines per link where the oracle casts none (TP, TI, baselines)
   // Of the adaptive cubature of unoccluded form factors: it bounds the difference of a cell's
   // estimate and its children's, and the value returned is their Richardson extrapolation,
-  // far closer. On 30,000 (leaf, link) pairs of TP's corrections at 3,000 leaves, against a
-  // cubature to 1e-6: 0.005% error weighted by power, 0.5% at most, 4.0 evaluations a pair
-  // (1e-2: 0.0025%, 0.2%, 5.3); a TP solve at 5,000 leaves 27% faster, its error unchanged.
+  // far closer: 0.006% error by power on the row corrections' pairs, 0.1% at most
+  // (UnoccludedFormFactor.TheRowCorrectionsPairsMatchATightCubature). 1e-2 made a TP solve at
+  // 5,000 leaves 27% slower for the same error against the reference.
   double quadrature_tolerance = 3e-2;
   // Exact inner integral by default: it stays bounded next to shared edges, where point pairs
   // have infinite variance (see the README for the measurement).

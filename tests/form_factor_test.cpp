@@ -5,7 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <iostream>
 #include <numbers>
 
@@ -13,6 +15,7 @@
 #include "solver/random.h"
 #include "solver/ray_caster.h"
 #include "solver/sampling.h"
+#include "solver/solver.h"
 #include "tests/closed_forms.h"
 #include "tests/support.h"
 
@@ -288,10 +291,47 @@ TEST(LinkVisibility, NextToASharedEdgeItWeighsWhereTheFormFactorIs) {
   const double exact = hits / rays / unoccluded;
   double mean = 0;
   const int seeds = 200;
-  for (int seed = 0; seed < seeds; ++seed) mean += sample_link(strip, 1, floor, 0, 10, 1, seed, caster).visibility / seeds;
+  for (int seed = 0; seed < seeds; ++seed)
+    mean += sample_link(strip, 1, floor, 0, 10, 1, seed, caster).visibility / seeds;
   EXPECT_LT(exact, 0.95);  // the block hides a good part
   EXPECT_NEAR(mean, exact, 0.01);
 }
 
 }  // namespace
+// The cubature at the solver's tolerance on the pairs the row corrections integrate (each leaf
+// and the source of each of its ancestors' links; TP on the Cornell box at 2,000 leaves),
+// against the same cubature to 1e-6: the README's figures.
+TEST(UnoccludedFormFactor, TheRowCorrectionsPairsMatchATightCubature) {
+  const Scene scene = test::cornell_box();
+  RayCaster caster(scene);
+  SolveOptions o;
+  o.oracle = "tp";
+  o.target_elements = 2000;
+  o.correct_rows = false;
+  const Solution s = solve(scene, caster, o);
+  const Hierarchy& h = s.hierarchy;
+  std::vector<std::vector<int>> sources(h.elements.size());
+  for (const Link& l : s.links) sources[l.receiver].push_back(l.source);
+  std::vector<std::pair<int, int>> pairs;
+  for (int e = 0; e < static_cast<int>(h.elements.size()); ++e)
+    if (h.elements[e].is_leaf())
+      for (int a = h.elements[e].parent; a >= 0; a = h.elements[a].parent)
+        for (int source : sources[a]) pairs.push_back({e, source});
+  const size_t stride = std::max<size_t>(1, pairs.size() / 1000);
+  double power = 0, error = 0, largest = 0;
+  long evaluations = 0, count = 0;
+  for (size_t k = 0; k < pairs.size(); k += stride, ++count) {
+    const Surface &x = h.elements[pairs[k].first].surface, &source = h.elements[pairs[k].second].surface;
+    const UnoccludedFormFactor f = unoccluded_form_factor(x, source, o.quadrature_tolerance);
+    const double exact = unoccluded_form_factor(x, source, 1e-6, 9).value;
+    evaluations += f.evaluations;
+    power += x.area * exact, error += x.area * std::fabs(f.value - exact);
+    if (exact > 1e-4) largest = std::max(largest, std::fabs(f.value / exact - 1));
+  }
+  std::printf("measured: %ld pairs, %.2f evaluations a pair, error %.4f%% by power, %.2f%% at most\n", count,
+              static_cast<double>(evaluations) / count, 100 * error / power, 100 * largest);
+  EXPECT_LT(error / power, 2e-4);
+  EXPECT_LT(largest, 0.01);
+}
+
 }  // namespace hrad
