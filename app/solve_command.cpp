@@ -130,8 +130,11 @@ void add_solve_command(CLI::App& app) {
   cmd->add_option("--max-passes", o->solve.max_passes, "Refine/solve rounds")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  cmd->add_flag("--clustering,!--no-clustering", o->solve.clustering,
+                "hr: start from the root cluster linked to itself and refine through a cluster tree over the "
+                "patches, not from a link between every pair of patches that face each other");
   cmd->add_option("--max-initial-links", o->solve.max_initial_links,
-                  "hr: refuse scenes whose initial links (patch pairs facing each other) pass this")
+                  "hr with --no-clustering: refuse scenes whose initial links (patch pairs facing each other) pass this")
       ->capture_default_str();
   cmd->add_option("--max-leaves", o->solve.max_leaves, "Leaf budget, granted to the links whose oracle asks most")
       ->check(CLI::NonNegativeNumber);

@@ -336,45 +336,94 @@ vtkSmartPointer<vtkUnstructuredGrid> level_grid(const Scene& scene, const Soluti
 
 vtkSmartPointer<vtkUnstructuredGrid> links_grid(const Solution& s) {
   const auto& elements = s.hierarchy.elements;
-  const auto cells = static_cast<vtkIdType>(s.links.size());
+  const auto& clusters = s.clusters.clusters;
+  const auto cells = static_cast<vtkIdType>(s.links.size() + s.cluster_links.size());
   auto grid = vtkSmartPointer<vtkUnstructuredGrid>::New();
   vtkNew<vtkPoints> points;
   points->SetDataTypeToDouble();
-  std::vector<vtkIdType> centroid_id(elements.size(), -1);
-  auto centroid = [&](int e) {
-    if (centroid_id[e] < 0) {
-      const Vec3& c = elements[e].surface.centroid;
-      centroid_id[e] = points->InsertNextPoint(c.x, c.y, c.z);
+  // An element's end is its centroid, a cluster's the centre of its bounds.
+  std::vector<vtkIdType> centroid_id(elements.size(), -1), centre_id(clusters.size(), -1);
+  auto end_point = [&](int node) {
+    vtkIdType& id = is_cluster(node) ? centre_id[cluster_index(node)] : centroid_id[node];
+    if (id < 0) {
+      const Vec3 c =
+          is_cluster(node)
+              ? (clusters[cluster_index(node)].bounds.lower + clusters[cluster_index(node)].bounds.upper) * 0.5
+              : elements[node].surface.centroid;
+      id = points->InsertNextPoint(c.x, c.y, c.z);
     }
-    return centroid_id[e];
+    return id;
   };
   auto form_factor = make_array("form_factor", 1, cells), entropy = make_array("entropy", 1, cells);
   auto mutual_information = make_array("mutual_information", 1, cells), delta = make_array("delta", 1, cells);
   auto oracle = make_array("oracle", 1, cells);
-  vtkNew<vtkIntArray> receiver_id, source_id, receiver_level, source_level;
+  vtkNew<vtkIntArray> receiver_id, source_id, receiver_level, source_level, receiver_cluster, source_cluster;
   receiver_id->SetName("receiver_id");
   source_id->SetName("source_id");
   receiver_level->SetName("receiver_level");
   source_level->SetName("source_level");
+  receiver_cluster->SetName("receiver_cluster");
+  source_cluster->SetName("source_cluster");
   grid->Allocate(cells);
   for (vtkIdType c = 0; c < cells; ++c) {
-    const Link& l = s.links[c];
-    const vtkIdType ends[2] = {centroid(l.receiver), centroid(l.source)};
+    const bool with_cluster = c >= static_cast<vtkIdType>(s.links.size());
+    const Link& l = with_cluster ? s.cluster_links[c - s.links.size()] : s.links[c];
+    const vtkIdType ends[2] = {end_point(l.receiver), end_point(l.source)};
     grid->InsertNextCell(VTK_LINE, 2, ends);
     form_factor->SetValue(c, l.form_factor);
     entropy->SetValue(c, l.entropy);
     mutual_information->SetValue(c, l.mutual_information);
     delta->SetValue(c, l.delta);
     oracle->SetValue(c, s.stats.eps > 0 ? l.oracle / s.stats.eps : 0);
-    receiver_id->InsertNextValue(l.receiver);
-    source_id->InsertNextValue(l.source);
-    receiver_level->InsertNextValue(elements[l.receiver].level);
-    source_level->InsertNextValue(elements[l.source].level);
+    for (auto [node, id, level, cluster] : {std::tuple{l.receiver, &*receiver_id, &*receiver_level, &*receiver_cluster},
+                                            std::tuple{l.source, &*source_id, &*source_level, &*source_cluster}}) {
+      id->InsertNextValue(is_cluster(node) ? -1 : node);
+      level->InsertNextValue(is_cluster(node) ? -1 : elements[node].level);
+      cluster->InsertNextValue(is_cluster(node) ? cluster_index(node) : -1);
+    }
+  }
+  grid->SetPoints(points);
+  for (vtkAbstractArray* a : std::initializer_list<vtkAbstractArray*>{form_factor, entropy, mutual_information, delta,
+                                                                      oracle, receiver_id, source_id, receiver_level,
+                                                                      source_level, receiver_cluster, source_cluster})
+    grid->GetCellData()->AddArray(a);
+  return grid;
+}
+
+vtkSmartPointer<vtkUnstructuredGrid> clusters_grid(const Solution& s) {
+  const auto& clusters = s.clusters.clusters;
+  const auto cells = static_cast<vtkIdType>(clusters.size());
+  auto grid = vtkSmartPointer<vtkUnstructuredGrid>::New();
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  auto area = make_array("area", 1, cells), radiosity = make_array("radiosity", 3, cells);
+  vtkNew<vtkIntArray> cluster_id, cluster_level, patches, n_links;
+  cluster_id->SetName("cluster_id");
+  cluster_level->SetName("cluster_level");
+  patches->SetName("patches");
+  n_links->SetName("n_links");
+  std::vector<int> gathering(clusters.size(), 0);
+  for (const Link& l : s.cluster_links)
+    if (is_cluster(l.receiver)) ++gathering[cluster_index(l.receiver)];
+  grid->Allocate(cells);
+  for (vtkIdType c = 0; c < cells; ++c) {
+    const Cluster& cl = clusters[c];
+    vtkIdType corners[8];
+    for (int k = 0; k < 8; ++k)  // VTK_VOXEL's order: x fastest, then y, then z
+      corners[k] = points->InsertNextPoint(k & 1 ? cl.bounds.upper.x : cl.bounds.lower.x,
+                                           k & 2 ? cl.bounds.upper.y : cl.bounds.lower.y,
+                                           k & 4 ? cl.bounds.upper.z : cl.bounds.lower.z);
+    grid->InsertNextCell(VTK_VOXEL, 8, corners);
+    area->SetValue(c, cl.area);
+    radiosity->SetTuple3(c, cl.radiosity.r, cl.radiosity.g, cl.radiosity.b);
+    cluster_id->InsertNextValue(static_cast<int>(c));
+    cluster_level->InsertNextValue(cl.level);
+    patches->InsertNextValue(cl.count);
+    n_links->InsertNextValue(gathering[c]);
   }
   grid->SetPoints(points);
   for (vtkAbstractArray* a :
-       std::initializer_list<vtkAbstractArray*>{form_factor, entropy, mutual_information, delta, oracle, receiver_id,
-                                                source_id, receiver_level, source_level})
+       std::initializer_list<vtkAbstractArray*>{cluster_id, cluster_level, patches, area, radiosity, n_links})
     grid->GetCellData()->AddArray(a);
   return grid;
 }
@@ -405,6 +454,12 @@ void write_hierarchy_vtm(const Scene& scene, const Solution& solution, const std
     add_metadata(grid->GetFieldData(), options);
     write_grid(grid, dir / file, options);
     blocks.push_back({"level " + std::to_string(level), path.stem() / file, static_cast<double>(level)});
+  }
+  if (!solution.clusters.clusters.empty()) {
+    auto grid = clusters_grid(solution);
+    add_metadata(grid->GetFieldData(), options);
+    write_grid(grid, dir / "clusters.vtu", options);
+    blocks.push_back({"clusters", path.stem() / "clusters.vtu", -1});
   }
   write_bundle_vtm(path, blocks);
 }

@@ -26,13 +26,18 @@ vtkSmartPointer<vtkUnstructuredGrid> leaves_grid(const Scene& scene, const Solut
 // The elements of one level of the hierarchy, interior ones included, with the element arrays.
 vtkSmartPointer<vtkUnstructuredGrid> level_grid(const Scene& scene, const Solution& solution, int level);
 
-// One VTK_LINE per link, from the receiver's centroid to the source's.
+// One VTK_LINE per link, from the receiver's centroid to the source's; the links with a cluster
+// end follow those between elements, from or to the centre of the cluster's bounds.
 vtkSmartPointer<vtkUnstructuredGrid> links_grid(const Solution& solution);
+
+// One VTK_VOXEL per cluster, its bounds, with its level, patches, area, radiosity and links.
+vtkSmartPointer<vtkUnstructuredGrid> clusters_grid(const Solution& solution);
 
 void write_leaves_vtu(const Scene& scene, const Solution& solution, const std::filesystem::path& path,
                       const VtuOptions& options = {});
 void write_links_vtu(const Solution& solution, const std::filesystem::path& path, const VtuOptions& options = {});
-// path.vtm with one block per level, "level 0", "level 1", ..., in the directory path.stem().
+// path.vtm with one block per level, "level 0", "level 1", ..., in the directory path.stem(),
+// and with clustering a last block "clusters" (clusters_grid).
 void write_hierarchy_vtm(const Scene& scene, const Solution& solution, const std::filesystem::path& path,
                          const VtuOptions& options = {});
 

@@ -9,6 +9,7 @@ add_library(solver
   ray_caster.cpp
   form_factor.cpp
   hierarchy.cpp
+  cluster.cpp
   link.cpp
   information.cpp
   fields.cpp

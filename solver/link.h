@@ -32,6 +32,7 @@ struct LinkSamples {
   std::vector<double> kernel;           // F(x,y) V(x,y) per line, 1/unit^2 (eq. 2)
   std::vector<double> point_to_source;  // F_j(x_p) = A_j * mean over x_p's lines of kernel
   double visibility = 1;                // sum over the lines of F(x, y) V over the sum of F(x, y)
+  double unoccluded = 0;                // cluster links: A_j times the mean F(x, y), without V
   int rays = 0;                         // visibility rays cast
 };
 

@@ -4,6 +4,15 @@
 
 namespace hrad {
 
+OracleInput element_oracle_input(const Surface& receiver, const Surface& source, double total_area,
+                                 const LinkSamples& samples) {
+  return {.receiver_area = receiver.area,
+          .source_area = source.area,
+          .total_area = total_area,
+          .cheap_form_factor = cheap_form_factor(receiver, source),
+          .samples = samples};
+}
+
 std::vector<std::string> oracle_names() { return {"tp", "ks", "rs", "ti", "is", "mi"}; }
 
 std::unique_ptr<Oracle> make_oracle(std::string_view name, int samples) {

@@ -21,11 +21,17 @@ struct OracleSampling {
 };
 
 struct OracleInput {
-  const Surface& receiver;
-  const Surface& source;
-  double total_area;           // A_T
+  double receiver_area = 0, source_area = 0;  // A_i, A_j (a cluster's: its patches')
+  double total_area = 0;                      // A_T
+  // The visibility-free F_ij that TP and TI take: between elements, cheap_form_factor (one
+  // point, no rays); with a cluster end, A_j times the lines' mean kernel (samples.unoccluded).
+  double cheap_form_factor = 0;
   const LinkSamples& samples;  // as the oracle's sampling() asked
 };
+
+// The input for a link between two elements.
+OracleInput element_oracle_input(const Surface& receiver, const Surface& source, double total_area,
+                                 const LinkSamples& samples);
 
 class Oracle {
  public:

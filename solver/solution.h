@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "solver/cluster.h"
 #include "solver/link.h"
 
 namespace hrad {
@@ -19,6 +20,7 @@ struct SolveOptions {
   int max_leaves = 0;                  // > 0: a leaf budget, granted to the links (rays) whose oracle asks most
   int samples = 0;                     // oracle lines; 0: the paper's counts
   int transport_samples = 10;          // lines per link where the oracle casts none (TP, TI, baselines)
+  int cluster_samples = 64;            // lines for the form factor of a link with a cluster end
   // Of the adaptive cubature of unoccluded form factors: it bounds the difference of a cell's
   // estimate and its children's, and the value returned is their Richardson extrapolation,
   // far closer: 0.006% error by power on the row corrections' pairs, 0.1% at most
@@ -30,12 +32,17 @@ struct SolveOptions {
   FormFactorMethod form_factor = FormFactorMethod::point_to_polygon;
   bool correct_rows = true;  // hr: finally, correct each leaf's row and column (rows.h) and solve again
   int correction_lines = 8;  // hr: lines per leaf and partly visible link in the corrections; 0: the link's fraction
+  // hr: start from the root cluster linked to itself and refine through a cluster tree over the
+  // patches (cluster.h); false: from a link between every pair of patches that face each other.
+  // Off by default until links with a cluster end are as accurate as the corrected element
+  // links they replace (the README's clustering section: measured).
+  bool clustering = false;
   double min_area = 1e-5;    // no element below this fraction of A_T is split
   int max_depth = 12;
   std::uint64_t seed = 1;
   int max_passes = 4;  // hr: refine/solve rounds
-  // hr: refuse a scene whose initial links (patch pairs that face each other) pass this; until
-  // there is clustering, they grow with the square of the patches
+  // hr without clustering: refuse a scene whose initial links (patch pairs that face each
+  // other) pass this; they grow with the square of the patches
   std::uint64_t max_initial_links = 100000;
   double tolerance = 1e-6;  // hr: relative change of B between iterations that ends a solve
   int max_iterations = 2000;
@@ -55,7 +62,8 @@ struct SolveStats {
   std::string method = "hr";
   std::string oracle;
   double eps = 0;
-  int leaves = 0, elements = 0, links = 0;
+  int leaves = 0, elements = 0, links = 0;  // links: those with a cluster end included
+  int clusters = 0, cluster_links = 0;
   int passes = 0, iterations = 0, searches = 0;
   int leaf_budget = 0;               // the max_leaves refinement ran under, 0 if none
   std::uint64_t rays = 0;            // every ray cast: radiosity rays, oracle lines and visibility
@@ -91,7 +99,9 @@ struct ElementFields {
 
 struct Solution {
   Hierarchy hierarchy;
-  std::vector<Link> links;  // hr; hmcr: the distinct (deposit receiver, accepted source) pairs of the last iteration
+  std::vector<Link> links;  // hr, between elements; hmcr: the distinct (deposit receiver, accepted source) pairs of the last iteration
+  ClusterTree clusters;             // hr with clustering
+  std::vector<Link> cluster_links;  // hr: links with a cluster end (their ends are nodes, cluster.h)
   std::vector<ElementFields> fields;  // per element
   std::vector<Rgb> radiosity_stderr;  // hmcr: per element, the standard error of its radiosity; empty for hr
   SolveStats stats;

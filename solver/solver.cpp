@@ -22,7 +22,7 @@ Solution solve(const Scene& scene, const RayCaster& caster, const SolveOptions& 
   if (hmcr && options.rays == 0) throw std::invalid_argument("hmcr needs a ray budget > 0 (--rays)");
   if (hmcr && options.deposit != "leaf" && options.deposit != "accepted")
     throw std::invalid_argument("unknown deposit '" + options.deposit + "' (leaf, accepted)");
-  if (!hmcr && options.oracle != "uniform") {
+  if (!hmcr && !options.clustering && options.oracle != "uniform") {
     const std::uint64_t initial = count_initial_links(scene);
     if (initial > options.max_initial_links)
       throw std::runtime_error(
@@ -30,7 +30,7 @@ Solution solve(const Scene& scene, const RayCaster& caster, const SolveOptions& 
           std::to_string(scene.patches.size()) + " patches (every pair that faces each other), more than " +
           std::to_string(options.max_initial_links) +
           " (--max-initial-links): without clustering its cost grows with the square of the patches. Use "
-          "--method hmcr, whose cost grows with the rays.");
+          "--clustering, or --method hmcr, whose cost grows with the rays.");
   }
   const bool baseline = options.oracle == "uniform" || options.oracle == "none";
   if (!baseline) make_oracle(options.oracle);  // validates the name
@@ -81,7 +81,9 @@ std::string describe(const SolveStats& s) {
       << "refine time     " << s.refine_seconds << " s (descent and oracles)\n"
       << "solve time      " << s.solve_seconds << " s (tracing, deposits, push-pull, fields)\n";
   } else {
-    o << "links           " << s.links << "\n"
+    o << "links           " << s.links;
+    if (s.clusters > 0) o << " (" << s.cluster_links << " with a cluster end; " << s.clusters << " clusters)";
+    o << "\n"
       << "rays            " << s.rays
       << (s.correction_rays > 0 ? " (" + std::to_string(s.correction_rays) + " of them the row corrections')" : "")
       << "\n"

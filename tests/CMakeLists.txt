@@ -16,6 +16,7 @@ add_executable(hrad_tests
   solver_test.cpp
   hard_cases_test.cpp
   row_corrections_test.cpp
+  cluster_test.cpp
   output_test.cpp
   vis_test.cpp
   reference_test.cpp

@@ -33,7 +33,7 @@ struct HandMade {
     samples.point_to_source = {0.1, 0.2, 0.0, 0.3};
   }
   double value(const std::string& name) const {
-    return make_oracle(name)->geometric_factor({receiver, source, total_area, samples});
+    return make_oracle(name)->geometric_factor(element_oracle_input(receiver, source, total_area, samples));
   }
 };
 

@@ -411,6 +411,11 @@ TEST_F(Output, DocumentationNamesEveryArrayWritten) {
   collect(read_vtu(dir.path() / "leaves.vtu"));
   collect(read_vtu(dir.path() / "links.vtu"));
   collect(read_vtu(dir.path() / "hierarchy" / "level_0.vtu"));
+  const fs::path clustered = dir.path() / "clustered";
+  r = test::run_hrad({"solve", "--clustering", "--oracle", "ks", "--eps", "0.05", "--links", "-o", clustered.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  collect(read_vtu(clustered / "links.vtu"));
+  collect(read_vtu(clustered / "hierarchy" / "clusters.vtu"));
   const fs::path hmcr = dir.path() / "hmcr";
   r = test::run_hrad({"solve", "--method", "hmcr", "--oracle", "ks", "--eps", "0.05", "--rays", "20000", "--links",
                       "-o", hmcr.string()});

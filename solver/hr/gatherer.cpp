@@ -10,10 +10,20 @@
 namespace hrad {
 
 Gatherer::Gatherer(const Scene& scene, Hierarchy& h, const std::vector<Link>& links, const LinksByElement& by_receiver,
-                   const RowScales& rows)
-    : scene_(scene), h_(h), links_(links), by_receiver_(by_receiver), rows_(rows), sent_(h.elements.size()), next_sent_(h.elements.size()) {
+                   const RowScales& rows, ClusterTree& clusters, const std::vector<Link>& cluster_links)
+    : scene_(scene),
+      h_(h),
+      links_(links),
+      by_receiver_(by_receiver),
+      rows_(rows),
+      sent_(h.elements.size()),
+      next_sent_(h.elements.size()),
+      clusters_(clusters),
+      cluster_links_(cluster_links),
+      from_clusters_(h.elements.size()) {
   for (size_t e = 0; e < h.elements.size(); ++e) sent_[e] = h.elements[e].radiosity;
   if (rows.per_link()) carried_.resize(links.size());
+  pull_cluster_radiosity(clusters_, h_);
 }
 
 Iteration Gatherer::solve(double tolerance, int max_iterations) {
@@ -21,6 +31,7 @@ Iteration Gatherer::solve(double tolerance, int max_iterations) {
   for (it.count = 1; it.count <= max_iterations; ++it.count) {
     if (rows_.per_link()) send_along_links();
     gather();
+    gather_clusters();
     auto [change, largest] = tbb::parallel_reduce(
         tbb::blocked_range<int>(0, h_.patch_count), std::pair<double, double>{0, 0},
         [&](const tbb::blocked_range<int>& r, std::pair<double, double> acc) {
@@ -35,6 +46,7 @@ Iteration Gatherer::solve(double tolerance, int max_iterations) {
           return std::pair<double, double>{std::max(a.first, b.first), std::max(a.second, b.second)};
         });
     std::swap(sent_, next_sent_);
+    pull_cluster_radiosity(clusters_, h_);
     it.residual = largest > 0 ? change / largest : 0;
     if (!(it.residual > tolerance)) {
       it.converged = std::isfinite(it.residual);
@@ -77,11 +89,30 @@ void Gatherer::gather() {
   });
 }
 
+void Gatherer::gather_clusters() {
+  if (cluster_links_.empty()) return;
+  for (Cluster& c : clusters_.clusters) c.gathered = Rgb{};
+  std::fill(from_clusters_.begin(), from_clusters_.end(), Rgb{});
+  // Few next to the element links (they stand for many): serially, as many share a receiver.
+  for (const Link& l : cluster_links_) {
+    const Rgb gathered = node_radiosity(clusters_, h_, l.source) * l.form_factor;
+    if (is_cluster(l.receiver))
+      clusters_.clusters[cluster_index(l.receiver)].gathered += gathered;
+    else
+      from_clusters_[l.receiver] += gathered;
+  }
+  std::vector<Rgb> per_patch(from_clusters_.begin(), from_clusters_.begin() + h_.patch_count);
+  push_to_patches(clusters_, per_patch);
+  std::copy(per_patch.begin(), per_patch.end(), from_clusters_.begin());
+  for (size_t e = h_.patch_count; e < h_.elements.size(); ++e)  // parents precede their children
+    from_clusters_[e] += from_clusters_[h_.elements[e].parent];
+}
+
 std::pair<double, double> Gatherer::push_pull(int e, std::vector<int>& path) {
   Element& el = h_.elements[e];
   path.resize(el.level);
   if (el.is_leaf()) {
-    el.irradiance = el.gathered * rows_.receiving(e, el.level);
+    el.irradiance = el.gathered * rows_.receiving(e, el.level) + from_clusters_[e];
     if (rows_.per_link()) {
       const float* received = rows_.received.data() + rows_.received_first[e];
       for (int level = 0; level < el.level; ++level) {
@@ -106,7 +137,7 @@ std::pair<double, double> Gatherer::push_pull(int e, std::vector<int>& path) {
     }
     return {std::max({std::fabs(d.r), std::fabs(d.g), std::fabs(d.b)}), max_channel(b)};
   }
-  el.irradiance = el.level > 0 ? h_.elements[el.parent].irradiance + el.gathered : el.gathered;
+  el.irradiance = el.level > 0 ? h_.elements[el.parent].irradiance + el.gathered : el.gathered + from_clusters_[e];
   next_sent_[e] = Rgb{};
   Rgb b;
   double change = 0, largest = 0, area = 0;

@@ -1,6 +1,7 @@
 #include "solver/hr/link_hr.h"
 
 #include <algorithm>
+#include <limits>
 #include <numeric>
 
 #include "solver/fields.h"
@@ -25,10 +26,10 @@ void solve_links(const Scene& scene, const RayCaster& caster, Solution& s, const
   const LinksByElement by_source =
       correction == Correction::none ? LinksByElement{} : group_by_source(s.hierarchy, s.links);
   const RowCorrection how{.correct = correction == Correction::full,
-                    .tolerance = options.quadrature_tolerance,
-                    .caster = &caster,
-                    .lines = options.correction_lines,
-                    .seed = options.seed};
+                          .tolerance = options.quadrature_tolerance,
+                          .caster = &caster,
+                          .lines = options.correction_lines,
+                          .seed = options.seed};
   CorrectionCost cost;
   const RowScales rows = correction == Correction::patch_sources
                              ? patch_source_scales(s.hierarchy, s.links, by_receiver, by_source)
@@ -36,7 +37,7 @@ void solve_links(const Scene& scene, const RayCaster& caster, Solution& s, const
   st.rays += cost.rays;
   st.correction_rays += cost.rays;
   if (correction != Correction::none) st.correction_seconds = seconds_since(t);
-  Gatherer gatherer(scene, s.hierarchy, s.links, by_receiver, rows);
+  Gatherer gatherer(scene, s.hierarchy, s.links, by_receiver, rows, s.clusters, s.cluster_links);
   const Iteration it = gatherer.solve(options.tolerance, options.max_iterations);
   st.solve_seconds += seconds_since(t);
   st.iterations += it.count;
@@ -53,7 +54,9 @@ void complete_stats(const Scene& scene, const RayCaster& caster, Solution& s, st
   SolveStats& st = s.stats;
   st.leaves = count_leaves(s.hierarchy);
   st.elements = static_cast<int>(s.hierarchy.elements.size());
-  st.links = static_cast<int>(s.links.size());
+  st.clusters = static_cast<int>(s.clusters.clusters.size());
+  st.cluster_links = static_cast<int>(s.cluster_links.size());
+  st.links = static_cast<int>(s.links.size()) + st.cluster_links;
   st.rays = caster.rays_cast() - rays_before;
   compute_fields(scene, s, eps);
 }
@@ -72,17 +75,33 @@ std::optional<Solution> solve_link_hr(const Scene& scene, const RayCaster& caste
   st.eps = eps;
   st.leaf_budget = options.max_leaves;
 
+  const bool clustering = options.clustering && options.oracle != "uniform";
   if (options.oracle == "uniform") {
     s.links = refiner.uniform_links(s.hierarchy, options.target_elements > 0 ? options.target_elements : 1000);
+  } else if (clustering) {
+    s.clusters = build_cluster_tree(scene);
+    if (!s.clusters.clusters.empty())
+      s.cluster_links = {refiner.make_cluster_link(s.hierarchy, s.clusters, s.clusters.root(), s.clusters.root())};
   } else {
     s.links = refiner.initial_links(s.hierarchy);
   }
   for (int pass = 1; pass <= options.max_passes; ++pass) {
     const auto t = Clock::now();
-    const int refined = refiner.oracle() ? refiner.refine(s.hierarchy, s.links, eps, leaf_limit) : 0;
-    if (refined < 0) return std::nullopt;
+    int refined = 0;
+    if (clustering && (pass == 1 || refiner.oracle())) {
+      pull_cluster_radiosity(s.clusters, s.hierarchy);
+      const int split = refiner.refine_clusters(s.hierarchy, s.clusters, s.cluster_links, s.links, eps, leaf_limit);
+      if (split < 0) return std::nullopt;
+      refined += split;
+    }
+    if (refiner.oracle()) {
+      const int split = refiner.refine(s.hierarchy, s.links, eps, leaf_limit);
+      if (split < 0) return std::nullopt;
+      refined += split;
+    }
     if (pass > 1 && refined == 0) break;
     refiner.complete_transport(s.hierarchy, s.links);
+    refiner.complete_cluster_transport(s.hierarchy, s.clusters, s.cluster_links);
     st.refine_seconds += seconds_since(t);
     st.passes = pass;
     if (progress)
@@ -105,8 +124,7 @@ void correct_rows_and_solve(const Scene& scene, const RayCaster& caster, Solutio
   if (progress) progress("correcting rows and solving again");
   // The uniform baseline's receivers are leaves, its sources whole patches: its rows need no
   // correction, and its sending one has a shortcut (the full one would cost leaves x links).
-  solve_links(scene, caster, s, options,
-              options.oracle == "uniform" ? Correction::patch_sources : Correction::full);
+  solve_links(scene, caster, s, options, options.oracle == "uniform" ? Correction::patch_sources : Correction::full);
 }
 
 std::uint64_t count_initial_links(const Scene& scene) {
@@ -121,10 +139,25 @@ std::uint64_t count_initial_links(const Scene& scene) {
 double largest_initial_oracle(const Scene& scene, const RayCaster& caster, const SolveOptions& options) {
   Refiner refiner(scene, caster, options);
   Hierarchy h = make_hierarchy(scene);
+  std::vector<Link> links, cluster_links;
+  ClusterTree clusters;
+  if (options.clustering) {
+    // The links that the root's link with itself is split into before any oracle is asked.
+    clusters = build_cluster_tree(scene);
+    pull_cluster_radiosity(clusters, h);
+    if (!clusters.clusters.empty())
+      cluster_links = {refiner.make_cluster_link(h, clusters, clusters.root(), clusters.root())};
+    refiner.refine_clusters(h, clusters, cluster_links, links, std::numeric_limits<double>::infinity());
+  } else {
+    links = refiner.initial_links(h);
+  }
   double largest = 0;
-  for (const Link& l : refiner.initial_links(h))
+  for (const Link& l : links)
     largest = std::max(
         largest, l.oracle_factor * max_channel(refiner.reflectance(h, l.receiver) * h.elements[l.source].radiosity));
+  for (const Link& l : cluster_links)
+    largest = std::max(largest, l.oracle_factor * max_channel(refiner.reflectance(h, clusters, l.receiver) *
+                                                              node_radiosity(clusters, h, l.source)));
   return largest;
 }
 

@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <numeric>
 
+#include "solver/information.h"
 #include "solver/parallel.h"
 #include "solver/ray_caster.h"
 
@@ -30,7 +32,7 @@ Link Refiner::make_link(const Hierarchy& h, int receiver, int source) const {
   LinkSamples samples;
   if (sampling.points > 0)
     samples = sample_link(r, receiver, s, source, sampling.points, sampling.lines_per_point, options_.seed, caster_);
-  link.oracle_factor = oracle_->geometric_factor({r, s, total_area_, samples});
+  link.oracle_factor = oracle_->geometric_factor(element_oracle_input(r, s, total_area_, samples));
   if (sampling.points > 0)
     set_transport(link, samples, r, s, total_area_, options_.form_factor, options_.quadrature_tolerance);
   return link;
@@ -65,6 +67,125 @@ std::vector<Link> Refiner::initial_links(const Hierarchy& h) const {
   std::vector<Link> links(pairs.size());
   parallel_for_index(pairs.size(), [&](size_t k) { links[k] = make_link(h, pairs[k].first, pairs[k].second); });
   return links;
+}
+
+Link Refiner::make_cluster_link(const Hierarchy& h, const ClusterTree& t, int receiver, int source) const {
+  Link link;
+  link.receiver = receiver;
+  link.source = source;
+  if (receiver == source || !oracle_) return link;
+  // Every oracle needs lines here, as no closed form stands for a cluster: its own sampling, or
+  // the transport lines where it casts none.
+  const OracleSampling asked = oracle_->sampling();
+  const OracleSampling sampling = asked.points > 0 ? asked : OracleSampling{options_.transport_samples, 1};
+  const LinkSamples samples =
+      sample_nodes(t, h, receiver, source, sampling.points, sampling.lines_per_point, options_.seed, caster_);
+  link.oracle_factor = oracle_->geometric_factor({.receiver_area = node_area(t, h, receiver),
+                                                  .source_area = node_area(t, h, source),
+                                                  .total_area = total_area_,
+                                                  .cheap_form_factor = samples.unoccluded,
+                                                  .samples = samples});
+  return link;
+}
+
+void Refiner::complete_cluster_transport(const Hierarchy& h, const ClusterTree& t, std::vector<Link>& links) const {
+  parallel_for_index(links.size(), [&](size_t k) {
+    Link& l = links[k];
+    if (l.has_transport) return;
+    // More lines than the oracles take: no per-leaf correction follows, so a link's noise
+    // moves the power it carries.
+    const ClusterTransport transport =
+        cluster_transport(t, h, l.receiver, l.source, options_.cluster_samples, options_.seed, caster_);
+    const double receiver_area = node_area(t, h, l.receiver), source_area = node_area(t, h, l.source);
+    l.form_factor = transport.form_factor;
+    l.visibility = transport.visibility;
+    const LinkInformation info =
+        link_information(l.form_factor, transport.kernel, receiver_area, source_area, total_area_);
+    l.entropy = info.entropy;
+    l.mutual_information = info.mutual_information;
+    l.continuous_mi = info.continuous_mi;
+    l.delta = info.delta;
+    l.has_transport = true;
+  });
+}
+
+int Refiner::refine_clusters(Hierarchy& h, const ClusterTree& t, std::vector<Link>& cluster_links,
+                             std::vector<Link>& links, double eps, int leaf_limit) const {
+  int refined = 0, leaves = count_leaves(h);
+  std::vector<int> active(cluster_links.size());
+  std::iota(active.begin(), active.end(), 0);
+  // Neither is a node: nodes are elements (>= 0) or clusters (< 0, cluster.h).
+  constexpr int kept = std::numeric_limits<int>::max(), replaced = kept;
+  while (!active.empty()) {
+    std::vector<int> split_of(active.size(), kept);
+    parallel_for_index(active.size(), [&](size_t a) {
+      Link& l = cluster_links[active[a]];
+      l.oracle = l.oracle_factor * max_channel(reflectance(h, t, l.receiver) * node_radiosity(t, h, l.source));
+      const double r = node_radius(t, h, l.receiver), s = node_radius(t, h, l.source);
+      if (!well_separated(t, h, l.receiver, l.source)) {
+        // The larger cluster: splitting an element would refine where no oracle asked.
+        split_of[a] = !is_cluster(l.source) || (is_cluster(l.receiver) && r >= s) ? l.receiver : l.source;
+      } else if (l.oracle >= eps) {
+        // The larger end, as for elements; an element only if it may be split.
+        const int larger = r >= s ? l.receiver : l.source, smaller = r >= s ? l.source : l.receiver;
+        for (int end : {larger, smaller})
+          if (is_cluster(end) || splittable(h.elements[end])) {
+            split_of[a] = end;
+            break;
+          }
+      }
+    });
+    // The children pairs of each split link, serially, so that ids do not depend on threads.
+    std::vector<std::pair<int, int>> cluster_pairs, element_pairs;
+    for (size_t a = 0; a < active.size(); ++a) {
+      const int end = split_of[a];
+      if (end == kept) continue;
+      std::vector<int> children;
+      if (is_cluster(end)) {
+        const auto& c = t.clusters[cluster_index(end)].children;
+        children.assign(c.begin(), c.end());
+      } else {
+        if (h.elements[end].is_leaf()) {
+          if (options_.max_leaves > 0 && leaves + 3 > options_.max_leaves) continue;
+          leaves += 3;
+          if (leaf_limit > 0 && leaves > leaf_limit) return -1;
+        }
+        const int first = split(h, end);
+        for (int c = first; c < first + 4; ++c) children.push_back(c);
+      }
+      ++refined;
+      Link& l = cluster_links[active[a]];
+      std::vector<std::pair<int, int>> pairs;
+      if (l.receiver == l.source) {
+        for (int r : children)
+          for (int s : children)
+            if (r != s || is_cluster(r)) pairs.emplace_back(r, s);
+      } else {
+        for (int c : children) pairs.push_back(end == l.receiver ? std::pair{c, l.source} : std::pair{l.receiver, c});
+      }
+      for (auto [r, s] : pairs) {
+        if (is_cluster(r) || is_cluster(s)) {
+          if (nodes_can_interact(t, h, r, s)) cluster_pairs.emplace_back(r, s);
+        } else if (can_interact(h.elements[r].surface, h.elements[s].surface)) {
+          element_pairs.emplace_back(r, s);
+        }
+      }
+      l.receiver = l.source = replaced;
+    }
+    std::erase_if(cluster_links, [&](const Link& l) { return l.receiver == replaced; });
+    const size_t first_cluster_link = cluster_links.size(), first_link = links.size();
+    cluster_links.resize(first_cluster_link + cluster_pairs.size());
+    links.resize(first_link + element_pairs.size());
+    parallel_for_index(cluster_pairs.size(), [&](size_t k) {
+      cluster_links[first_cluster_link + k] = make_cluster_link(h, t, cluster_pairs[k].first, cluster_pairs[k].second);
+    });
+    parallel_for_index(element_pairs.size(), [&](size_t k) {
+      links[first_link + k] = make_link(h, element_pairs[k].first, element_pairs[k].second);
+    });
+    active.resize(cluster_pairs.size());
+    std::iota(active.begin(), active.end(), static_cast<int>(first_cluster_link));
+  }
+  return refined;
 }
 
 int Refiner::refine(Hierarchy& h, std::vector<Link>& links, double eps, int leaf_limit) const {

@@ -20,7 +20,7 @@ class InformationSmoothness final : public Oracle {
   OracleSampling sampling() const override { return {lines_, 1}; }
   double geometric_factor(const OracleInput& in) const override {
     const SampleRange f = sample_range(in.samples.kernel);
-    const double aj = in.source.area, weight = -in.receiver.area / in.total_area;
+    const double aj = in.source_area, weight = -in.receiver_area / in.total_area;
     const double h = weight * x_log_x(aj * f.mean);
     const double h_min = weight * x_log_x(aj * f.min), h_max = weight * x_log_x(aj * f.max);
     return std::max(std::fabs(h - h_min), std::fabs(h - h_max));

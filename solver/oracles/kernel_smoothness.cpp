@@ -18,7 +18,7 @@ class KernelSmoothness final : public Oracle {
   OracleSampling sampling() const override { return {lines_, 1}; }
   double geometric_factor(const OracleInput& in) const override {
     const SampleRange f = sample_range(in.samples.kernel);
-    return std::max(f.mean - f.min, f.max - f.mean) * in.source.area;
+    return std::max(f.mean - f.min, f.max - f.mean) * in.source_area;
   }
 
  private:

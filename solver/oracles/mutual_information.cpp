@@ -16,7 +16,7 @@ class MutualInformation final : public Oracle {
   std::string_view name() const override { return "mi"; }
   OracleSampling sampling() const override { return {lines_, 1}; }
   double geometric_factor(const OracleInput& in) const override {
-    return link_information(0, in.samples.kernel, in.receiver.area, in.source.area, in.total_area).delta;
+    return link_information(0, in.samples.kernel, in.receiver_area, in.source_area, in.total_area).delta;
   }
 
  private:

@@ -15,8 +15,8 @@ class TransportedInformation final : public Oracle {
   std::string_view name() const override { return "ti"; }
   OracleSampling sampling() const override { return {}; }
   double geometric_factor(const OracleInput& in) const override {
-    const double f = std::min(1.0, cheap_form_factor(in.receiver, in.source));
-    return -in.receiver.area / in.total_area * x_log_x(f);
+    const double f = std::min(1.0, in.cheap_form_factor);
+    return -in.receiver_area / in.total_area * x_log_x(f);
   }
 };
 }  // namespace

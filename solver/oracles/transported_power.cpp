@@ -13,7 +13,7 @@ class TransportedPower final : public Oracle {
   std::string_view name() const override { return "tp"; }
   OracleSampling sampling() const override { return {}; }
   double geometric_factor(const OracleInput& in) const override {
-    return in.receiver.area * cheap_form_factor(in.receiver, in.source);
+    return in.receiver_area * in.cheap_form_factor;
   }
 };
 }  // namespace

@@ -1,0 +1,291 @@
+#include "solver/cluster.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "solver/form_factor.h"
+#include "solver/random.h"
+#include "solver/ray_caster.h"
+
+namespace hrad {
+
+namespace {
+
+Box polygon_bounds(const Polygon& p) {
+  Box b;
+  for (const Vec3& v : p.vertices()) b.extend(v);
+  return b;
+}
+
+void extend(Box& b, const Box& other) {
+  b.extend(other.lower);
+  b.extend(other.upper);
+}
+
+double axis(const Vec3& v, int k) { return k == 0 ? v.x : k == 1 ? v.y : v.z; }
+
+// Builds the cluster over order[first .. first + count) (count >= 2) and returns its index.
+int build(const Scene& scene, ClusterTree& t, int first, int count, int parent, int level) {
+  const int index = static_cast<int>(t.clusters.size());
+  t.clusters.emplace_back();
+  Box centroids;
+  for (int k = first; k < first + count; ++k) centroids.extend(scene.patches[t.order[k]].centroid);
+  const Vec3 extent = centroids.upper - centroids.lower;
+  const int longest = extent.x >= extent.y && extent.x >= extent.z ? 0 : extent.y >= extent.z ? 1 : 2;
+  const int half = count / 2;
+  auto begin = t.order.begin() + first;
+  std::nth_element(begin, begin + half, begin + count, [&](int a, int b) {
+    const double ca = axis(scene.patches[a].centroid, longest), cb = axis(scene.patches[b].centroid, longest);
+    return ca != cb ? ca < cb : a < b;  // ties by index, so the tree does not depend on the library
+  });
+  std::array<int, 2> children{};
+  const std::array<std::pair<int, int>, 2> halves{{{first, half}, {first + half, count - half}}};
+  for (int c = 0; c < 2; ++c) {
+    const auto [from, n] = halves[c];
+    if (n == 1) {
+      children[c] = t.order[from];
+      t.parent[t.order[from]] = index;
+    } else {
+      children[c] = cluster_node(build(scene, t, from, n, index, level + 1));
+    }
+  }
+  Cluster& cl = t.clusters[index];
+  cl.parent = parent;
+  cl.children = children;
+  cl.first = first;
+  cl.count = count;
+  cl.level = level;
+  for (int k = first; k < first + count; ++k) {
+    const Patch& p = scene.patches[t.order[k]];
+    extend(cl.bounds, polygon_bounds(p.shape));
+    cl.area += p.area;
+    const Rgb& rho = scene.material(p).reflectance;
+    cl.reflectance = {std::max(cl.reflectance.r, rho.r), std::max(cl.reflectance.g, rho.g),
+                      std::max(cl.reflectance.b, rho.b)};
+  }
+  cl.radius = cl.bounds.diagonal() / 2;
+  return index;
+}
+
+// A point of a node, area-uniform over its patches for (u, v) uniform in the unit square.
+struct NodePoint {
+  Vec3 x, normal;
+  int patch = -1;
+};
+
+class NodeSampler {
+ public:
+  NodeSampler(const ClusterTree& t, const Hierarchy& h, int node) : t_(t), h_(h) {
+    if (is_cluster(node)) {
+      const Cluster& c = t.clusters[cluster_index(node)];
+      first_ = c.first, count_ = c.count;
+    } else {
+      element_ = node;
+    }
+  }
+
+  NodePoint at(double u, double v) const {
+    int element = element_;
+    if (element < 0) {
+      // u picks the patch by area, then places within it, so stratified u stays stratified.
+      const double from = t_.area_before[first_], to = t_.area_before[first_ + count_];
+      const double target = from + u * (to - from);
+      const auto begin = t_.area_before.begin() + first_ + 1, end = t_.area_before.begin() + first_ + count_;
+      const int k = static_cast<int>(std::upper_bound(begin, end, target) - t_.area_before.begin()) - 1;
+      const double below = t_.area_before[k], width = t_.area_before[k + 1] - below;
+      u = width > 0 ? std::clamp((target - below) / width, 0.0, 1.0) : 0.5;
+      element = t_.order[k];
+    }
+    const Surface& s = h_.elements[element].surface;
+    return {sample_point(s.shape, u, v), s.normal, s.patch};
+  }
+
+ private:
+  const ClusterTree& t_;
+  const Hierarchy& h_;
+  int element_ = -1, first_ = 0, count_ = 0;
+};
+
+}  // namespace
+
+ClusterTree build_cluster_tree(const Scene& scene) {
+  ClusterTree t;
+  const int n = static_cast<int>(scene.patches.size());
+  t.parent.assign(n, -1);
+  t.order.resize(n);
+  std::iota(t.order.begin(), t.order.end(), 0);
+  if (n >= 2) {
+    t.clusters.reserve(n - 1);
+    build(scene, t, 0, n, -1, 0);
+  }
+  t.area_before.assign(n + 1, 0);
+  for (int k = 0; k < n; ++k) t.area_before[k + 1] = t.area_before[k] + scene.patches[t.order[k]].area;
+  return t;
+}
+
+double node_area(const ClusterTree& t, const Hierarchy& h, int node) {
+  return is_cluster(node) ? t.clusters[cluster_index(node)].area : h.elements[node].surface.area;
+}
+
+Box node_bounds(const ClusterTree& t, const Hierarchy& h, int node) {
+  return is_cluster(node) ? t.clusters[cluster_index(node)].bounds : polygon_bounds(h.elements[node].surface.shape);
+}
+
+double node_radius(const ClusterTree& t, const Hierarchy& h, int node) {
+  return is_cluster(node) ? t.clusters[cluster_index(node)].radius : node_bounds(t, h, node).diagonal() / 2;
+}
+
+const Rgb& node_radiosity(const ClusterTree& t, const Hierarchy& h, int node) {
+  return is_cluster(node) ? t.clusters[cluster_index(node)].radiosity : h.elements[node].radiosity;
+}
+
+bool well_separated(const ClusterTree& t, const Hierarchy& h, int receiver, int source) {
+  if (receiver == source) return false;
+  const Box a = node_bounds(t, h, receiver), b = node_bounds(t, h, source);
+  double gap2 = 0;
+  for (int k = 0; k < 3; ++k) {
+    const double g = std::max({0.0, axis(b.lower, k) - axis(a.upper, k), axis(a.lower, k) - axis(b.upper, k)});
+    gap2 += g * g;
+  }
+  double r = 0;
+  for (int node : {receiver, source})
+    if (is_cluster(node)) r = std::max(r, t.clusters[cluster_index(node)].radius);
+  return gap2 >= r * r;
+}
+
+bool nodes_can_interact(const ClusterTree& t, const Hierarchy& h, int receiver, int source) {
+  auto in_front = [&](int patch_node, int other) {
+    if (is_cluster(patch_node)) return true;
+    const Surface& s = h.elements[patch_node].surface;
+    const Box b = node_bounds(t, h, other);
+    for (int corner = 0; corner < 8; ++corner) {
+      const Vec3 c{corner & 1 ? b.upper.x : b.lower.x, corner & 2 ? b.upper.y : b.lower.y,
+                   corner & 4 ? b.upper.z : b.lower.z};
+      if (dot(c - s.centroid, s.normal) > 0) return true;
+    }
+    return false;
+  };
+  return in_front(receiver, source) && in_front(source, receiver);
+}
+
+LinkSamples sample_nodes(const ClusterTree& t, const Hierarchy& h, int receiver, int source, int points,
+                         int lines_per_point, std::uint64_t seed, const RayCaster& caster) {
+  LinkSamples s;
+  s.points = points;
+  s.lines_per_point = lines_per_point;
+  const int n = points * lines_per_point;
+  s.kernel.assign(n, 0);
+  s.point_to_source.assign(points, 0);
+  // Cluster nodes are negative: offset them into keys of their own, apart from elements'.
+  const auto key = [](int node) { return static_cast<std::uint64_t>(static_cast<std::int64_t>(node) + (1LL << 40)); };
+  RandomStream rng(stream_key(seed, key(receiver), key(source), 2));
+  const NodeSampler on_receiver(t, h, receiver), on_source(t, h, source);
+  const auto receiver_uv = latin_hypercube(points, rng);
+  const auto source_uv = latin_hypercube(n, rng);
+  std::vector<Segment> segments;
+  std::vector<int> line_of_segment;
+  double unoccluded = 0;
+  for (int p = 0; p < points; ++p) {
+    const NodePoint x = on_receiver.at(receiver_uv[p].first, receiver_uv[p].second);
+    for (int l = 0; l < lines_per_point; ++l) {
+      const int line = p * lines_per_point + l;
+      const NodePoint y = on_source.at(source_uv[line].first, source_uv[line].second);
+      const double f = point_kernel(x.x, x.normal, y.x, y.normal);
+      if (f == 0) continue;
+      unoccluded += f;
+      s.kernel[line] = f;
+      segments.push_back({x.x, y.x, x.patch, y.patch});
+      line_of_segment.push_back(line);
+    }
+  }
+  std::vector<std::uint8_t> blocked(segments.size());
+  caster.occluded(segments, blocked);
+  s.rays = static_cast<int>(segments.size());
+  for (size_t k = 0; k < segments.size(); ++k)
+    if (blocked[k]) s.kernel[line_of_segment[k]] = 0;
+  double visible = 0;
+  for (double f : s.kernel) visible += f;
+  s.visibility = unoccluded > 0 ? visible / unoccluded : 1;
+  const double source_area = node_area(t, h, source);
+  s.unoccluded = n > 0 ? source_area * unoccluded / n : 0;
+  for (int p = 0; p < points; ++p) {
+    double sum = 0;
+    for (int l = 0; l < lines_per_point; ++l) sum += s.kernel[p * lines_per_point + l];
+    s.point_to_source[p] = source_area * sum / lines_per_point;
+  }
+  return s;
+}
+
+ClusterTransport cluster_transport(const ClusterTree& t, const Hierarchy& h, int receiver, int source, int points,
+                                   std::uint64_t seed, const RayCaster& caster) {
+  ClusterTransport result;
+  if (is_cluster(receiver) && is_cluster(source)) {
+    const LinkSamples s = sample_nodes(t, h, receiver, source, points, 1, seed, caster);
+    result.form_factor = s.unoccluded * s.visibility;
+    result.visibility = s.visibility;
+    result.kernel = s.kernel;
+    result.rays = s.rays;
+    return result;
+  }
+  // Points on the cluster end, the element's polygon integrated exactly from each.
+  const bool element_receives = !is_cluster(receiver);
+  const int cluster = element_receives ? source : receiver, element = element_receives ? receiver : source;
+  const Surface& e = h.elements[element].surface;
+  RandomStream rng(stream_key(seed, static_cast<std::uint64_t>(cluster_index(cluster)), element, 3));
+  const NodeSampler on_cluster(t, h, cluster), on_element(t, h, element);
+  const auto cluster_uv = latin_hypercube(points, rng), element_uv = latin_hypercube(points, rng);
+  std::vector<Segment> segments;
+  std::vector<double> inner;
+  for (int p = 0; p < points; ++p) {
+    const NodePoint x = on_cluster.at(cluster_uv[p].first, cluster_uv[p].second);
+    // One-sided: a point behind the element's plane exchanges nothing with it (point_to_polygon
+    // would count the polygon's back as its front).
+    if (dot(x.x - e.centroid, e.normal) <= 0) continue;
+    const double f = point_to_polygon(x.x, x.normal, e);
+    if (!(f > 0)) continue;
+    const NodePoint y = on_element.at(element_uv[p].first, element_uv[p].second);
+    const double k = point_kernel(x.x, x.normal, y.x, y.normal);
+    segments.push_back({x.x, y.x, x.patch, y.patch});
+    inner.push_back(f);
+    result.kernel.push_back(k);
+  }
+  std::vector<std::uint8_t> blocked(segments.size());
+  caster.occluded(segments, blocked);
+  result.rays = static_cast<int>(segments.size());
+  double all = 0, visible = 0;
+  for (size_t k = 0; k < segments.size(); ++k) {
+    all += inner[k];
+    if (blocked[k])
+      result.kernel[k] = 0;
+    else
+      visible += inner[k];
+  }
+  result.kernel.resize(points, 0);  // the points that see none of the element count as 0
+  result.visibility = all > 0 ? visible / all : 1;
+  const double from_cluster = points > 0 ? visible / points : 0;  // F(cluster, element)
+  result.form_factor = element_receives ? from_cluster * node_area(t, h, cluster) / e.area : from_cluster;
+  return result;
+}
+
+void pull_cluster_radiosity(ClusterTree& t, const Hierarchy& h) {
+  // Children are built after their parents: from the back, every child is done before its parent.
+  for (size_t c = t.clusters.size(); c-- > 0;) {
+    Cluster& cl = t.clusters[c];
+    Rgb power;
+    for (int child : cl.children) power += node_radiosity(t, h, child) * node_area(t, h, child);
+    cl.radiosity = cl.area > 0 ? power * (1 / cl.area) : Rgb{};
+  }
+}
+
+void push_to_patches(const ClusterTree& t, std::vector<Rgb>& per_patch) {
+  std::vector<Rgb> above(t.clusters.size());  // what a cluster and its ancestors gathered
+  for (size_t c = 0; c < t.clusters.size(); ++c) {
+    const Cluster& cl = t.clusters[c];
+    above[c] = cl.gathered + (cl.parent >= 0 ? above[cl.parent] : Rgb{});
+  }
+  for (size_t p = 0; p < per_patch.size(); ++p)
+    if (t.parent[p] >= 0) per_patch[p] += above[t.parent[p]];
+}
+
+}  // namespace hrad

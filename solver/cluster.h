@@ -1,0 +1,101 @@
+#pragma once
+// Volume clusters above the patches (Smits, Arvo and Greenberg 1994; Sillion 1995): a bounding
+// volume tree whose leaves are the patches, so that link HR can start from one link, the root
+// cluster with itself, and refine it down to where light is exchanged, instead of linking
+// every pair of patches.
+//
+// A cluster stands for its patches as a whole: its area is theirs, its radiosity their
+// area-weighted mean, and a link with a cluster end has the form factor of the patches it
+// stands for, area-averaged over the receiver's, F_RS = 1/A_R sum_{p in R} sum_{q in S} A_p F_pq,
+// estimated by lines between area-uniform points with each patch's own orientation (so it is
+// bounded by the orientations, not isotropic). What a cluster gathers reaches each of its
+// patches as the same irradiance, which conserves power exactly: A_R F_RS B_S arrives in all.
+//
+// Links with a cluster end are kept only between ends that are far apart for their sizes (see
+// well_separated): there the kernel is bounded and its lines estimate it well. Others are split
+// before any oracle is asked.
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "solver/hierarchy.h"
+#include "solver/link.h"
+
+namespace hrad {
+
+class RayCaster;
+
+// An end of a link with a cluster end: an element (>= 0) or a cluster (< 0).
+constexpr bool is_cluster(int node) { return node < 0; }
+constexpr int cluster_node(int cluster) { return ~cluster; }
+constexpr int cluster_index(int node) { return ~node; }
+
+struct Cluster {
+  Box bounds;                     // of its patches
+  double radius = 0;              // half the bounds' diagonal
+  double area = 0;                // of its patches
+  Rgb reflectance;                // the largest of its patches', per channel: the oracles' rho_i
+  Rgb radiosity;                  // the area-weighted mean of its patches'
+  Rgb gathered;                   // irradiance gathered along its own links, W/unit^2
+  int parent = -1;                // a cluster index; -1 for the root
+  std::array<int, 2> children{};  // nodes
+  int first = 0, count = 0;       // its patches: ClusterTree::order[first .. first + count)
+  int level = 0;                  // 0 for the root
+};
+
+struct ClusterTree {
+  std::vector<Cluster> clusters;    // clusters[0] is the root; empty for a scene of one patch
+  std::vector<int> order;           // the patches, each cluster's consecutive
+  std::vector<double> area_before;  // area_before[k]: the area of order[0 .. k)
+  std::vector<int> parent;          // per patch, the cluster that holds it directly; -1 if none
+
+  int root() const { return clusters.empty() ? 0 : cluster_node(0); }
+};
+
+// Median splits along the longest axis of the patches' centroids, down to single patches.
+ClusterTree build_cluster_tree(const Scene& scene);
+
+// The area, bounds and radius of a node.
+double node_area(const ClusterTree& t, const Hierarchy& h, int node);
+Box node_bounds(const ClusterTree& t, const Hierarchy& h, int node);
+double node_radius(const ClusterTree& t, const Hierarchy& h, int node);
+const Rgb& node_radiosity(const ClusterTree& t, const Hierarchy& h, int node);
+
+// Whether a link may join two nodes, one of them a cluster: apart by at least the radius of the
+// (larger) cluster, whose points' kernel to the other is then below 1 / (pi r^2). An element end
+// may be larger: then lines sample its part near the cluster poorly, and the oracle splits it.
+bool well_separated(const ClusterTree& t, const Hierarchy& h, int receiver, int source);
+
+// Whether any light can pass between the two nodes: false only where a patch end has the
+// other's whole bounds behind its plane.
+bool nodes_can_interact(const ClusterTree& t, const Hierarchy& h, int receiver, int source);
+
+// Lines between two nodes, at least one a cluster: `points` area-stratified points over the
+// receiver's patches, each joined to `lines_per_point` over the source's, their kernel with
+// each point's own normal (eq. 2). samples.unoccluded holds A_S times the mean kernel without
+// visibility.
+LinkSamples sample_nodes(const ClusterTree& t, const Hierarchy& h, int receiver, int source, int points,
+                         int lines_per_point, std::uint64_t seed, const RayCaster& caster);
+
+// F_RS of a link with a cluster end from `points` stratified points on a cluster end. Where the
+// other end is an element, each point's exact inner integral to it (point_to_polygon; by
+// reciprocity where the element receives) times the visibility of one line to it: bounded, where
+// point pairs next to a large element have a kernel that varies by orders of magnitude. Between
+// two clusters, the point pairs' mean kernel. samples.kernel holds the lines' visible kernels.
+struct ClusterTransport {
+  double form_factor = 0;
+  double visibility = 1;
+  std::vector<double> kernel;
+  int rays = 0;
+};
+ClusterTransport cluster_transport(const ClusterTree& t, const Hierarchy& h, int receiver, int source, int points,
+                                   std::uint64_t seed, const RayCaster& caster);
+
+// Pulls radiosity up from the patches: each cluster's is the area-weighted mean of its patches'.
+void pull_cluster_radiosity(ClusterTree& t, const Hierarchy& h);
+
+// Adds to each patch's irradiance what its cluster ancestors gathered, which reaches it whole.
+void push_to_patches(const ClusterTree& t, std::vector<Rgb>& per_patch);
+
+}  // namespace hrad

@@ -1,0 +1,227 @@
+// Clustering (solver/cluster.h): the tree, the form factor of a link with a cluster end against
+// the patches it stands for, and link HR through clusters against link HR from all pairs.
+
+#include "solver/cluster.h"
+
+#include <gtest/gtest.h>
+#include <vtkCellData.h>
+#include <vtkDataArray.h>
+#include <vtkUnstructuredGrid.h>
+
+#include <cmath>
+#include <cstdio>
+#include <numeric>
+
+#include "io/scene_reader.h"
+#include "io/solution_writer.h"
+#include "solver/form_factor.h"
+#include "solver/ray_caster.h"
+#include "solver/solver.h"
+#include "tests/support.h"
+
+namespace hrad {
+namespace {
+
+using test::rectangle;
+
+TEST(Clusters, EveryPatchIsHeldOnceAndEveryClusterBoundsItsPatches) {
+  const Scene scene = test::cornell_box();
+  const ClusterTree t = build_cluster_tree(scene);
+  const int n = static_cast<int>(scene.patches.size());
+  ASSERT_EQ(static_cast<int>(t.clusters.size()), n - 1);  // a binary tree down to single patches
+  std::vector<int> held(n, 0);
+  for (int p : t.order) ++held[p];
+  for (int p = 0; p < n; ++p) EXPECT_EQ(held[p], 1) << p;
+  EXPECT_NEAR(t.clusters[0].area, scene.total_area, 1e-9 * scene.total_area);
+  for (size_t c = 0; c < t.clusters.size(); ++c) {
+    const Cluster& cl = t.clusters[c];
+    int count = 0;
+    double area = 0;
+    for (int child : cl.children) {
+      if (is_cluster(child)) {
+        const Cluster& sub = t.clusters[cluster_index(child)];
+        EXPECT_EQ(sub.parent, static_cast<int>(c));
+        count += sub.count, area += sub.area;
+      } else {
+        EXPECT_EQ(t.parent[child], static_cast<int>(c));
+        count += 1, area += scene.patches[child].area;
+      }
+    }
+    EXPECT_EQ(count, cl.count);
+    EXPECT_NEAR(area, cl.area, 1e-9 * cl.area);
+    for (int k = cl.first; k < cl.first + cl.count; ++k)
+      for (const Vec3& v : scene.patches[t.order[k]].shape.vertices()) {
+        EXPECT_GE(v.x, cl.bounds.lower.x);
+        EXPECT_LE(v.x, cl.bounds.upper.x);
+        EXPECT_GE(v.y, cl.bounds.lower.y);
+        EXPECT_LE(v.y, cl.bounds.upper.y);
+        EXPECT_GE(v.z, cl.bounds.lower.z);
+        EXPECT_LE(v.z, cl.bounds.upper.z);
+      }
+  }
+}
+
+// Two groups of three patches a unit apart, nothing between them: the first split of the tree
+// separates them.
+Scene two_groups() {
+  const Rgb grey{0.5, 0.5, 0.5};
+  Polygon tilted = make_quad({0.1, 0.6, 0.2}, {0.4, 0.6, 0.1}, {0.4, 0.9, 0.3}, {0.1, 0.9, 0.4});
+  return test::make_scene({{rectangle(2, 0, 0, 0.5, 0, 0.5), grey, {}},
+                           {rectangle(2, 0, 0.5, 0.8, 0, 0.3), grey, {}},
+                           {tilted, grey, {}},
+                           {rectangle(2, 1.5, 0, 0.4, 0, 0.4, true), grey, {}},
+                           {rectangle(2, 1.5, 0.4, 0.8, 0.2, 0.6, true), grey, {}},
+                           {rectangle(0, 0.8, 0, 0.6, 1.1, 1.5, true), grey, {}}});
+}
+
+TEST(Clusters, ALinksFormFactorIsThatOfThePatchesItStandsFor) {
+  // F_RS = 1/A_R sum_{p in R} sum_{q in S} A_p F_pq, F_pq integrated to 1e-6 (nothing blocks).
+  const Scene scene = two_groups();
+  RayCaster caster(scene);
+  const ClusterTree t = build_cluster_tree(scene);
+  Hierarchy h = make_hierarchy(scene);
+  const auto [low, high] = t.clusters[0].children;
+  ASSERT_TRUE(is_cluster(low) && is_cluster(high));
+  for (auto [r, s] : {std::pair{low, high}, std::pair{high, low}}) {
+    const Cluster &R = t.clusters[cluster_index(r)], &S = t.clusters[cluster_index(s)];
+    ASSERT_EQ(R.count, 3);
+    ASSERT_TRUE(well_separated(t, h, r, s));
+    double exact = 0;
+    for (int i = R.first; i < R.first + R.count; ++i)
+      for (int j = S.first; j < S.first + S.count; ++j) {
+        const Patch &p = scene.patches[t.order[i]], &q = scene.patches[t.order[j]];
+        exact += p.area * unoccluded_form_factor(p, q, 1e-6, 9).value / R.area;
+      }
+    const int lines = 40000;
+    const LinkSamples samples = sample_nodes(t, h, r, s, lines, 1, 3, caster);
+    double sum = 0, sum2 = 0;
+    for (double k : samples.kernel) sum += k, sum2 += k * k;
+    const double mean = sum / lines, se = S.area * std::sqrt((sum2 / lines - mean * mean) / lines);
+    const double estimate = samples.unoccluded * samples.visibility;
+    std::printf("measured: F_RS %.5f against %.5f (standard error %.5f)\n", estimate, exact, se);
+    EXPECT_GT(samples.visibility, 0.999);
+    EXPECT_NEAR(estimate, exact, 4 * se);
+    EXPECT_LT(se, 0.01 * exact);  // so that the comparison above means something
+  }
+}
+
+TEST(Clusters, LinkHrThroughClustersMatchesLinkHrFromAllPairs) {
+  // The Cornell box, TP at 2,000 leaves: the same mesh size, and patch by patch the same power
+  // to within what links with a cluster end lose by not being corrected per leaf (rows.h):
+  // measured 2.7% at most (a block's face), the others within 1%.
+  const Scene scene = test::cornell_box();
+  RayCaster caster(scene);
+  SolveOptions o;
+  o.oracle = "tp";
+  o.target_elements = 2000;
+  o.clustering = true;
+  const Solution with = solve(scene, caster, o);
+  o.clustering = false;
+  const Solution without = solve(scene, caster, o);
+  EXPECT_GT(with.stats.clusters, 0);
+  EXPECT_EQ(without.stats.clusters, 0);
+  // Power per patch: sum of the leaves' A B.
+  auto per_patch = [&](const Solution& s) {
+    std::vector<double> power(scene.patches.size(), 0);
+    for (const Element& el : s.hierarchy.elements)
+      if (el.is_leaf()) power[el.surface.patch] += el.radiosity.g * el.surface.area;
+    return power;
+  };
+  const auto a = per_patch(with), b = per_patch(without);
+  double worst = 0;
+  for (size_t p = 0; p < a.size(); ++p) worst = std::max(worst, std::fabs(a[p] / b[p] - 1));
+  std::printf("measured: %d and %d leaves; %d links with a cluster end; patches' power within %.3f%%\n",
+              with.stats.leaves, without.stats.leaves, with.stats.cluster_links, 100 * worst);
+  EXPECT_LT(worst, 0.04);
+}
+
+TEST(Clusters, TheClosedCornellBoxThroughClustersAbsorbsWhatItEmits) {
+  // Links with a cluster end are not corrected, so their noise may create power as well as lose
+  // it: within 1% either way (the target). Measured 0.27% lost.
+  Scene scene = read_scene("cornell_box_closed");
+  RayCaster caster(scene);
+  SolveOptions o;
+  o.oracle = "tp";
+  o.target_elements = 2000;
+  o.clustering = true;
+  const Solution s = solve(scene, caster, o);
+  const double lost = 1 - s.stats.absorbed.g / s.stats.emitted.g;
+  std::printf("measured: %d links with a cluster end; %.2f%% of the power lost\n", s.stats.cluster_links, 100 * lost);
+  EXPECT_GT(s.stats.cluster_links, 0);
+  EXPECT_LT(std::fabs(lost), 0.01);
+}
+
+// A closed room with a 6 x 6 grid of small boxes on its floor: 186 patches, of which the
+// boxes' faces, far from most others, are what clusters stand for.
+Scene furnished_room() {
+  std::vector<test::TestFace> faces;
+  const Rgb grey{0.5, 0.5, 0.5};
+  for (const Polygon& wall : test::cube_faces(1)) faces.push_back({wall, grey, {}});
+  faces.push_back({rectangle(1, 0.999, 0.4, 0.6, 0.4, 0.6, true), {}, {20, 20, 20}});
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 6; ++j) {
+      const double x = 0.1 + 0.14 * i, z = 0.1 + 0.14 * j, w = 0.06, top = 0.08;
+      faces.push_back({rectangle(1, top, z, z + w, x, x + w), grey, {}});  // y = top, facing up
+      faces.push_back({rectangle(0, x, 0, top, z, z + w, true), grey, {}});
+      faces.push_back({rectangle(0, x + w, 0, top, z, z + w), grey, {}});
+      faces.push_back({rectangle(2, z, x, x + w, 0, top, true), grey, {}});
+      faces.push_back({rectangle(2, z + w, x, x + w, 0, top), grey, {}});
+    }
+  return test::make_scene(faces, true);
+}
+
+TEST(Clusters, AFurnishedRoomNeedsFarFewerLinksThanAllPairs) {
+  const Scene scene = furnished_room();
+  RayCaster caster(scene);
+  SolveOptions o;
+  o.oracle = "tp";
+  o.target_elements = 1500;
+  o.clustering = true;
+  const Solution with = solve(scene, caster, o);
+  o.clustering = false;
+  const Solution without = solve(scene, caster, o);
+  const double lost = 1 - with.stats.absorbed.g / with.stats.emitted.g;
+  std::printf("measured: %zu patches; %d links (%d with a cluster end) against %d from all pairs; %.2f%% lost\n",
+              scene.patches.size(), with.stats.links, with.stats.cluster_links, without.stats.links, 100 * lost);
+  EXPECT_GT(with.stats.cluster_links, 0);
+  EXPECT_LT(with.stats.links, without.stats.links);
+  EXPECT_LT(std::fabs(lost), 0.01);
+  const double total = (with.stats.absorbed.g + without.stats.absorbed.g) / 2;
+  EXPECT_NEAR(with.stats.absorbed.g / total, without.stats.absorbed.g / total, 0.005);
+}
+
+TEST(Clusters, TheOutputShowsClustersAndTheirLinks) {
+  const Scene scene = furnished_room();
+  RayCaster caster(scene);
+  SolveOptions o;
+  o.oracle = "tp";
+  o.target_elements = 600;
+  o.clustering = true;
+  const Solution s = solve(scene, caster, o);
+  const auto links = links_grid(s);
+  ASSERT_EQ(links->GetNumberOfCells(), s.stats.links);
+  vtkDataArray* receiver_cluster = links->GetCellData()->GetArray("receiver_cluster");
+  vtkDataArray* receiver_id = links->GetCellData()->GetArray("receiver_id");
+  ASSERT_NE(receiver_cluster, nullptr);
+  int from_clusters = 0;
+  for (size_t k = 0; k < s.cluster_links.size(); ++k) {
+    const vtkIdType c = static_cast<vtkIdType>(s.links.size() + k);
+    const Link& l = s.cluster_links[k];
+    EXPECT_EQ(receiver_cluster->GetComponent(c, 0), is_cluster(l.receiver) ? cluster_index(l.receiver) : -1);
+    EXPECT_EQ(receiver_id->GetComponent(c, 0), is_cluster(l.receiver) ? -1 : l.receiver);
+    from_clusters += is_cluster(l.receiver);
+  }
+  EXPECT_GT(from_clusters, 0);
+  const auto boxes = clusters_grid(s);
+  ASSERT_EQ(boxes->GetNumberOfCells(), s.stats.clusters);
+  vtkDataArray* patches = boxes->GetCellData()->GetArray("patches");
+  ASSERT_NE(patches, nullptr);
+  EXPECT_EQ(patches->GetComponent(0, 0), static_cast<double>(scene.patches.size()));  // the root holds all
+  double bounds[6];
+  boxes->GetCell(0)->GetBounds(bounds);
+  EXPECT_DOUBLE_EQ(bounds[0], s.clusters.clusters[0].bounds.lower.x);
+  EXPECT_DOUBLE_EQ(bounds[5], s.clusters.clusters[0].bounds.upper.z);
+}
+
+}  // namespace
+}  // namespace hrad
