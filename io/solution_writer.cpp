@@ -367,7 +367,7 @@ vtkSmartPointer<vtkUnstructuredGrid> links_grid(const Solution& s) {
   grid->Allocate(cells);
   for (vtkIdType c = 0; c < cells; ++c) {
     const bool with_cluster = c >= static_cast<vtkIdType>(s.links.size());
-    const Link& l = with_cluster ? s.cluster_links[c - s.links.size()] : s.links[c];
+    const Link& l = with_cluster ? s.cluster_links[c - s.links.size()].link : s.links[c];
     const vtkIdType ends[2] = {end_point(l.receiver), end_point(l.source)};
     grid->InsertNextCell(VTK_LINE, 2, ends);
     form_factor->SetValue(c, l.form_factor);
@@ -403,7 +403,7 @@ vtkSmartPointer<vtkUnstructuredGrid> clusters_grid(const Solution& s) {
   patches->SetName("patches");
   n_links->SetName("n_links");
   std::vector<int> gathering(clusters.size(), 0);
-  for (const Link& l : s.cluster_links)
+  for (const auto& [l, receiving, sending] : s.cluster_links)
     if (is_cluster(l.receiver)) ++gathering[cluster_index(l.receiver)];
   grid->Allocate(cells);
   for (vtkIdType c = 0; c < cells; ++c) {

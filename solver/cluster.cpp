@@ -107,6 +107,61 @@ class NodeSampler {
   int element_ = -1, first_ = 0, count_ = 0;
 };
 
+// Each patch of a cluster's share of what it exchanges with the other end: its area times its
+// inner integral to an element end, F(c_p, E) at its centroid, or for a cluster end its area
+// times cos / d^2 toward the cluster's centre; times the visible fraction of `lines` lines from
+// points of the patch to points of the other end, as a patch in another's shadow takes none of
+// the light (without, the Cornell box's short block had a face 20% too bright with MI). By
+// area where no patch faces the other end or none sees it.
+std::vector<PatchShare> orientation_shares(const ClusterTree& t, const Hierarchy& h, int cluster, int other, int lines,
+                                           std::uint64_t seed, const RayCaster& caster, int& rays) {
+  const Cluster& c = t.clusters[cluster_index(cluster)];
+  std::vector<PatchShare> shares(c.count);
+  const Box b = node_bounds(t, h, other);
+  const Vec3 centre = (b.lower + b.upper) * 0.5;
+  const NodeSampler on_other(t, h, other);
+  std::vector<Segment> segments;
+  std::vector<int> of_share;
+  for (int k = 0; k < c.count; ++k) {
+    const int patch = t.order[c.first + k];
+    const Surface& p = h.elements[patch].surface;
+    double w = 0;
+    if (!is_cluster(other)) {
+      const Surface& e = h.elements[other].surface;
+      if (dot(p.centroid - e.centroid, e.normal) > 0) w = p.area * point_to_polygon(p.centroid, p.normal, e);
+    } else {
+      const Vec3 d = centre - p.centroid;
+      const double d2 = dot(d, d);
+      if (d2 > 0) w = p.area * std::max(0.0, dot(d, p.normal)) / (d2 * std::sqrt(d2));
+    }
+    shares[k] = {patch, static_cast<float>(w)};
+    if (!(w > 0)) continue;
+    RandomStream rng(
+        stream_key(seed, static_cast<std::uint64_t>(patch), static_cast<std::uint64_t>(other) + (1ULL << 40), 5));
+    const auto from = latin_hypercube(lines, rng), to = latin_hypercube(lines, rng);
+    for (int l = 0; l < lines; ++l) {
+      const NodePoint y = on_other.at(to[l].first, to[l].second);
+      segments.push_back({sample_point(p.shape, from[l].first, from[l].second), y.x, patch, y.patch});
+      of_share.push_back(k);
+    }
+  }
+  std::vector<std::uint8_t> blocked(segments.size());
+  caster.occluded(segments, blocked);
+  rays += static_cast<int>(segments.size());
+  std::vector<int> visible(c.count, 0);
+  for (size_t k = 0; k < segments.size(); ++k) visible[of_share[k]] += !blocked[k];
+  double total = 0;
+  for (int k = 0; k < c.count; ++k) {
+    shares[k].share = static_cast<float>(shares[k].share * visible[k] / std::max(lines, 1));
+    total += shares[k].share;
+  }
+  for (PatchShare& s : shares)
+    s.share =
+        total > 0 ? static_cast<float>(s.share / total) : static_cast<float>(h.elements[s.patch].surface.area / c.area);
+  std::erase_if(shares, [](const PatchShare& s) { return s.share == 0; });
+  return shares;
+}
+
 }  // namespace
 
 ClusterTree build_cluster_tree(const Scene& scene) {
@@ -221,50 +276,77 @@ ClusterTransport cluster_transport(const ClusterTree& t, const Hierarchy& h, int
                                    std::uint64_t seed, const RayCaster& caster) {
   ClusterTransport result;
   if (is_cluster(receiver) && is_cluster(source)) {
-    const LinkSamples s = sample_nodes(t, h, receiver, source, points, 1, seed, caster);
-    result.form_factor = s.unoccluded * s.visibility;
-    result.visibility = s.visibility;
-    result.kernel = s.kernel;
-    result.rays = s.rays;
-    return result;
-  }
-  // Points on the cluster end, the element's polygon integrated exactly from each.
-  const bool element_receives = !is_cluster(receiver);
-  const int cluster = element_receives ? source : receiver, element = element_receives ? receiver : source;
-  const Surface& e = h.elements[element].surface;
-  RandomStream rng(stream_key(seed, static_cast<std::uint64_t>(cluster_index(cluster)), element, 3));
-  const NodeSampler on_cluster(t, h, cluster), on_element(t, h, element);
-  const auto cluster_uv = latin_hypercube(points, rng), element_uv = latin_hypercube(points, rng);
-  std::vector<Segment> segments;
-  std::vector<double> inner;
-  for (int p = 0; p < points; ++p) {
-    const NodePoint x = on_cluster.at(cluster_uv[p].first, cluster_uv[p].second);
-    // One-sided: a point behind the element's plane exchanges nothing with it (point_to_polygon
-    // would count the polygon's back as its front).
-    if (dot(x.x - e.centroid, e.normal) <= 0) continue;
-    const double f = point_to_polygon(x.x, x.normal, e);
-    if (!(f > 0)) continue;
-    const NodePoint y = on_element.at(element_uv[p].first, element_uv[p].second);
-    const double k = point_kernel(x.x, x.normal, y.x, y.normal);
-    segments.push_back({x.x, y.x, x.patch, y.patch});
-    inner.push_back(f);
-    result.kernel.push_back(k);
-  }
-  std::vector<std::uint8_t> blocked(segments.size());
-  caster.occluded(segments, blocked);
-  result.rays = static_cast<int>(segments.size());
-  double all = 0, visible = 0;
-  for (size_t k = 0; k < segments.size(); ++k) {
-    all += inner[k];
-    if (blocked[k])
-      result.kernel[k] = 0;
-    else
+    const auto key = [](int node) { return static_cast<std::uint64_t>(static_cast<std::int64_t>(node) + (1LL << 40)); };
+    RandomStream rng(stream_key(seed, key(receiver), key(source), 4));
+    const NodeSampler on_receiver(t, h, receiver), on_source(t, h, source);
+    const auto receiver_uv = latin_hypercube(points, rng), source_uv = latin_hypercube(points, rng);
+    std::vector<Segment> segments;
+    std::vector<NodePoint> x(points), y(points);
+    result.kernel.assign(points, 0);
+    double unoccluded = 0;
+    for (int p = 0; p < points; ++p) {
+      x[p] = on_receiver.at(receiver_uv[p].first, receiver_uv[p].second);
+      y[p] = on_source.at(source_uv[p].first, source_uv[p].second);
+      result.kernel[p] = point_kernel(x[p].x, x[p].normal, y[p].x, y[p].normal);
+      unoccluded += result.kernel[p];
+      segments.push_back({x[p].x, y[p].x, x[p].patch, y[p].patch});
+    }
+    std::vector<std::uint8_t> blocked(segments.size());
+    caster.occluded(segments, blocked);
+    result.rays = points;
+    double visible = 0;
+    for (int p = 0; p < points; ++p) {
+      if (blocked[p]) result.kernel[p] = 0;
+      if (result.kernel[p] == 0) continue;
+      visible += result.kernel[p];
+    }
+    result.visibility = unoccluded > 0 ? visible / unoccluded : 1;
+    result.form_factor = points > 0 ? node_area(t, h, source) * visible / points : 0;
+  } else {
+    // Points on the cluster end, the element's polygon integrated exactly from each.
+    const bool element_receives = !is_cluster(receiver);
+    const int cluster = element_receives ? source : receiver, element = element_receives ? receiver : source;
+    const Surface& e = h.elements[element].surface;
+    RandomStream rng(stream_key(seed, static_cast<std::uint64_t>(cluster_index(cluster)), element, 3));
+    const NodeSampler on_cluster(t, h, cluster), on_element(t, h, element);
+    const auto cluster_uv = latin_hypercube(points, rng), element_uv = latin_hypercube(points, rng);
+    std::vector<Segment> segments;
+    std::vector<double> inner;
+    for (int p = 0; p < points; ++p) {
+      const NodePoint x = on_cluster.at(cluster_uv[p].first, cluster_uv[p].second);
+      // One-sided: a point behind the element's plane exchanges nothing with it (point_to_polygon
+      // would count the polygon's back as its front).
+      if (dot(x.x - e.centroid, e.normal) <= 0) continue;
+      const double f = point_to_polygon(x.x, x.normal, e);
+      if (!(f > 0)) continue;
+      const NodePoint y = on_element.at(element_uv[p].first, element_uv[p].second);
+      segments.push_back({x.x, y.x, x.patch, y.patch});
+      inner.push_back(f);
+      result.kernel.push_back(point_kernel(x.x, x.normal, y.x, y.normal));
+    }
+    std::vector<std::uint8_t> blocked(segments.size());
+    caster.occluded(segments, blocked);
+    result.rays = static_cast<int>(segments.size());
+    double all = 0, visible = 0;
+    for (size_t k = 0; k < segments.size(); ++k) {
+      all += inner[k];
+      if (blocked[k]) {
+        result.kernel[k] = 0;
+        continue;
+      }
       visible += inner[k];
+    }
+    result.kernel.resize(points, 0);  // the points that see none of the element count as 0
+    result.visibility = all > 0 ? visible / all : 1;
+    const double from_cluster = points > 0 ? visible / points : 0;  // F(cluster, element)
+    result.form_factor = element_receives ? from_cluster * node_area(t, h, cluster) / e.area : from_cluster;
   }
-  result.kernel.resize(points, 0);  // the points that see none of the element count as 0
-  result.visibility = all > 0 ? visible / all : 1;
-  const double from_cluster = points > 0 ? visible / points : 0;  // F(cluster, element)
-  result.form_factor = element_receives ? from_cluster * node_area(t, h, cluster) / e.area : from_cluster;
+  // Four lines a patch: a shadow's edge is then placed to a quarter of the patch.
+  constexpr int share_lines = 4;
+  if (is_cluster(receiver))
+    result.receiving = orientation_shares(t, h, receiver, source, share_lines, seed, caster, result.rays);
+  if (is_cluster(source))
+    result.sending = orientation_shares(t, h, source, receiver, share_lines, seed, caster, result.rays);
   return result;
 }
 
@@ -276,16 +358,6 @@ void pull_cluster_radiosity(ClusterTree& t, const Hierarchy& h) {
     for (int child : cl.children) power += node_radiosity(t, h, child) * node_area(t, h, child);
     cl.radiosity = cl.area > 0 ? power * (1 / cl.area) : Rgb{};
   }
-}
-
-void push_to_patches(const ClusterTree& t, std::vector<Rgb>& per_patch) {
-  std::vector<Rgb> above(t.clusters.size());  // what a cluster and its ancestors gathered
-  for (size_t c = 0; c < t.clusters.size(); ++c) {
-    const Cluster& cl = t.clusters[c];
-    above[c] = cl.gathered + (cl.parent >= 0 ? above[cl.parent] : Rgb{});
-  }
-  for (size_t p = 0; p < per_patch.size(); ++p)
-    if (t.parent[p] >= 0) per_patch[p] += above[t.parent[p]];
 }
 
 }  // namespace hrad

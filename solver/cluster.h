@@ -8,8 +8,10 @@
 // area-weighted mean, and a link with a cluster end has the form factor of the patches it
 // stands for, area-averaged over the receiver's, F_RS = 1/A_R sum_{p in R} sum_{q in S} A_p F_pq,
 // estimated by lines between area-uniform points with each patch's own orientation (so it is
-// bounded by the orientations, not isotropic). What a cluster gathers reaches each of its
-// patches as the same irradiance, which conserves power exactly: A_R F_RS B_S arrives in all.
+// bounded by the orientations, not isotropic). Each patch of a cluster end takes a share of the
+// link's power, and gives one to the radiosity it carries, by its orientation (PatchShare): a
+// lamp's emitting patches face its desk, its shade's the room, and sending the cluster's mean
+// radiosity to the room created power. Power is conserved link by link: A_R F_RS B_S arrives.
 //
 // Links with a cluster end are kept only between ends that are far apart for their sizes (see
 // well_separated): there the kernel is bounded and its lines estimate it well. Others are split
@@ -42,6 +44,22 @@ struct Cluster {
   std::array<int, 2> children{};  // nodes
   int first = 0, count = 0;       // its patches: ClusterTree::order[first .. first + count)
   int level = 0;                  // 0 for the root
+};
+
+// The share of a link's power that one patch of a cluster end takes (receiving) or gives
+// (sending): a cluster's patches face many ways, and what each exchanges follows its
+// orientation toward the other end, not its area. From each patch's centroid, without
+// visibility: shares from the transport's own lines were unbiased but put 30% of a cluster's
+// light on a 0.2% patch, whose row then summed to 6 in a furnace.
+struct PatchShare {
+  int patch = -1;
+  float share = 0;  // of the cluster end's total, which sums to 1
+};
+
+// A link with a cluster end: receiver and source are nodes.
+struct ClusterLink {
+  Link link;
+  std::vector<PatchShare> receiving, sending;  // for a cluster end with transport; empty otherwise
 };
 
 struct ClusterTree {
@@ -87,6 +105,7 @@ struct ClusterTransport {
   double form_factor = 0;
   double visibility = 1;
   std::vector<double> kernel;
+  std::vector<PatchShare> receiving, sending;  // of the cluster ends, by their patches' orientation
   int rays = 0;
 };
 ClusterTransport cluster_transport(const ClusterTree& t, const Hierarchy& h, int receiver, int source, int points,
@@ -94,8 +113,5 @@ ClusterTransport cluster_transport(const ClusterTree& t, const Hierarchy& h, int
 
 // Pulls radiosity up from the patches: each cluster's is the area-weighted mean of its patches'.
 void pull_cluster_radiosity(ClusterTree& t, const Hierarchy& h);
-
-// Adds to each patch's irradiance what its cluster ancestors gathered, which reaches it whole.
-void push_to_patches(const ClusterTree& t, std::vector<Rgb>& per_patch);
 
 }  // namespace hrad

@@ -101,7 +101,7 @@ struct Solution {
   Hierarchy hierarchy;
   std::vector<Link> links;  // hr, between elements; hmcr: the distinct (deposit receiver, accepted source) pairs of the last iteration
   ClusterTree clusters;             // hr with clustering
-  std::vector<Link> cluster_links;  // hr: links with a cluster end (their ends are nodes, cluster.h)
+  std::vector<ClusterLink> cluster_links;  // hr: links with a cluster end (cluster.h)
   std::vector<ElementFields> fields;  // per element
   std::vector<Rgb> radiosity_stderr;  // hmcr: per element, the standard error of its radiosity; empty for hr
   SolveStats stats;

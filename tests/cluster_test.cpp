@@ -108,7 +108,7 @@ TEST(Clusters, ALinksFormFactorIsThatOfThePatchesItStandsFor) {
 TEST(Clusters, LinkHrThroughClustersMatchesLinkHrFromAllPairs) {
   // The Cornell box, TP at 2,000 leaves: the same mesh size, and patch by patch the same power
   // to within what links with a cluster end lose by not being corrected per leaf (rows.h):
-  // measured 2.7% at most (a block's face), the others within 1%.
+  // measured 1.7% at most (a block's face).
   const Scene scene = test::cornell_box();
   RayCaster caster(scene);
   SolveOptions o;
@@ -137,7 +137,7 @@ TEST(Clusters, LinkHrThroughClustersMatchesLinkHrFromAllPairs) {
 
 TEST(Clusters, TheClosedCornellBoxThroughClustersAbsorbsWhatItEmits) {
   // Links with a cluster end are not corrected, so their noise may create power as well as lose
-  // it: within 1% either way (the target). Measured 0.27% lost.
+  // it: within 1% either way (the target). Measured 0.72% lost.
   Scene scene = read_scene("cornell_box_closed");
   RayCaster caster(scene);
   SolveOptions o;
@@ -206,7 +206,7 @@ TEST(Clusters, TheOutputShowsClustersAndTheirLinks) {
   int from_clusters = 0;
   for (size_t k = 0; k < s.cluster_links.size(); ++k) {
     const vtkIdType c = static_cast<vtkIdType>(s.links.size() + k);
-    const Link& l = s.cluster_links[k];
+    const Link& l = s.cluster_links[k].link;
     EXPECT_EQ(receiver_cluster->GetComponent(c, 0), is_cluster(l.receiver) ? cluster_index(l.receiver) : -1);
     EXPECT_EQ(receiver_id->GetComponent(c, 0), is_cluster(l.receiver) ? -1 : l.receiver);
     from_clusters += is_cluster(l.receiver);

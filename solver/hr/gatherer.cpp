@@ -10,7 +10,7 @@
 namespace hrad {
 
 Gatherer::Gatherer(const Scene& scene, Hierarchy& h, const std::vector<Link>& links, const LinksByElement& by_receiver,
-                   const RowScales& rows, ClusterTree& clusters, const std::vector<Link>& cluster_links)
+                   const RowScales& rows, ClusterTree& clusters, const std::vector<ClusterLink>& cluster_links)
     : scene_(scene),
       h_(h),
       links_(links),
@@ -20,8 +20,9 @@ Gatherer::Gatherer(const Scene& scene, Hierarchy& h, const std::vector<Link>& li
       next_sent_(h.elements.size()),
       clusters_(clusters),
       cluster_links_(cluster_links),
-      from_clusters_(h.elements.size()) {
-  for (size_t e = 0; e < h.elements.size(); ++e) sent_[e] = h.elements[e].radiosity;
+      from_clusters_(h.elements.size()),
+      cluster_sent_(h.elements.size()) {
+  for (size_t e = 0; e < h.elements.size(); ++e) sent_[e] = cluster_sent_[e] = h.elements[e].radiosity;
   if (rows.per_link()) carried_.resize(links.size());
   pull_cluster_radiosity(clusters_, h_);
 }
@@ -91,19 +92,24 @@ void Gatherer::gather() {
 
 void Gatherer::gather_clusters() {
   if (cluster_links_.empty()) return;
-  for (Cluster& c : clusters_.clusters) c.gathered = Rgb{};
   std::fill(from_clusters_.begin(), from_clusters_.end(), Rgb{});
   // Few next to the element links (they stand for many): serially, as many share a receiver.
-  for (const Link& l : cluster_links_) {
-    const Rgb gathered = node_radiosity(clusters_, h_, l.source) * l.form_factor;
-    if (is_cluster(l.receiver))
-      clusters_.clusters[cluster_index(l.receiver)].gathered += gathered;
-    else
+  for (const auto& [l, receiving, sending] : cluster_links_) {
+    Rgb carried;
+    if (sending.empty()) {
+      carried = cluster_sent_[l.source];
+    } else {
+      for (const PatchShare& s : sending) carried += cluster_sent_[s.patch] * s.share;
+    }
+    const Rgb gathered = carried * l.form_factor;  // irradiance, over the receiver's area
+    if (!is_cluster(l.receiver)) {
       from_clusters_[l.receiver] += gathered;
+      continue;
+    }
+    const double power = clusters_.clusters[cluster_index(l.receiver)].area;  // per unit of `gathered`
+    for (const PatchShare& s : receiving)
+      from_clusters_[s.patch] += gathered * (power * s.share / h_.elements[s.patch].surface.area);
   }
-  std::vector<Rgb> per_patch(from_clusters_.begin(), from_clusters_.begin() + h_.patch_count);
-  push_to_patches(clusters_, per_patch);
-  std::copy(per_patch.begin(), per_patch.end(), from_clusters_.begin());
   for (size_t e = h_.patch_count; e < h_.elements.size(); ++e)  // parents precede their children
     from_clusters_[e] += from_clusters_[h_.elements[e].parent];
 }
@@ -128,6 +134,7 @@ std::pair<double, double> Gatherer::push_pull(int e, std::vector<int>& path) {
     const Rgb b = m.emission + m.reflectance * el.irradiance;
     const Rgb d = b - el.radiosity;
     el.radiosity = b;
+    cluster_sent_[e] = rows_.cluster_send.empty() ? b : b * rows_.cluster_send[e];
     if (!rows_.per_link()) {
       next_sent_[e] = b * rows_.sending(e, el.level);
       for (int level = 0; level < el.level; ++level) {
@@ -139,7 +146,7 @@ std::pair<double, double> Gatherer::push_pull(int e, std::vector<int>& path) {
   }
   el.irradiance = el.level > 0 ? h_.elements[el.parent].irradiance + el.gathered : el.gathered + from_clusters_[e];
   next_sent_[e] = Rgb{};
-  Rgb b;
+  Rgb b, sent_to_clusters;
   double change = 0, largest = 0, area = 0;
   const int first = el.first_child;
   for (int c = first; c < first + 4; ++c) area += h_.elements[c].surface.area;
@@ -148,9 +155,11 @@ std::pair<double, double> Gatherer::push_pull(int e, std::vector<int>& path) {
     path.push_back(e);
     auto [cc, cl] = push_pull(c, path);
     b += h_.elements[c].radiosity * (h_.elements[c].surface.area / area);
+    sent_to_clusters += cluster_sent_[c] * (h_.elements[c].surface.area / area);
     change = std::max(change, cc), largest = std::max(largest, cl);
   }
   h_.elements[e].radiosity = b;
+  cluster_sent_[e] = sent_to_clusters;
   return {change, largest};
 }
 }  // namespace hrad

@@ -3,7 +3,7 @@
 // from what the sources send, then each patch's quadtree pushes irradiance down and pulls
 // radiosity up, with the leaves' receiving and sending factors (rows.h). With correction, a
 // leaf gathers along its ancestors' links itself, with its own form factors. Links with a cluster
-// end gather too, and what a cluster gathers reaches its patches whole (cluster.h).
+// end gather too, each patch of a cluster end taking and giving its share (cluster.h).
 
 #include <utility>
 #include <vector>
@@ -22,7 +22,7 @@ struct Iteration {
 class Gatherer {
  public:
   Gatherer(const Scene& scene, Hierarchy& h, const std::vector<Link>& links, const LinksByElement& by_receiver,
-           const RowScales& rows, ClusterTree& clusters, const std::vector<Link>& cluster_links);
+           const RowScales& rows, ClusterTree& clusters, const std::vector<ClusterLink>& cluster_links);
 
   Iteration solve(double tolerance, int max_iterations);
   // Power absorbed by the leaves, from the irradiance they gathered (black patches count too).
@@ -33,7 +33,7 @@ class Gatherer {
   void send_along_links();
   Rgb carried(int link) const { return rows_.per_link() ? carried_[link] : sent_[links_[link].source]; }
   void gather();
-  // Along the links with a cluster end, into clusters and from_clusters_.
+  // Along the links with a cluster end, into from_clusters_.
   void gather_clusters();
   // Pushes irradiance down and pulls radiosity up through the quadtree below e; path holds e's
   // ancestors. Returns (largest change, largest B) of the leaves below e, as the max channel.
@@ -49,8 +49,9 @@ class Gatherer {
   std::vector<Rgb> sent_, next_sent_;
   std::vector<Rgb> carried_;  // per link, with correction
   ClusterTree& clusters_;
-  const std::vector<Link>& cluster_links_;
-  std::vector<Rgb> from_clusters_;  // per patch: the irradiance that reaches it whole, from links with a cluster end
+  const std::vector<ClusterLink>& cluster_links_;
+  std::vector<Rgb> from_clusters_;  // per element: what it and its ancestors gather along links with a cluster end
+  std::vector<Rgb> cluster_sent_;   // per element: its leaves' radiosity as links with a cluster end carry it
 };
 
 }  // namespace hrad

@@ -25,11 +25,13 @@ void solve_links(const Scene& scene, const RayCaster& caster, Solution& s, const
   // Only the corrections read the links by source.
   const LinksByElement by_source =
       correction == Correction::none ? LinksByElement{} : group_by_source(s.hierarchy, s.links);
-  const RowCorrection how{.correct = correction == Correction::full,
-                          .tolerance = options.quadrature_tolerance,
-                          .caster = &caster,
-                          .lines = options.correction_lines,
-                          .seed = options.seed};
+  RowCorrection how{.correct = correction == Correction::full,
+                    .tolerance = options.quadrature_tolerance,
+                    .caster = &caster,
+                    .lines = options.correction_lines,
+                    .seed = options.seed};
+  if (how.correct && !s.cluster_links.empty())
+    how.cluster_column = cluster_columns(s.hierarchy, s.clusters, s.cluster_links);
   CorrectionCost cost;
   const RowScales rows = correction == Correction::patch_sources
                              ? patch_source_scales(s.hierarchy, s.links, by_receiver, by_source)
@@ -139,7 +141,8 @@ std::uint64_t count_initial_links(const Scene& scene) {
 double largest_initial_oracle(const Scene& scene, const RayCaster& caster, const SolveOptions& options) {
   Refiner refiner(scene, caster, options);
   Hierarchy h = make_hierarchy(scene);
-  std::vector<Link> links, cluster_links;
+  std::vector<Link> links;
+  std::vector<ClusterLink> cluster_links;
   ClusterTree clusters;
   if (options.clustering) {
     // The links that the root's link with itself is split into before any oracle is asked.
@@ -155,7 +158,7 @@ double largest_initial_oracle(const Scene& scene, const RayCaster& caster, const
   for (const Link& l : links)
     largest = std::max(
         largest, l.oracle_factor * max_channel(refiner.reflectance(h, l.receiver) * h.elements[l.source].radiosity));
-  for (const Link& l : cluster_links)
+  for (const auto& [l, receiving, sending] : cluster_links)
     largest = std::max(largest, l.oracle_factor * max_channel(refiner.reflectance(h, clusters, l.receiver) *
                                                               node_radiosity(clusters, h, l.source)));
   return largest;

@@ -69,11 +69,12 @@ std::vector<Link> Refiner::initial_links(const Hierarchy& h) const {
   return links;
 }
 
-Link Refiner::make_cluster_link(const Hierarchy& h, const ClusterTree& t, int receiver, int source) const {
-  Link link;
+ClusterLink Refiner::make_cluster_link(const Hierarchy& h, const ClusterTree& t, int receiver, int source) const {
+  ClusterLink made;
+  Link& link = made.link;
   link.receiver = receiver;
   link.source = source;
-  if (receiver == source || !oracle_) return link;
+  if (receiver == source || !oracle_) return made;
   // Every oracle needs lines here, as no closed form stands for a cluster: its own sampling, or
   // the transport lines where it casts none.
   const OracleSampling asked = oracle_->sampling();
@@ -85,12 +86,13 @@ Link Refiner::make_cluster_link(const Hierarchy& h, const ClusterTree& t, int re
                                                   .total_area = total_area_,
                                                   .cheap_form_factor = samples.unoccluded,
                                                   .samples = samples});
-  return link;
+  return made;
 }
 
-void Refiner::complete_cluster_transport(const Hierarchy& h, const ClusterTree& t, std::vector<Link>& links) const {
+void Refiner::complete_cluster_transport(const Hierarchy& h, const ClusterTree& t,
+                                         std::vector<ClusterLink>& links) const {
   parallel_for_index(links.size(), [&](size_t k) {
-    Link& l = links[k];
+    Link& l = links[k].link;
     if (l.has_transport) return;
     // More lines than the oracles take: no per-leaf correction follows, so a link's noise
     // moves the power it carries.
@@ -106,10 +108,12 @@ void Refiner::complete_cluster_transport(const Hierarchy& h, const ClusterTree& 
     l.continuous_mi = info.continuous_mi;
     l.delta = info.delta;
     l.has_transport = true;
+    links[k].receiving = is_cluster(l.receiver) ? transport.receiving : std::vector<PatchShare>{};
+    links[k].sending = is_cluster(l.source) ? transport.sending : std::vector<PatchShare>{};
   });
 }
 
-int Refiner::refine_clusters(Hierarchy& h, const ClusterTree& t, std::vector<Link>& cluster_links,
+int Refiner::refine_clusters(Hierarchy& h, const ClusterTree& t, std::vector<ClusterLink>& cluster_links,
                              std::vector<Link>& links, double eps, int leaf_limit) const {
   int refined = 0, leaves = count_leaves(h);
   std::vector<int> active(cluster_links.size());
@@ -119,7 +123,7 @@ int Refiner::refine_clusters(Hierarchy& h, const ClusterTree& t, std::vector<Lin
   while (!active.empty()) {
     std::vector<int> split_of(active.size(), kept);
     parallel_for_index(active.size(), [&](size_t a) {
-      Link& l = cluster_links[active[a]];
+      Link& l = cluster_links[active[a]].link;
       l.oracle = l.oracle_factor * max_channel(reflectance(h, t, l.receiver) * node_radiosity(t, h, l.source));
       const double r = node_radius(t, h, l.receiver), s = node_radius(t, h, l.source);
       if (!well_separated(t, h, l.receiver, l.source)) {
@@ -154,7 +158,7 @@ int Refiner::refine_clusters(Hierarchy& h, const ClusterTree& t, std::vector<Lin
         for (int c = first; c < first + 4; ++c) children.push_back(c);
       }
       ++refined;
-      Link& l = cluster_links[active[a]];
+      Link& l = cluster_links[active[a]].link;
       std::vector<std::pair<int, int>> pairs;
       if (l.receiver == l.source) {
         for (int r : children)
@@ -172,7 +176,7 @@ int Refiner::refine_clusters(Hierarchy& h, const ClusterTree& t, std::vector<Lin
       }
       l.receiver = l.source = replaced;
     }
-    std::erase_if(cluster_links, [&](const Link& l) { return l.receiver == replaced; });
+    std::erase_if(cluster_links, [&](const ClusterLink& l) { return l.link.receiver == replaced; });
     const size_t first_cluster_link = cluster_links.size(), first_link = links.size();
     cluster_links.resize(first_cluster_link + cluster_pairs.size());
     links.resize(first_link + element_pairs.size());

@@ -35,16 +35,17 @@ class Refiner {
 
   // A link with a cluster end (its ends are nodes, cluster.h) and its oracle factor, from lines
   // between the two; the root's link with itself is not sampled, as it is always split.
-  Link make_cluster_link(const Hierarchy& h, const ClusterTree& t, int receiver, int source) const;
-  // Form factors and information of the links with a cluster end, from cluster_samples lines.
-  void complete_cluster_transport(const Hierarchy& h, const ClusterTree& t, std::vector<Link>& links) const;
+  ClusterLink make_cluster_link(const Hierarchy& h, const ClusterTree& t, int receiver, int source) const;
+  // Form factors, information and patch shares of the links with a cluster end, from
+  // cluster_samples lines.
+  void complete_cluster_transport(const Hierarchy& h, const ClusterTree& t, std::vector<ClusterLink>& links) const;
 
   // Refines the links with a cluster end: those not well separated always, by splitting their
   // (larger) cluster; the others where the oracle asks, by splitting the larger end, element or
   // cluster. Links between two elements that result join `links`, for refine(). Returns the
   // links refined, or -1 as refine() does.
-  int refine_clusters(Hierarchy& h, const ClusterTree& t, std::vector<Link>& cluster_links, std::vector<Link>& links,
-                      double eps, int leaf_limit = 0) const;
+  int refine_clusters(Hierarchy& h, const ClusterTree& t, std::vector<ClusterLink>& cluster_links,
+                      std::vector<Link>& links, double eps, int leaf_limit = 0) const;
 
   // Refines with the current radiosities until no link asks for more; returns the links refined,
   // or -1 as soon as the leaves exceed leaf_limit (> 0), leaving h and links mid-refinement.

@@ -133,8 +133,8 @@ RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, const L
     });
     column.assign(n, 0);
     parallel_over(n, [&](int leaf) {
-      if (h.elements[leaf].is_leaf())
-        for (int level = 0; level <= h.elements[leaf].level; ++level) column[leaf] += sends[rows.first[leaf] + level];
+      if (!h.elements[leaf].is_leaf()) return;
+      for (int level = 0; level <= h.elements[leaf].level; ++level) column[leaf] += sends[rows.first[leaf] + level];
     });
     if (cost) cost->rays = rays;
   }
@@ -162,6 +162,33 @@ RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, const L
   });
   rows.clamped = clamped;
   if (!correct) return rows;
+  if (!how.cluster_column.empty()) {
+    // Links with a cluster end carry a patch's light by its share, the same for all its leaves,
+    // so their part of a leaf's column is its patch's; kept to 1 with the element links' part
+    // leaf by leaf, a leaf in a corner (whose element part is large) would lose what the
+    // others lack (a furnished room lost 1.4%). So each patch's mean column is kept to 1, by
+    // scaling its cluster part. Without, a furnished office created 3% of its power: the
+    // element links' part had been kept to 1, but not the whole.
+    std::vector<double> area(h.patch_count, 0), element_part(h.patch_count, 0), cluster_part(h.patch_count, 0);
+    std::vector<double> part(n, 0);  // per element: its and its ancestors' cluster column
+    for (int e = 0; e < n; ++e) {
+      const int parent = h.elements[e].parent;
+      part[e] = how.cluster_column[e] + (parent >= 0 ? part[parent] : 0);
+      const Element& el = h.elements[e];
+      if (!el.is_leaf()) continue;
+      const int p = el.surface.patch;
+      area[p] += el.surface.area;
+      element_part[p] += el.surface.area * std::min(column[e], 1.0);
+      cluster_part[p] += el.surface.area * part[e];
+    }
+    std::vector<double> patch_scale(h.patch_count, 1);
+    for (int p = 0; p < h.patch_count; ++p)
+      if (element_part[p] + cluster_part[p] > area[p])
+        patch_scale[p] = std::max(0.0, area[p] - element_part[p]) / cluster_part[p];
+    rows.cluster_send.assign(n, 1);
+    for (int e = 0; e < n; ++e)
+      if (h.elements[e].is_leaf()) rows.cluster_send[e] = patch_scale[h.elements[e].surface.patch];
+  }
 
   // What a link delivers to its receiver's leaves, per unit of the radiosity it carries: the
   // sum of their areas times their form factors to its source (A_R F_RS for a leaf receiver).
@@ -176,8 +203,8 @@ RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, const L
     if (from == to) return;
     if (el.is_leaf()) {
       for (int k = from; k < to; ++k)
-        delivered[by_receiver.order[k]] = el.surface.area * links[by_receiver.order[k]].form_factor *
-                                          rows.receive[rows.first[e] + el.level];
+        delivered[by_receiver.order[k]] =
+            el.surface.area * links[by_receiver.order[k]].form_factor * rows.receive[rows.first[e] + el.level];
       return;
     }
     for (int i = 0; i < leaf_count[e]; ++i) {
@@ -193,6 +220,19 @@ RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, const L
       rows.sent[k] = static_cast<float>(rows.sent[k] * send_scale[*leaves++] * per_delivered);
   });
   return rows;
+}
+
+std::vector<double> cluster_columns(const Hierarchy& h, const ClusterTree& t, const std::vector<ClusterLink>& links) {
+  std::vector<double> column(h.elements.size(), 0);
+  for (const auto& [l, receiving, sending] : links) {
+    const double delivered = node_area(t, h, l.receiver) * l.form_factor;  // per unit radiosity carried
+    if (!is_cluster(l.source)) {
+      column[l.source] += delivered / h.elements[l.source].surface.area;
+      continue;
+    }
+    for (const PatchShare& s : sending) column[s.patch] += delivered * s.share / h.elements[s.patch].surface.area;
+  }
+  return column;
 }
 
 RowScales patch_source_scales(const Hierarchy& h, const std::vector<Link>& links, const LinksByElement& by_receiver,

@@ -33,6 +33,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "solver/cluster.h"
 #include "solver/link.h"
 
 namespace hrad {
@@ -56,6 +57,10 @@ struct RowScales {
   std::vector<std::size_t> sent_first;
   std::vector<float> sent;
 
+  // With correction and clustering, per element: the factor on a leaf's radiosity in what links
+  // with a cluster end carry from it (1 for an interior element); empty without clustering.
+  std::vector<double> cluster_send;
+
   int clamped = 0;  // leaves whose row (without correction) or column (with) summed above 1, scaled to 1
 
   bool per_link() const { return !received_first.empty(); }
@@ -71,11 +76,19 @@ struct RowCorrection {
   const RayCaster* caster = nullptr;
   int lines = 8;
   std::uint64_t seed = 1;
+  // Per element, what it sends along links with a cluster end, per unit of its area and
+  // radiosity (cluster_columns): part of its leaves' columns, kept to 1 with the rest. Empty
+  // without clustering.
+  std::vector<double> cluster_column;
 };
 
 struct CorrectionCost {
   std::uint64_t rays = 0;
 };
+
+// For RowCorrection::cluster_column: sum over the links with a cluster end from e (or from a
+// cluster, by e's share) of A_R F_RS / A_e.
+std::vector<double> cluster_columns(const Hierarchy& h, const ClusterTree& t, const std::vector<ClusterLink>& links);
 
 RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, const LinksByElement& by_receiver,
                      const LinksByElement& by_source, const RowCorrection& how, CorrectionCost* cost = nullptr);
