@@ -1,5 +1,7 @@
 #include "solver/cluster.h"
 
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -61,6 +63,7 @@ int build(const Scene& scene, ClusterTree& t, int first, int count, int parent, 
     extend(cl.bounds, polygon_bounds(p.shape));
     cl.area += p.area;
     const Rgb& rho = scene.material(p).reflectance;
+    cl.emits = cl.emits || !is_black(scene.material(p).emission);
     cl.reflectance = {std::max(cl.reflectance.r, rho.r), std::max(cl.reflectance.g, rho.g),
                       std::max(cl.reflectance.b, rho.b)};
   }
@@ -197,6 +200,7 @@ const Rgb& node_radiosity(const ClusterTree& t, const Hierarchy& h, int node) {
 
 bool well_separated(const ClusterTree& t, const Hierarchy& h, int receiver, int source) {
   if (receiver == source) return false;
+  if (is_cluster(source) && t.clusters[cluster_index(source)].emits) return false;
   const Box a = node_bounds(t, h, receiver), b = node_bounds(t, h, source);
   double gap2 = 0;
   for (int k = 0; k < 3; ++k) {
@@ -348,6 +352,127 @@ ClusterTransport cluster_transport(const ClusterTree& t, const Hierarchy& h, int
   if (is_cluster(source))
     result.sending = orientation_shares(t, h, source, receiver, share_lines, seed, caster, result.rays);
   return result;
+}
+
+namespace {
+
+// The leaves below element e, depth first.
+void leaves_below(const Hierarchy& h, int e, std::vector<int>& out) {
+  std::vector<int> open{e};
+  while (!open.empty()) {
+    const int x = open.back();
+    open.pop_back();
+    if (h.elements[x].is_leaf())
+      out.push_back(x);
+    else
+      for (int c = 0; c < 4; ++c) open.push_back(h.elements[x].first_child + c);
+  }
+}
+
+// One end's leaves and their weights for a link: per unit of the end (the element, or each
+// patch of a cluster with its share), each leaf's area times its inner integral to the other
+// end's polygons (times its lines' visible fraction where the link is partly visible),
+// normalised over the unit. `receiving`: as irradiance per unit of the link's (the unit's
+// factor is its irradiance over the link's); else as weights of the radiosity carried.
+struct LeafWeighing {
+  const ClusterTree& t;
+  const Hierarchy& h;
+  const RayCaster& caster;
+  int lines;
+  std::uint64_t seed;
+  int max_patches;
+
+  void operator()(const Link& l, bool receiving, const std::vector<PatchShare>& shares,
+                  std::vector<std::pair<int, float>>& out, int& rays) const {
+    const int end = receiving ? l.receiver : l.source, other = receiving ? l.source : l.receiver;
+    std::vector<const Surface*> polygons;
+    if (!is_cluster(other)) {
+      polygons.push_back(&h.elements[other].surface);
+    } else if (const Cluster& c = t.clusters[cluster_index(other)]; c.count <= max_patches) {
+      for (int i = c.first; i < c.first + c.count; ++i) polygons.push_back(&h.elements[t.order[i]].surface);
+    }
+    std::vector<std::pair<int, double>> units;  // (element, its factor)
+    if (!is_cluster(end)) {
+      units.emplace_back(end, 1.0);
+    } else {
+      const double area = t.clusters[cluster_index(end)].area;
+      for (const PatchShare& s : shares)
+        units.emplace_back(s.patch, receiving ? area * s.share / h.elements[s.patch].surface.area : s.share);
+    }
+    const NodeSampler on_other(t, h, other);
+    const bool partly_visible = l.visibility > 0 && l.visibility < 1 && lines > 0;
+    std::vector<int> leaves;
+    std::vector<double> weight;
+    for (const auto& [unit, factor] : units) {
+      leaves.clear();
+      leaves_below(h, unit, leaves);
+      weight.assign(leaves.size(), 1);
+      for (size_t i = 0; i < leaves.size() && !polygons.empty() && leaves.size() > 1; ++i) {
+        const Surface& y = h.elements[leaves[i]].surface;
+        double w = 0;
+        for (const Surface* q : polygons)
+          if (dot(y.centroid - q->centroid, q->normal) > 0) w += point_to_polygon(y.centroid, y.normal, *q);
+        weight[i] = w;
+        if (!(w > 0) || !partly_visible) continue;
+        RandomStream rng(stream_key(seed, static_cast<std::uint64_t>(leaves[i]),
+                                    static_cast<std::uint64_t>(static_cast<std::int64_t>(other) + (1LL << 40)), 6));
+        const auto from = latin_hypercube(lines, rng), to = latin_hypercube(lines, rng);
+        std::vector<Segment> segments;
+        for (int j = 0; j < lines; ++j) {
+          const NodePoint z = on_other.at(to[j].first, to[j].second);
+          segments.push_back({sample_point(y.shape, from[j].first, from[j].second), z.x, y.patch, z.patch});
+        }
+        std::vector<std::uint8_t> blocked(segments.size());
+        caster.occluded(segments, blocked);
+        rays += lines;
+        int seen = 0;
+        for (std::uint8_t b : blocked) seen += !b;
+        weight[i] *= static_cast<double>(seen) / lines;
+      }
+      double area = 0, weighted = 0;
+      for (size_t i = 0; i < leaves.size(); ++i) {
+        area += h.elements[leaves[i]].surface.area;
+        weighted += h.elements[leaves[i]].surface.area * weight[i];
+      }
+      if (!(weighted > 0)) weight.assign(leaves.size(), 1), weighted = area;
+      for (size_t i = 0; i < leaves.size(); ++i) {
+        if (!(weight[i] > 0)) continue;
+        const double a = h.elements[leaves[i]].surface.area;
+        out.emplace_back(leaves[i], static_cast<float>(receiving ? factor * weight[i] * area / weighted
+                                                                 : factor * a * weight[i] / weighted));
+      }
+    }
+  }
+};
+
+void flatten(const std::vector<std::vector<std::pair<int, float>>>& per_link, std::vector<std::size_t>& first,
+             std::vector<int>& leaf, std::vector<float>& factor) {
+  first.assign(per_link.size() + 1, 0);
+  for (size_t k = 0; k < per_link.size(); ++k) first[k + 1] = first[k] + per_link[k].size();
+  leaf.reserve(first.back());
+  factor.reserve(first.back());
+  for (const auto& entries : per_link)
+    for (const auto& [l, f] : entries) leaf.push_back(l), factor.push_back(f);
+}
+
+}  // namespace
+
+ClusterLeafLight cluster_leaf_light(const ClusterTree& t, const Hierarchy& h, const std::vector<ClusterLink>& links,
+                                    const RayCaster& caster, int lines, std::uint64_t seed, int max_source_patches) {
+  const int n = static_cast<int>(links.size());
+  std::vector<std::vector<std::pair<int, float>>> received(n), sent(n);
+  std::vector<int> rays(n, 0);
+  const LeafWeighing weigh{t, h, caster, lines, seed, max_source_patches};
+  tbb::parallel_for(0, n, [&](int k) {
+    const auto& [l, receiving, sending] = links[k];
+    weigh(l, true, receiving, received[k], rays[k]);
+    weigh(l, false, sending, sent[k], rays[k]);
+  });
+  ClusterLeafLight light;
+  flatten(received, light.first, light.leaf, light.factor);
+  flatten(sent, light.sent_first, light.sent_leaf, light.sent_factor);
+  for (int r : rays) light.rays += static_cast<std::uint64_t>(r);
+  return light;
 }
 
 void pull_cluster_radiosity(ClusterTree& t, const Hierarchy& h) {

@@ -38,6 +38,7 @@ struct Cluster {
   double radius = 0;              // half the bounds' diagonal
   double area = 0;                // of its patches
   Rgb reflectance;                // the largest of its patches', per channel: the oracles' rho_i
+  bool emits = false;             // whether any of its patches emits
   Rgb radiosity;                  // the area-weighted mean of its patches'
   Rgb gathered;                   // irradiance gathered along its own links, W/unit^2
   int parent = -1;                // a cluster index; -1 for the root
@@ -48,9 +49,9 @@ struct Cluster {
 
 // The share of a link's power that one patch of a cluster end takes (receiving) or gives
 // (sending): a cluster's patches face many ways, and what each exchanges follows its
-// orientation toward the other end, not its area. From each patch's centroid, without
-// visibility: shares from the transport's own lines were unbiased but put 30% of a cluster's
-// light on a 0.2% patch, whose row then summed to 6 in a furnace.
+// orientation toward the other end and whether it sees it, not its area (cluster.cpp,
+// orientation_shares). Shares from the transport's own lines were unbiased but put 30% of a
+// cluster's light on a patch of 0.2% of its area, whose row then summed to 6 in a furnace.
 struct PatchShare {
   int patch = -1;
   float share = 0;  // of the cluster end's total, which sums to 1
@@ -83,6 +84,9 @@ const Rgb& node_radiosity(const ClusterTree& t, const Hierarchy& h, int node);
 // Whether a link may join two nodes, one of them a cluster: apart by at least the radius of the
 // (larger) cluster, whose points' kernel to the other is then below 1 / (pi r^2). An element end
 // may be larger: then lines sample its part near the cluster poorly, and the oracle splits it.
+// A cluster that holds an emitter is never a source: direct light, most of the power, would be
+// averaged with its dark patches' (the oracles' few lines missed the Cornell box's light in a
+// cluster with a larger patch, and gave a link from it an oracle value of 0).
 bool well_separated(const ClusterTree& t, const Hierarchy& h, int receiver, int source);
 
 // Whether any light can pass between the two nodes: false only where a patch end has the
@@ -110,6 +114,27 @@ struct ClusterTransport {
 };
 ClusterTransport cluster_transport(const ClusterTree& t, const Hierarchy& h, int receiver, int source, int points,
                                    std::uint64_t seed, const RayCaster& caster);
+
+// How a link with a cluster end lights the leaves below its receiver and what it carries from
+// those below its source. Receiving: per link, the leaves and the irradiance each gets per unit
+// of the link's own (F_RS times what it carries). Sending: the leaves and the weight of each
+// one's radiosity in what the link carries. A leaf's part follows its own inner integral to the
+// other end, F(c_y, other) at its centroid (summed over a cluster's patches), times the
+// visible fraction of `lines` lines where the link is partly visible; within each patch of a
+// cluster end it keeps the patch's PatchShare. A whole floor lit uniformly by a block's cluster
+// was the worst of the Cornell box with KS. Ends of more than `max_patches` patches weigh by area.
+struct ClusterLeafLight {
+  std::vector<std::size_t> first;  // per link, into leaf and factor; one past the last at the end
+  std::vector<int> leaf;
+  std::vector<float> factor;
+  std::vector<std::size_t> sent_first;  // likewise, for the sending leaves
+  std::vector<int> sent_leaf;
+  std::vector<float> sent_factor;
+  std::uint64_t rays = 0;
+};
+ClusterLeafLight cluster_leaf_light(const ClusterTree& t, const Hierarchy& h, const std::vector<ClusterLink>& links,
+                                    const RayCaster& caster, int lines = 4, std::uint64_t seed = 1,
+                                    int max_patches = 16);
 
 // Pulls radiosity up from the patches: each cluster's is the area-weighted mean of its patches'.
 void pull_cluster_radiosity(ClusterTree& t, const Hierarchy& h);

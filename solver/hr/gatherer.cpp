@@ -10,7 +10,8 @@
 namespace hrad {
 
 Gatherer::Gatherer(const Scene& scene, Hierarchy& h, const std::vector<Link>& links, const LinksByElement& by_receiver,
-                   const RowScales& rows, ClusterTree& clusters, const std::vector<ClusterLink>& cluster_links)
+                   const RowScales& rows, ClusterTree& clusters, const std::vector<ClusterLink>& cluster_links,
+                   const ClusterLeafLight& leaf_light)
     : scene_(scene),
       h_(h),
       links_(links),
@@ -21,7 +22,8 @@ Gatherer::Gatherer(const Scene& scene, Hierarchy& h, const std::vector<Link>& li
       clusters_(clusters),
       cluster_links_(cluster_links),
       from_clusters_(h.elements.size()),
-      cluster_sent_(h.elements.size()) {
+      cluster_sent_(h.elements.size()),
+      leaf_light_(leaf_light) {
   for (size_t e = 0; e < h.elements.size(); ++e) sent_[e] = cluster_sent_[e] = h.elements[e].radiosity;
   if (rows.per_link()) carried_.resize(links.size());
   pull_cluster_radiosity(clusters_, h_);
@@ -93,25 +95,16 @@ void Gatherer::gather() {
 void Gatherer::gather_clusters() {
   if (cluster_links_.empty()) return;
   std::fill(from_clusters_.begin(), from_clusters_.end(), Rgb{});
-  // Few next to the element links (they stand for many): serially, as many share a receiver.
-  for (const auto& [l, receiving, sending] : cluster_links_) {
+  // Few next to the element links (they stand for many): serially, as many share a leaf.
+  for (size_t k = 0; k < cluster_links_.size(); ++k) {
+    const Link& l = cluster_links_[k].link;
     Rgb carried;
-    if (sending.empty()) {
-      carried = cluster_sent_[l.source];
-    } else {
-      for (const PatchShare& s : sending) carried += cluster_sent_[s.patch] * s.share;
-    }
+    for (std::size_t i = leaf_light_.sent_first[k]; i < leaf_light_.sent_first[k + 1]; ++i)
+      carried += cluster_sent_[leaf_light_.sent_leaf[i]] * leaf_light_.sent_factor[i];
     const Rgb gathered = carried * l.form_factor;  // irradiance, over the receiver's area
-    if (!is_cluster(l.receiver)) {
-      from_clusters_[l.receiver] += gathered;
-      continue;
-    }
-    const double power = clusters_.clusters[cluster_index(l.receiver)].area;  // per unit of `gathered`
-    for (const PatchShare& s : receiving)
-      from_clusters_[s.patch] += gathered * (power * s.share / h_.elements[s.patch].surface.area);
+    for (std::size_t i = leaf_light_.first[k]; i < leaf_light_.first[k + 1]; ++i)
+      from_clusters_[leaf_light_.leaf[i]] += gathered * leaf_light_.factor[i];
   }
-  for (size_t e = h_.patch_count; e < h_.elements.size(); ++e)  // parents precede their children
-    from_clusters_[e] += from_clusters_[h_.elements[e].parent];
 }
 
 std::pair<double, double> Gatherer::push_pull(int e, std::vector<int>& path) {
@@ -144,7 +137,7 @@ std::pair<double, double> Gatherer::push_pull(int e, std::vector<int>& path) {
     }
     return {std::max({std::fabs(d.r), std::fabs(d.g), std::fabs(d.b)}), max_channel(b)};
   }
-  el.irradiance = el.level > 0 ? h_.elements[el.parent].irradiance + el.gathered : el.gathered + from_clusters_[e];
+  el.irradiance = el.level > 0 ? h_.elements[el.parent].irradiance + el.gathered : el.gathered;
   next_sent_[e] = Rgb{};
   Rgb b, sent_to_clusters;
   double change = 0, largest = 0, area = 0;

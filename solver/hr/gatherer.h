@@ -22,7 +22,8 @@ struct Iteration {
 class Gatherer {
  public:
   Gatherer(const Scene& scene, Hierarchy& h, const std::vector<Link>& links, const LinksByElement& by_receiver,
-           const RowScales& rows, ClusterTree& clusters, const std::vector<ClusterLink>& cluster_links);
+           const RowScales& rows, ClusterTree& clusters, const std::vector<ClusterLink>& cluster_links,
+           const ClusterLeafLight& leaf_light);
 
   Iteration solve(double tolerance, int max_iterations);
   // Power absorbed by the leaves, from the irradiance they gathered (black patches count too).
@@ -50,8 +51,9 @@ class Gatherer {
   std::vector<Rgb> carried_;  // per link, with correction
   ClusterTree& clusters_;
   const std::vector<ClusterLink>& cluster_links_;
-  std::vector<Rgb> from_clusters_;  // per element: what it and its ancestors gather along links with a cluster end
-  std::vector<Rgb> cluster_sent_;   // per element: its leaves' radiosity as links with a cluster end carry it
+  std::vector<Rgb> from_clusters_;      // per leaf: what it gathers along links with a cluster end
+  std::vector<Rgb> cluster_sent_;       // per element: its leaves' radiosity as links with a cluster end carry it
+  const ClusterLeafLight& leaf_light_;  // how those links light the leaves
 };
 
 }  // namespace hrad

@@ -30,8 +30,11 @@ void solve_links(const Scene& scene, const RayCaster& caster, Solution& s, const
                     .caster = &caster,
                     .lines = options.correction_lines,
                     .seed = options.seed};
+  // Per leaf visibility only in the final, corrected solve: the passes before guide refinement.
+  const ClusterLeafLight leaf_light = cluster_leaf_light(s.clusters, s.hierarchy, s.cluster_links, caster,
+                                                         correction == Correction::full ? 4 : 0, options.seed);
   if (how.correct && !s.cluster_links.empty())
-    how.cluster_column = cluster_columns(s.hierarchy, s.clusters, s.cluster_links);
+    how.cluster_column = cluster_columns(s.hierarchy, s.clusters, s.cluster_links, leaf_light);
   CorrectionCost cost;
   const RowScales rows = correction == Correction::patch_sources
                              ? patch_source_scales(s.hierarchy, s.links, by_receiver, by_source)
@@ -39,7 +42,9 @@ void solve_links(const Scene& scene, const RayCaster& caster, Solution& s, const
   st.rays += cost.rays;
   st.correction_rays += cost.rays;
   if (correction != Correction::none) st.correction_seconds = seconds_since(t);
-  Gatherer gatherer(scene, s.hierarchy, s.links, by_receiver, rows, s.clusters, s.cluster_links);
+  st.rays += leaf_light.rays;
+  st.correction_rays += leaf_light.rays;
+  Gatherer gatherer(scene, s.hierarchy, s.links, by_receiver, rows, s.clusters, s.cluster_links, leaf_light);
   const Iteration it = gatherer.solve(options.tolerance, options.max_iterations);
   st.solve_seconds += seconds_since(t);
   st.iterations += it.count;

@@ -163,12 +163,12 @@ RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, const L
   rows.clamped = clamped;
   if (!correct) return rows;
   if (!how.cluster_column.empty()) {
-    // Links with a cluster end carry a patch's light by its share, the same for all its leaves,
-    // so their part of a leaf's column is its patch's; kept to 1 with the element links' part
-    // leaf by leaf, a leaf in a corner (whose element part is large) would lose what the
-    // others lack (a furnished room lost 1.4%). So each patch's mean column is kept to 1, by
-    // scaling its cluster part. Without, a furnished office created 3% of its power: the
-    // element links' part had been kept to 1, but not the whole.
+    // Links with a cluster end weigh a leaf's light by its centroid's inner integral and a few
+    // lines (ClusterLeafLight), not as exactly as the element links. Kept to 1 with the element
+    // links' part leaf by leaf, a leaf in a corner (whose element part is large) would lose
+    // what the others lack (a furnished room lost 1.4%). So each patch's mean column is kept
+    // to 1, by scaling its cluster part. Without, a furnished office created 3% of its power:
+    // the element links' part had been kept to 1, but not the whole.
     std::vector<double> area(h.patch_count, 0), element_part(h.patch_count, 0), cluster_part(h.patch_count, 0);
     std::vector<double> part(n, 0);  // per element: its and its ancestors' cluster column
     for (int e = 0; e < n; ++e) {
@@ -222,15 +222,16 @@ RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, const L
   return rows;
 }
 
-std::vector<double> cluster_columns(const Hierarchy& h, const ClusterTree& t, const std::vector<ClusterLink>& links) {
+std::vector<double> cluster_columns(const Hierarchy& h, const ClusterTree& t, const std::vector<ClusterLink>& links,
+                                    const ClusterLeafLight& light) {
   std::vector<double> column(h.elements.size(), 0);
-  for (const auto& [l, receiving, sending] : links) {
+  for (size_t k = 0; k < links.size(); ++k) {
+    const Link& l = links[k].link;
     const double delivered = node_area(t, h, l.receiver) * l.form_factor;  // per unit radiosity carried
-    if (!is_cluster(l.source)) {
-      column[l.source] += delivered / h.elements[l.source].surface.area;
-      continue;
+    for (std::size_t i = light.sent_first[k]; i < light.sent_first[k + 1]; ++i) {
+      const int leaf = light.sent_leaf[i];
+      column[leaf] += delivered * light.sent_factor[i] / h.elements[leaf].surface.area;
     }
-    for (const PatchShare& s : sending) column[s.patch] += delivered * s.share / h.elements[s.patch].surface.area;
   }
   return column;
 }

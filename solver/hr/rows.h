@@ -69,7 +69,7 @@ struct RowScales {
 };
 
 struct RowCorrection {
-  bool correct = true;  // false: only rows above 1 are scaled, and by_source is not read
+  bool correct = true;      // false: only rows above 1 are scaled, and by_source is not read
   double tolerance = 1e-2;  // of the unoccluded form factors' cubature
   // With a caster: lines per leaf for each partly visible link of its ancestry, and for each
   // partly visible link its leaves are a coarse source of; without, the links' fractions.
@@ -86,9 +86,10 @@ struct CorrectionCost {
   std::uint64_t rays = 0;
 };
 
-// For RowCorrection::cluster_column: sum over the links with a cluster end from e (or from a
-// cluster, by e's share) of A_R F_RS / A_e.
-std::vector<double> cluster_columns(const Hierarchy& h, const ClusterTree& t, const std::vector<ClusterLink>& links);
+// For RowCorrection::cluster_column: per leaf, the sum over the links with a cluster end that
+// carry its light of A_R F_RS times its weight in them (light's sending part) / its area.
+std::vector<double> cluster_columns(const Hierarchy& h, const ClusterTree& t, const std::vector<ClusterLink>& links,
+                                    const ClusterLeafLight& light);
 
 RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, const LinksByElement& by_receiver,
                      const LinksByElement& by_source, const RowCorrection& how, CorrectionCost* cost = nullptr);
