@@ -391,13 +391,16 @@ struct LeafWeighing {
     } else if (const Cluster& c = t.clusters[cluster_index(other)]; c.count <= max_patches) {
       for (int i = c.first; i < c.first + c.count; ++i) polygons.push_back(&h.elements[t.order[i]].surface);
     }
-    std::vector<std::pair<int, double>> units;  // (element, its factor)
+    // Units that keep their part: the end as a whole where the leaves can be weighed by the
+    // other end's polygons; else each patch of a cluster end with its share, by area within.
+    std::vector<std::pair<std::vector<int>, double>> units;  // (elements whose leaves form it, its factor)
     if (!is_cluster(end)) {
-      units.emplace_back(end, 1.0);
+      units.push_back({{end}, 1.0});
+    } else if (const Cluster& c = t.clusters[cluster_index(end)]; !polygons.empty()) {
+      units.push_back({std::vector<int>(t.order.begin() + c.first, t.order.begin() + c.first + c.count), 1.0});
     } else {
-      const double area = t.clusters[cluster_index(end)].area;
       for (const PatchShare& s : shares)
-        units.emplace_back(s.patch, receiving ? area * s.share / h.elements[s.patch].surface.area : s.share);
+        units.push_back({{s.patch}, receiving ? c.area * s.share / h.elements[s.patch].surface.area : s.share});
     }
     const NodeSampler on_other(t, h, other);
     const bool partly_visible = l.visibility > 0 && l.visibility < 1 && lines > 0;
@@ -405,7 +408,7 @@ struct LeafWeighing {
     std::vector<double> weight;
     for (const auto& [unit, factor] : units) {
       leaves.clear();
-      leaves_below(h, unit, leaves);
+      for (int e : unit) leaves_below(h, e, leaves);
       weight.assign(leaves.size(), 1);
       for (size_t i = 0; i < leaves.size() && !polygons.empty() && leaves.size() > 1; ++i) {
         const Surface& y = h.elements[leaves[i]].surface;

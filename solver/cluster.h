@@ -120,9 +120,10 @@ ClusterTransport cluster_transport(const ClusterTree& t, const Hierarchy& h, int
 // of the link's own (F_RS times what it carries). Sending: the leaves and the weight of each
 // one's radiosity in what the link carries. A leaf's part follows its own inner integral to the
 // other end, F(c_y, other) at its centroid (summed over a cluster's patches), times the
-// visible fraction of `lines` lines where the link is partly visible; within each patch of a
-// cluster end it keeps the patch's PatchShare. A whole floor lit uniformly by a block's cluster
-// was the worst of the Cornell box with KS. Ends of more than `max_patches` patches weigh by area.
+// visible fraction of `lines` lines where the link is partly visible, across a cluster end's
+// leaves as a whole. Where the other end is a cluster of more than `max_patches` patches, each
+// patch of a cluster end keeps its PatchShare and its leaves weigh by area. A whole floor lit
+// uniformly by a block's cluster was the worst of the Cornell box with KS.
 struct ClusterLeafLight {
   std::vector<std::size_t> first;  // per link, into leaf and factor; one past the last at the end
   std::vector<int> leaf;

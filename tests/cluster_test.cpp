@@ -108,7 +108,7 @@ TEST(Clusters, ALinksFormFactorIsThatOfThePatchesItStandsFor) {
 TEST(Clusters, LinkHrThroughClustersMatchesLinkHrFromAllPairs) {
   // The Cornell box, TP at 2,000 leaves: the same mesh size, and patch by patch the same power
   // to within what links with a cluster end lose by not being corrected per leaf (rows.h):
-  // measured 1.8% at most (a block's face).
+  // measured 1.7% at most (a block's face).
   const Scene scene = test::cornell_box();
   RayCaster caster(scene);
   SolveOptions o;
@@ -137,7 +137,7 @@ TEST(Clusters, LinkHrThroughClustersMatchesLinkHrFromAllPairs) {
 
 TEST(Clusters, TheClosedCornellBoxThroughClustersAbsorbsWhatItEmits) {
   // Links with a cluster end are not corrected, so their noise may create power as well as lose
-  // it: within 1% either way (the target). Measured 0.70% lost.
+  // it: within 1% either way (the target). Measured 0.64% lost.
   Scene scene = read_scene("cornell_box_closed");
   RayCaster caster(scene);
   SolveOptions o;
