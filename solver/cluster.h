@@ -8,10 +8,11 @@
 // area-weighted mean, and a link with a cluster end has the form factor of the patches it
 // stands for, area-averaged over the receiver's, F_RS = 1/A_R sum_{p in R} sum_{q in S} A_p F_pq,
 // estimated by lines between area-uniform points with each patch's own orientation (so it is
-// bounded by the orientations, not isotropic). Each patch of a cluster end takes a share of the
-// link's power, and gives one to the radiosity it carries, by its orientation (PatchShare): a
-// lamp's emitting patches face its desk, its shade's the room, and sending the cluster's mean
-// radiosity to the room created power. Power is conserved link by link: A_R F_RS B_S arrives.
+// bounded by the orientations, not isotropic). The leaves below each end take a part of the
+// link's power, and give one to the radiosity it carries, by their own orientation and
+// visibility toward the other end (ClusterLeafLight): a lamp's emitting patches face its desk,
+// its shade's the room, and sending the cluster's mean radiosity to the room created power.
+// Power is conserved link by link: A_R F_RS B_S arrives.
 //
 // Links with a cluster end are kept only between ends that are far apart for their sizes (see
 // well_separated): there the kernel is bounded and its lines estimate it well. Others are split
@@ -40,7 +41,6 @@ struct Cluster {
   Rgb reflectance;                // the largest of its patches', per channel: the oracles' rho_i
   bool emits = false;             // whether any of its patches emits
   Rgb radiosity;                  // the area-weighted mean of its patches'
-  Rgb gathered;                   // irradiance gathered along its own links, W/unit^2
   int parent = -1;                // a cluster index; -1 for the root
   std::array<int, 2> children{};  // nodes
   int first = 0, count = 0;       // its patches: ClusterTree::order[first .. first + count)

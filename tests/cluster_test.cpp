@@ -102,6 +102,23 @@ TEST(Clusters, ALinksFormFactorIsThatOfThePatchesItStandsFor) {
     EXPECT_GT(samples.visibility, 0.999);
     EXPECT_NEAR(estimate, exact, 4 * se);
     EXPECT_LT(se, 0.01 * exact);  // so that the comparison above means something
+
+    // The transport's own estimate, which the solve takes: to the cluster, and to each patch.
+    const ClusterTransport transport = cluster_transport(t, h, r, s, lines, 5, caster);
+    std::printf("measured: transport F_RS %.5f\n", transport.form_factor);
+    EXPECT_NEAR(transport.form_factor, exact, 4 * se);
+    for (int j = S.first; j < S.first + S.count; ++j) {
+      const int q = t.order[j];
+      double to_patch = 0;
+      for (int i = R.first; i < R.first + R.count; ++i) {
+        const Patch& p = scene.patches[t.order[i]];
+        to_patch += p.area * unoccluded_form_factor(p, scene.patches[q], 1e-6, 9).value / R.area;
+      }
+      const double from_points = cluster_transport(t, h, r, q, lines, 5, caster).form_factor;
+      const double reciprocal = cluster_transport(t, h, q, r, lines, 5, caster).form_factor;
+      EXPECT_NEAR(from_points, to_patch, 0.01 * to_patch) << q;
+      EXPECT_NEAR(reciprocal * scene.patches[q].area, to_patch * R.area, 0.01 * to_patch * R.area) << q;
+    }
   }
 }
 
