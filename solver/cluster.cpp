@@ -346,10 +346,14 @@ ClusterTransport cluster_transport(const ClusterTree& t, const Hierarchy& h, int
     result.form_factor = element_receives ? from_cluster * node_area(t, h, cluster) / e.area : from_cluster;
   }
   // Four lines a patch: a shadow's edge is then placed to a quarter of the patch.
+  // Only where the other end is too large to weigh the leaves by (ClusterLeafLight).
   constexpr int share_lines = 4;
-  if (is_cluster(receiver))
+  auto weighed = [&](int node) {
+    return !is_cluster(node) || t.clusters[cluster_index(node)].count <= weighed_patches;
+  };
+  if (is_cluster(receiver) && !weighed(source))
     result.receiving = orientation_shares(t, h, receiver, source, share_lines, seed, caster, result.rays);
-  if (is_cluster(source))
+  if (is_cluster(source) && !weighed(receiver))
     result.sending = orientation_shares(t, h, source, receiver, share_lines, seed, caster, result.rays);
   return result;
 }

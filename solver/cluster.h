@@ -60,7 +60,9 @@ struct PatchShare {
 // A link with a cluster end: receiver and source are nodes.
 struct ClusterLink {
   Link link;
-  std::vector<PatchShare> receiving, sending;  // for a cluster end with transport; empty otherwise
+  // For a cluster end with transport, where the other end is too large to weigh its leaves by
+  // (ClusterLeafLight); empty otherwise.
+  std::vector<PatchShare> receiving, sending;
 };
 
 struct ClusterTree {
@@ -121,9 +123,13 @@ ClusterTransport cluster_transport(const ClusterTree& t, const Hierarchy& h, int
 // one's radiosity in what the link carries. A leaf's part follows its own inner integral to the
 // other end, F(c_y, other) at its centroid (summed over a cluster's patches), times the
 // visible fraction of `lines` lines where the link is partly visible, across a cluster end's
-// leaves as a whole. Where the other end is a cluster of more than `max_patches` patches, each
+// leaves as a whole. Where the other end is a cluster of more than weighed_patches patches, each
 // patch of a cluster end keeps its PatchShare and its leaves weigh by area. A whole floor lit
 // uniformly by a block's cluster was the worst of the Cornell box with KS.
+// The largest cluster whose patches' inner integrals weigh the leaves at a link's other end
+// (each leaf costs one per patch); beyond, patch shares (PatchShare) stand in.
+constexpr int weighed_patches = 16;
+
 struct ClusterLeafLight {
   std::vector<std::size_t> first;  // per link, into leaf and factor; one past the last at the end
   std::vector<int> leaf;
@@ -135,7 +141,7 @@ struct ClusterLeafLight {
 };
 ClusterLeafLight cluster_leaf_light(const ClusterTree& t, const Hierarchy& h, const std::vector<ClusterLink>& links,
                                     const RayCaster& caster, int lines = 4, std::uint64_t seed = 1,
-                                    int max_patches = 16);
+                                    int max_patches = weighed_patches);
 
 // Pulls radiosity up from the patches: each cluster's is the area-weighted mean of its patches'.
 void pull_cluster_radiosity(ClusterTree& t, const Hierarchy& h);
