@@ -14,6 +14,10 @@ namespace hrad {
 
 namespace {
 
+// A node as a random stream's key: clusters are negative, offset into keys of their own, apart
+// from elements'.
+std::uint64_t node_key(int node) { return static_cast<std::uint64_t>(static_cast<std::int64_t>(node) + (1LL << 40)); }
+
 Box polygon_bounds(const Polygon& p) {
   Box b;
   for (const Vec3& v : p.vertices()) b.extend(v);
@@ -139,8 +143,7 @@ std::vector<PatchShare> orientation_shares(const ClusterTree& t, const Hierarchy
     }
     shares[k] = {patch, static_cast<float>(w)};
     if (!(w > 0)) continue;
-    RandomStream rng(
-        stream_key(seed, static_cast<std::uint64_t>(patch), static_cast<std::uint64_t>(other) + (1ULL << 40), 5));
+    RandomStream rng(stream_key(seed, static_cast<std::uint64_t>(patch), node_key(other), 5));
     const auto from = latin_hypercube(lines, rng), to = latin_hypercube(lines, rng);
     for (int l = 0; l < lines; ++l) {
       const NodePoint y = on_other.at(to[l].first, to[l].second);
@@ -236,9 +239,7 @@ LinkSamples sample_nodes(const ClusterTree& t, const Hierarchy& h, int receiver,
   const int n = points * lines_per_point;
   s.kernel.assign(n, 0);
   s.point_to_source.assign(points, 0);
-  // Cluster nodes are negative: offset them into keys of their own, apart from elements'.
-  const auto key = [](int node) { return static_cast<std::uint64_t>(static_cast<std::int64_t>(node) + (1LL << 40)); };
-  RandomStream rng(stream_key(seed, key(receiver), key(source), 2));
+  RandomStream rng(stream_key(seed, node_key(receiver), node_key(source), 2));
   const NodeSampler on_receiver(t, h, receiver), on_source(t, h, source);
   const auto receiver_uv = latin_hypercube(points, rng);
   const auto source_uv = latin_hypercube(n, rng);
@@ -280,8 +281,7 @@ ClusterTransport cluster_transport(const ClusterTree& t, const Hierarchy& h, int
                                    std::uint64_t seed, const RayCaster& caster) {
   ClusterTransport result;
   if (is_cluster(receiver) && is_cluster(source)) {
-    const auto key = [](int node) { return static_cast<std::uint64_t>(static_cast<std::int64_t>(node) + (1LL << 40)); };
-    RandomStream rng(stream_key(seed, key(receiver), key(source), 4));
+    RandomStream rng(stream_key(seed, node_key(receiver), node_key(source), 4));
     const NodeSampler on_receiver(t, h, receiver), on_source(t, h, source);
     const auto receiver_uv = latin_hypercube(points, rng), source_uv = latin_hypercube(points, rng);
     std::vector<Segment> segments;
@@ -421,8 +421,7 @@ struct LeafWeighing {
           if (dot(y.centroid - q->centroid, q->normal) > 0) w += point_to_polygon(y.centroid, y.normal, *q);
         weight[i] = w;
         if (!(w > 0) || !partly_visible) continue;
-        RandomStream rng(stream_key(seed, static_cast<std::uint64_t>(leaves[i]),
-                                    static_cast<std::uint64_t>(static_cast<std::int64_t>(other) + (1LL << 40)), 6));
+        RandomStream rng(stream_key(seed, static_cast<std::uint64_t>(leaves[i]), node_key(other), 6));
         const auto from = latin_hypercube(lines, rng), to = latin_hypercube(lines, rng);
         std::vector<Segment> segments;
         for (int j = 0; j < lines; ++j) {
