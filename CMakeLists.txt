@@ -15,6 +15,19 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 add_library(hrad_warnings INTERFACE)
 target_compile_options(hrad_warnings INTERFACE -Wall -Wextra)
 
+# Sanitized builds (scripts/test.sh --sanitize, scripts/fuzz.sh) instrument every target of the
+# project; the libraries hrad links (Embree, TBB, VTK) are Debian's, uninstrumented.
+option(HRAD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(HRAD_FUZZ "Build the libFuzzer harnesses of fuzz/ alone (clang; implies HRAD_SANITIZE)" OFF)
+if(HRAD_SANITIZE OR HRAD_FUZZ)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+  add_compile_definitions(HRAD_SANITIZED=1)  # tests that bound time leave that bound out
+endif()
+if(HRAD_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 find_package(embree 3 REQUIRED)
 find_package(TBB REQUIRED)
 find_package(OpenMesh REQUIRED)
@@ -28,6 +41,10 @@ find_package(VTK REQUIRED COMPONENTS
 
 add_subdirectory(solver)
 add_subdirectory(io)
+if(HRAD_FUZZ)
+  add_subdirectory(fuzz)
+  return()
+endif()
 add_subdirectory(vis)
 add_subdirectory(app)
 add_subdirectory(bench)

@@ -7,6 +7,7 @@ add_library(app
   compare_command.cpp
   reference_command.cpp
   bench_command.cpp
+  run_control.cpp
 )
 add_library(hrad::app ALIAS app)
 target_include_directories(app PUBLIC ${PROJECT_SOURCE_DIR})

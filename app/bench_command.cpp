@@ -15,6 +15,7 @@
 #include <tuple>
 
 #include "app/commands.h"
+#include "app/run_control.h"
 #include "io/atomic_file.h"
 #include "io/scene_reader.h"
 #include "io/solution_error.h"
@@ -39,6 +40,7 @@ struct BenchOptions {
   std::vector<int> elements = {500, 1000, 2000, 3000, 5000, 7000, 10000, 20000};
   int threads = 0, reference_points = 4000, reference_paths = 1024;
   std::uint64_t seed = 1;
+  Limits limits;
 };
 
 struct Row {
@@ -249,6 +251,7 @@ std::string hmcr_targets(const std::vector<Row>& rows, const Scene& scene, const
   options.rays = static_cast<std::uint64_t>(o.rays_per_leaf) * 5000;
   options.seed = o.seed;
   options.information_samples = 0;
+  options.limits = o.limits;
   const SolveStats whole = solve(scene, caster, options).stats, parts = solve(cut, cut_caster, options).stats;
   const double ratio = (parts.refine_seconds + parts.solve_seconds) / (whole.refine_seconds + whole.solve_seconds);
   md << "\nThe scene with every quad cut 16 x 16 (" << cut.patches.size() << " patches against " << scene.patches.size()
@@ -336,7 +339,7 @@ void run_bench(BenchOptions o) {
   const Scene whole = read_scene(o.scene, as_given, o.mgf);
   const auto reference = [&] {
     const RayCaster whole_caster(whole);
-    return reference_radiosity(whole, whole_caster, {o.reference_points, o.reference_paths, o.seed + 1});
+    return reference_radiosity(whole, whole_caster, {o.reference_points, o.reference_paths, o.seed + 1, o.limits.stop});
   }();
   const double raw = raw_rays_per_second(scene, caster);
 
@@ -357,6 +360,7 @@ void run_bench(BenchOptions o) {
         options.oracle = oracle;
         options.target_elements = budget;
         options.seed = o.seed;
+        options.limits = o.limits;
         reset_peak();
         const double before = status_kib("VmRSS:");
         const auto start = std::chrono::steady_clock::now();
@@ -466,6 +470,7 @@ void add_bench_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("bench", "Error against cost for each oracle over leaf budgets");
   cmd->add_option("scene", o->scene, "Scene file or embedded scene name")->capture_default_str();
   add_scene_options(cmd, o->mgf, o->build);
+  add_limit_options(cmd, o->limits);
   cmd->add_option("--oracles", o->oracles, "Oracles, comma separated, or all (the uniform baseline is added)")
       ->delimiter(',')
       ->capture_default_str();

@@ -22,12 +22,16 @@ inline void add_scene_options(CLI::App* cmd, MgfOptions& mgf) {
 // The options of every command that meshes a scene (the path-traced reference does not).
 inline void add_scene_options(CLI::App* cmd, MgfOptions& mgf, SceneBuildOptions& build) {
   add_scene_options(cmd, mgf);
-  cmd->add_flag("--no-contacts", [&build](std::int64_t) { build.contacts.cut = false; },
-                "Do not cut patches where other geometry touches them, nor drop the parts no light reaches");
+  cmd->add_flag(
+      "--no-contacts", [&build](std::int64_t) { build.contacts.cut = false; },
+      "Do not cut patches where other geometry touches them, nor drop the parts no light reaches");
   cmd->add_option("--contact-tolerance", build.contacts.tolerance,
                   "Gaps up to this wide (scene units) are contacts (default: 1e-3 of the scene's diagonal)")
       ->check(CLI::NonNegativeNumber);
 }
+
+// On stderr: how many faces were dropped, and where and why (the first max_dropped_listed).
+void warn_of_dropped_faces(const Scene& scene);
 
 void add_info_command(CLI::App& app);
 void add_solve_command(CLI::App& app);

@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "app/commands.h"
+#include "app/run_control.h"
 #include "app/run_metadata.h"
 #include "io/atomic_file.h"
 #include "io/scene_reader.h"
@@ -34,6 +35,7 @@ struct CompareCommandOptions {
   std::uint64_t rays = 268500;
   std::vector<std::string> views;  // empty: every view the scene has
   std::string deposit = "leaf";
+  Limits limits;
 };
 
 struct Entry {
@@ -100,11 +102,13 @@ void run_compare(const CompareCommandOptions& o) {
     options.oracle = oracle;
     options.target_elements = o.target_elements;
     options.seed = o.seed;
+    options.limits = o.limits;
     std::cerr << "hrad compare: " << o.method << " " << oracle << "\n";
     Solution s = solve(scene, caster, options);
     const fs::path file = oracle + ".vtu";
     VtuOptions vtu;
-    vtu.metadata = run_metadata({o.scene, sha256, "point_to_polygon", threads, options, scene.camera(), scene.contacts}, s.stats);
+    vtu.metadata =
+        run_metadata({o.scene, sha256, "point_to_polygon", threads, options, scene.camera(), scene.contacts}, s.stats);
     auto grid = leaves_grid(scene, s);
     add_metadata(grid->GetFieldData(), vtu);  // the camera too, for the figures
     write_grid(grid, dir / file, vtu);
@@ -130,6 +134,7 @@ void run_compare(const CompareCommandOptions& o) {
       label << upper(e.oracle) << "  " << e.stats.leaves << " leaves  " << std::fixed << std::setprecision(2)
             << e.stats.refine_seconds + e.stats.solve_seconds << " s";
       r.label = label.str();
+      o.limits.stop.check();  // a panel renders in well under a second
       panels.push_back(renderer.render(e.leaves, r));
     }
     write_png(tile(panels, 2), dir / name);
@@ -179,6 +184,7 @@ void add_compare_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("compare", "Solve with several oracles at one element count and compare them");
   cmd->add_option("scene", o->scene, "Scene file or embedded scene name")->capture_default_str();
   add_scene_options(cmd, o->mgf, o->build);
+  add_limit_options(cmd, o->limits);
   cmd->add_option("--oracles", o->oracles, "Oracles, comma separated")
       ->delimiter(',')
       ->check(CLI::IsMember(oracle_names()))

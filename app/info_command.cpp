@@ -37,9 +37,7 @@ void run_info(const InfoOptions& options) {
               << "': " << value.first << " patch(es), area " << value.second << ", E = (" << e.r << ", " << e.g << ", "
               << e.b << ")\n";
   }
-  if (scene.dropped_faces > 0)
-    std::cerr << "hrad: warning: dropped " << scene.dropped_faces
-              << " face(s) of which no patch could be made; the first: " << scene.first_dropped << "\n";
+  warn_of_dropped_faces(scene);
   if (!options.vtu.empty()) {
     const VtuOptions vtu{.metadata = {{"scene", options.scene}, {"hrad_version", HRAD_VERSION}}};
     write_patches_vtu(scene, options.vtu, vtu);
@@ -58,13 +56,22 @@ void run_info(const InfoOptions& options) {
 
 }  // namespace
 
+void warn_of_dropped_faces(const Scene& scene) {
+  if (scene.dropped_faces == 0) return;
+  std::cerr << "hrad: warning: dropped " << scene.dropped_faces << " face(s) of which no patch could be made"
+            << (scene.dropped_faces > static_cast<int>(scene.dropped.size()) ? "; the first:\n" : ":\n");
+  for (const std::string& why : scene.dropped) std::cerr << "  " << why << "\n";
+}
+
 void add_info_command(CLI::App& app) {
   auto options = std::make_shared<InfoOptions>();
   CLI::App* info = app.add_subcommand("info", "Describe a scene: patches, emitters, area, power");
   info->add_option("scene", options->scene, "Scene file (.obj, .ply, .off, .stl, .om) or embedded scene name")
       ->capture_default_str();
   add_scene_options(info, options->mgf, options->build);
-  info->add_option("-o,--vtu", options->vtu, "Write the patches as a VTK unstructured grid (.vtu), and those contacts left out beside it (NAME_left_out.vtu)");
+  info->add_option(
+      "-o,--vtu", options->vtu,
+      "Write the patches as a VTK unstructured grid (.vtu), and those contacts left out beside it (NAME_left_out.vtu)");
   info->add_option("--planarity-tolerance", options->build.planarity_tolerance,
                    "Split quads whose vertices leave their plane by more than this fraction of the diagonal")
       ->capture_default_str()

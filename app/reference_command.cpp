@@ -6,6 +6,7 @@
 #include <thread>
 
 #include "app/commands.h"
+#include "app/run_control.h"
 #include "io/atomic_file.h"
 #include "io/reference_io.h"
 #include "io/scene_reader.h"
@@ -98,6 +99,7 @@ void add_reference_commands(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("reference", "Path-traced radiosity at surface points, independent of any mesh");
   cmd->add_option("scene", r->scene, "Scene file or embedded scene name")->capture_default_str();
   add_scene_options(cmd, r->mgf);
+  r->reference.stop = interrupt_token();
   cmd->add_option("--points", r->reference.points, "Stratified surface points")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();

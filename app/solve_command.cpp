@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "app/commands.h"
+#include "app/run_control.h"
 #include "app/run_metadata.h"
 #include "io/atomic_file.h"
 #include "io/scene_reader.h"
@@ -41,15 +42,16 @@ void run_solve(const SolveCommandOptions& o) {
   tbb::global_control parallelism(tbb::global_control::max_allowed_parallelism, threads);
 
   Scene scene = read_scene(o.scene, o.build, o.mgf);
+  warn_of_dropped_faces(scene);
   const std::string sha256 = scene_sha256(o.scene);
   RayCaster caster(scene);
   const bool terminal = ::isatty(STDERR_FILENO);
   Progress progress;
   if (terminal) progress = [](const std::string& stage) { std::cerr << "\r\033[K" << stage << std::flush; };
   auto vtu_options = [&](const SolveStats& stats) {
-    return VtuOptions{
-        .ascii = o.ascii,
-        .metadata = run_metadata({o.scene, sha256, o.form_factor, threads, o.solve, scene.camera(), scene.contacts}, stats)};
+    return VtuOptions{.ascii = o.ascii,
+                      .metadata = run_metadata(
+                          {o.scene, sha256, o.form_factor, threads, o.solve, scene.camera(), scene.contacts}, stats)};
   };
 
   std::vector<CollectionEntry> passes;
@@ -74,8 +76,12 @@ void run_solve(const SolveCommandOptions& o) {
               << " iterations (residual " << solution.stats.residual << ")\n";
   const VtuOptions vtu = vtu_options(solution.stats);
   std::vector<fs::path> written = {dir / "leaves.vtu", dir / "hierarchy.vtm"};
+  const StopToken& stop = options.limits.stop;  // between files, each written whole or not at all
+  stop.check();
   write_leaves_vtu(scene, solution, written[0], vtu);
+  stop.check();
   write_hierarchy_vtm(scene, solution, written[1], vtu);
+  stop.check();
   if (o.links) write_links_vtu(solution, written.emplace_back(dir / "links.vtu"), vtu);
   if (o.write_passes) write_pvd(written.emplace_back(dir / "passes.pvd"), passes);
   write_atomically(dir / "summary.txt", [&](const fs::path& tmp) { std::ofstream(tmp) << summary; });
@@ -92,6 +98,7 @@ void add_solve_command(CLI::App& app) {
   oracles.push_back("none");
   cmd->add_option("scene", o->scene, "Scene file or embedded scene name")->capture_default_str();
   add_scene_options(cmd, o->mgf, o->build);
+  add_limit_options(cmd, o->solve.limits);
   cmd->add_option("--method", o->solve.method,
                   "hr: link hierarchical radiosity; hmcr: hierarchical Monte Carlo radiosity (no links, a ray budget)")
       ->check(CLI::IsMember(method_names()))
@@ -133,8 +140,9 @@ void add_solve_command(CLI::App& app) {
   cmd->add_flag("--clustering,!--no-clustering", o->solve.clustering,
                 "hr: start from the root cluster linked to itself and refine through a cluster tree over the "
                 "patches, not from a link between every pair of patches that face each other");
-  cmd->add_option("--max-initial-links", o->solve.max_initial_links,
-                  "hr with --no-clustering: refuse scenes whose initial links (patch pairs facing each other) pass this")
+  cmd->add_option(
+         "--max-initial-links", o->solve.max_initial_links,
+         "hr with --no-clustering: refuse scenes whose initial links (patch pairs facing each other) pass this")
       ->capture_default_str();
   cmd->add_option("--max-leaves", o->solve.max_leaves, "Leaf budget, granted to the links whose oracle asks most")
       ->check(CLI::NonNegativeNumber);

@@ -137,6 +137,9 @@ class Reader {
   void run(const File& file, size_t begin, size_t end) {
     for (size_t k = begin; k < end; ++k) {
       const Statement& s = file.statements[k];
+      if (++statements_run_ > options_.max_statements)
+        fail(file, s.line,
+             "the arrays and includes run more than " + std::to_string(options_.max_statements) + " statements");
       try {
         if (s.keyword == "xf") {
           const size_t block_end = file.block_end[k];
@@ -425,6 +428,10 @@ class Reader {
     const int material = current_material(file, s), group = current_group();
     std::string origin = where(file, s.line);
     for (auto it = includes_.rbegin(); it != includes_.rend(); ++it) origin += " (included from " + *it + ")";
+    if (input_.faces.size() + polygons.size() > options_.max_faces)
+      fail(file, s.line,
+           "the scene passes " + std::to_string(options_.max_faces) +
+               " faces (arrays and includes multiply what they hold)");
     for (const Polygon3& polygon : polygons) {
       InputFace face;
       face.vertices.reserve(polygon.size());
@@ -453,6 +460,7 @@ class Reader {
   std::string top_group_;
   std::vector<std::string> includes_;  // "file:line" of each include in effect
   std::vector<std::string> active_;    // the files those includes are in
+  std::size_t statements_run_ = 0;
 };
 
 }  // namespace

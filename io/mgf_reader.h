@@ -9,6 +9,7 @@
 // RenderPark's white luminous efficacy, 183.07 lm/W. Colours become linear RGB as cie_color.h
 // says. Every error names the file and line and the includes that led there.
 
+#include <cstddef>
 #include <functional>
 #include <istream>
 #include <memory>
@@ -22,6 +23,11 @@ inline constexpr double white_efficacy_lm_per_w = 183.07;
 
 struct MgfOptions {
   int curve_divisions = 4;  // polygons per quarter circle of a curved primitive
+  // Arrays (xf -a) and includes multiply what they hold: a few lines can ask for more faces
+  // than any memory holds, or for more statements than any time runs. Past these the reader
+  // stops with an error at the statement that passed them.
+  std::size_t max_faces = 5'000'000;        // about 1 GB of faces
+  std::size_t max_statements = 50'000'000;  // statements run, each instance of an array counted
 };
 
 // Opens a file by the path the reader resolved (relative to the including file); the stream

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs the Debian 12 packages hrad needs to build, test and render headless.
+# Installs the Debian 12 packages hrad needs to build, test and render headless; with --fuzz,
+# also clang and its runtime libraries (libFuzzer, the sanitizers) for scripts/fuzz.sh.
 # Skips packages that are already installed; run as root.
 set -euo pipefail
 
@@ -13,6 +14,9 @@ packages=(
   zlib1g-dev libssl-dev
   libx11-dev xvfb xauth
 )
+if [ "${1:-}" = "--fuzz" ]; then
+  packages+=(clang libclang-rt-14-dev)
+fi
 
 missing=()
 for p in "${packages[@]}"; do

@@ -464,12 +464,14 @@ void flatten(const std::vector<std::vector<std::pair<int, float>>>& per_link, st
 }  // namespace
 
 ClusterLeafLight cluster_leaf_light(const ClusterTree& t, const Hierarchy& h, const std::vector<ClusterLink>& links,
-                                    const RayCaster& caster, int lines, std::uint64_t seed, int max_source_patches) {
+                                    const RayCaster& caster, int lines, std::uint64_t seed, int max_source_patches,
+                                    const StopToken& stop) {
   const int n = static_cast<int>(links.size());
   std::vector<std::vector<std::pair<int, float>>> received(n), sent(n);
   std::vector<int> rays(n, 0);
   const LeafWeighing weigh{t, h, caster, lines, seed, max_source_patches};
   tbb::parallel_for(0, n, [&](int k) {
+    stop.check();
     const auto& [l, receiving, sending] = links[k];
     weigh(l, true, receiving, received[k], rays[k]);
     weigh(l, false, sending, sent[k], rays[k]);

@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "solver/hierarchy.h"
+#include "solver/limits.h"
 #include "solver/link.h"
 
 namespace hrad {
@@ -141,7 +142,7 @@ struct ClusterLeafLight {
 };
 ClusterLeafLight cluster_leaf_light(const ClusterTree& t, const Hierarchy& h, const std::vector<ClusterLink>& links,
                                     const RayCaster& caster, int lines = 4, std::uint64_t seed = 1,
-                                    int max_patches = weighed_patches);
+                                    int max_patches = weighed_patches, const StopToken& stop = {});
 
 // Pulls radiosity up from the patches: each cluster's is the area-weighted mean of its patches'.
 void pull_cluster_radiosity(ClusterTree& t, const Hierarchy& h);

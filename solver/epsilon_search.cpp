@@ -27,17 +27,28 @@ Solution search_epsilon(int target_leaves, double start_eps, const TrialSolve& t
   // Only the last trial is kept, so that the search needs the memory of one solve; the best is
   // solved again (deterministically) if it was not the last.
   std::optional<Solution> last;
-  int best_budget = 0;
+  int best_budget = 0, best_leaves = 0;
   double best_error = INFINITY, best_eps = eps;
   auto keep = [&](std::optional<Solution> s, int budget, double error) {
     const bool better = s && error < best_error;
-    if (better) best_error = error, best_eps = s->stats.eps, best_budget = budget;
+    if (better) best_error = error, best_eps = s->stats.eps, best_budget = budget, best_leaves = s->stats.leaves;
     last = better ? std::move(s) : std::nullopt;
+  };
+  // A trial that passes the memory budget or the element limit counts as one that passed the
+  // target: the search goes on with a coarser epsilon, and fails only if none comes close.
+  std::optional<std::string> limited;
+  auto too_fine_if_limited = [&](double eps, int max_leaves, int leaf_limit) {
+    try {
+      return trial(eps, max_leaves, leaf_limit, {});
+    } catch (const LimitExceeded& e) {
+      limited = e.what();
+      return std::optional<Solution>{};
+    }
   };
   int searches = 0;
   for (; searches < 40; ++searches) {
     last.reset();
-    std::optional<Solution> s = trial(eps, 0, leaf_limit, {});
+    std::optional<Solution> s = too_fine_if_limited(eps, 0, leaf_limit);
     const double leaves = s ? s->stats.leaves : leaf_limit;  // at least, when it gave up
     const double error = std::fabs(leaves - target) / target;
     if (progress)
@@ -67,7 +78,8 @@ Solution search_epsilon(int target_leaves, double start_eps, const TrialSolve& t
       // an epsilon low enough for the budget to bind.
       for (double low = above->eps; best_error > 0.03 && searches < 40; low /= 2, ++searches) {
         last.reset();
-        std::optional<Solution> c = trial(low, target_leaves, 0, {});
+        std::optional<Solution> c = too_fine_if_limited(low, target_leaves, 0);
+        if (!c) break;  // even the budget of leaves passed a limit: finer would pass it again
         const int leaves_capped = c->stats.leaves;
         if (progress)
           progress("search " + std::to_string(searches + 1) + ": eps " + std::to_string(low) + " with a budget gives " +
@@ -79,6 +91,10 @@ Solution search_epsilon(int target_leaves, double start_eps, const TrialSolve& t
     const double f = (std::log(target) - std::log(below->leaves)) / (std::log(above->leaves) - std::log(below->leaves));
     eps = std::exp(std::log(below->eps) + std::clamp(f, 0.1, 0.9) * (std::log(above->eps) - std::log(below->eps)));
   }
+  if (limited && best_error > 0.03)
+    throw LimitExceeded(*limited + " (for " + std::to_string(target_leaves) + " leaves; within the limits, eps " +
+                        std::to_string(best_eps) + " gave " +
+                        (best_leaves > 0 ? std::to_string(best_leaves) + " leaves" : "none") + ")");
   // Replayed with the observer, if any, for its passes.
   Solution best = last && !on_pass ? std::move(*last) : *trial(best_eps, best_budget, 0, on_pass);
   best.stats.searches = searches + 1;

@@ -121,6 +121,25 @@ bool is_convex(std::span<const Vec3> polygon, const Vec3& normal) {
   return true;
 }
 
+std::array<int, 2> crossing_edges(std::span<const Vec3> polygon, const Vec3& normal) {
+  const int n = static_cast<int>(polygon.size());
+  // Orientation of c about the line ab, seen along the normal, with a tolerance relative to the
+  // edges' lengths: nearly collinear is collinear, so that rounding never makes a crossing.
+  auto side = [&](const Vec3& a, const Vec3& b, const Vec3& c) {
+    const double turn = dot(cross(b - a, c - a), normal);
+    const double scale = length(b - a) * length(c - a);
+    return turn > 1e-12 * scale ? 1 : turn < -1e-12 * scale ? -1 : 0;
+  };
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 2; j < n; ++j) {
+      if (i == 0 && j == n - 1) continue;  // adjacent across the closing vertex
+      const Vec3 &a = polygon[i], &b = polygon[(i + 1) % n], &c = polygon[j], &d = polygon[(j + 1) % n];
+      const int ab_c = side(a, b, c), ab_d = side(a, b, d), cd_a = side(c, d, a), cd_b = side(c, d, b);
+      if (ab_c * ab_d < 0 && cd_a * cd_b < 0) return {i, j};
+    }
+  return {-1, -1};
+}
+
 std::vector<std::array<int, 3>> triangulate(std::span<const Vec3> polygon, const Vec3& normal) {
   std::vector<int> remaining(polygon.size());
   for (size_t i = 0; i < remaining.size(); ++i) remaining[i] = static_cast<int>(i);

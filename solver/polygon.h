@@ -62,6 +62,10 @@ std::array<Polygon, 4> subdivide(const Polygon& p);
 // Largest distance of a vertex from the polygon's mean plane, relative to its longest diagonal.
 double planarity_deviation(std::span<const Vec3> polygon);
 bool is_convex(std::span<const Vec3> polygon, const Vec3& normal);
+// Two edges of a closed polygon, seen along its normal, that cross each other at a point inside
+// both: {-1, -1} when none do. Edges that touch at a point or overlap along a line (MGF's seams
+// around holes) do not cross.
+std::array<int, 2> crossing_edges(std::span<const Vec3> polygon, const Vec3& normal);
 
 // Ear-clipping triangulation of a simple planar polygon: indices into polygon, counter-clockwise
 // about normal. Returns fewer than n-2 triangles only for degenerate input.

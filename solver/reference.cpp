@@ -116,6 +116,7 @@ std::vector<ReferencePoint> reference_radiosity(const Scene& scene, const RayCas
   const PathTracer tracer(scene, caster);
   std::vector<ReferencePoint> points(options.points);
   tbb::parallel_for(0, options.points, [&](int k) {
+    options.stop.check();
     RandomStream rng(stream_key(options.seed, 0x7ef, k));
     // Stratified over the total area: point k in the k-th slice of the cumulative area.
     const double u = (k + rng.next()) / options.points;

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "solver/limits.h"
 #include "solver/scene.h"
 
 namespace hrad {
@@ -15,12 +16,13 @@ struct ReferenceOptions {
   int points = 1000;  // stratified, area-uniform over all surfaces
   int paths = 256;    // per point
   std::uint64_t seed = 1;
+  StopToken stop{};
 };
 
 struct ReferencePoint {
   Vec3 position, normal;
   int patch = -1;
-  int face = -1;  // the input face of the patch: the same whether or not contacts cut it
+  int face = -1;       // the input face of the patch: the same whether or not contacts cut it
   Rgb radiosity;       // B = E + rho H, W/unit^2
   Rgb standard_error;  // of radiosity, from the paths' sample variance
 };

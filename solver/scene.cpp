@@ -1,10 +1,10 @@
 #include "scene.h"
 
-#include "contacts.h"
-
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+
+#include "contacts.h"
 
 namespace hrad {
 
@@ -34,8 +34,7 @@ void check_material(const Material& m) {
 // polygon crosses itself, or it is (nearly) a line or a point.
 std::string why_dropped(const std::vector<Vec3>& v) {
   const double a = length(newell_normal(v)) / 2;
-  if (!std::isfinite(a)) return "its area overflows (coordinates too large)";
-  if (v.size() > 3 && a > 0 && triangulate(v, newell_normal(v)).empty()) return "it crosses itself";
+  if (v.size() > 3 && a > 0 && triangulate(v, newell_normal(v)).empty()) return "no triangle of it has an area";
   return "zero area";
 }
 
@@ -76,9 +75,8 @@ void add_face(const InputFace& face, int index, const SceneBuildOptions& options
     for (auto t : triangulate(v, newell_normal(v))) add(make_triangle(v[t[0]], v[t[1]], v[t[2]]));
     if (scene.patches.size() > before) ++scene.triangulated_polygons;
   }
-  if (scene.patches.size() == before) {
-    if (scene.dropped_faces++ == 0) scene.first_dropped = located(face.origin, why_dropped(v));
-  }
+  if (scene.patches.size() == before && scene.dropped_faces++ < static_cast<int>(max_dropped_listed))
+    scene.dropped.push_back(located(face.origin, why_dropped(v)));
   if (!face.two_sided || scene.patches.size() == before) return;
   ++scene.two_sided_faces;
   const size_t front_end = scene.patches.size();
@@ -132,8 +130,26 @@ Scene build_scene(SceneInput input, const SceneBuildOptions& options) {
   for (size_t index = 0; index < input.faces.size(); ++index) {
     const InputFace& face = input.faces[index];
     if (face.vertices.size() < 3) throw SceneError(located(face.origin, "face with fewer than 3 vertices"));
-    for (const Vec3& p : face.vertices)
+    if (face.vertices.size() > max_face_vertices)
+      throw SceneError(located(face.origin, "face has " + std::to_string(face.vertices.size()) +
+                                                " vertices, more than " + std::to_string(max_face_vertices) +
+                                                " (split it into smaller faces)"));
+    for (const Vec3& p : face.vertices) {
       if (!is_finite(p)) throw SceneError(located(face.origin, "face has a NaN or infinite coordinate"));
+      const double largest = std::max({std::fabs(p.x), std::fabs(p.y), std::fabs(p.z)});
+      if (largest > max_coordinate) {
+        std::ostringstream s;
+        s << "face has a coordinate of " << largest << ", beyond " << max_coordinate
+          << " (lengths to the fourth power would overflow)";
+        throw SceneError(located(face.origin, s.str()));
+      }
+    }
+    if (face.vertices.size() > 3) {
+      const auto [i, j] = crossing_edges(face.vertices, newell_normal(face.vertices));
+      if (i >= 0)
+        throw SceneError(located(face.origin, "face crosses itself: its edges " + std::to_string(i + 1) + " and " +
+                                                  std::to_string(j + 1) + " cross"));
+    }
     if (face.material < 0 || static_cast<size_t>(face.material) >= scene.materials.size())
       throw SceneError(located(face.origin, "face refers to an undefined material"));
     if (face.group < 0 || static_cast<size_t>(face.group) >= scene.groups.size())
@@ -142,14 +158,15 @@ Scene build_scene(SceneInput input, const SceneBuildOptions& options) {
   }
 
   if (scene.patches.empty())
-    throw SceneError(located(input.name, "scene has no faces of non-zero area (" + scene.first_dropped + ")"));
+    throw SceneError(located(input.name, "scene has no faces of non-zero area (" + scene.dropped.front() + ")"));
   add_up(scene);
+  // Before the contacts, which take the longest and never hide an emitter.
+  if (options.require_emitter && scene.emitter_count == 0)
+    throw SceneError(located(input.name, "scene has no emitter (no face has a material with Ke > 0)"));
   if (options.contacts.cut) {
     cut_at_contacts(scene, options.contacts);
     add_up(scene);
   }
-  if (options.require_emitter && scene.emitter_count == 0)
-    throw SceneError(located(input.name, "scene has no emitter (no face has a material with Ke > 0)"));
   return scene;
 }
 
@@ -160,8 +177,7 @@ std::string describe(const Scene& scene) {
   s << "faces           " << scene.input_faces << "\n"
     << "patches         " << scene.patches.size() << " (" << scene.split_quads << " quads split into triangles, "
     << scene.triangulated_polygons << " polygons triangulated)\n"
-    << "dropped faces   " << scene.dropped_faces
-    << (scene.dropped_faces > 0 ? " (the first: " + scene.first_dropped + ")" : std::string(" (zero area)")) << "\n"
+    << "dropped faces   " << scene.dropped_faces << " (zero area)\n"
     << "two-sided faces " << scene.two_sided_faces << " (a patch for each side)\n"
     << "contacts        " << describe(scene.contacts) << "\n"
     << "emitters        " << scene.emitter_count << "\n"

@@ -78,6 +78,14 @@ struct ContactReport {
   double hidden_area = 0;
 };
 
+// What the scene builder accepts of a face, beyond finite coordinates and 3 vertices: faces of
+// more vertices are triangulated by ear clipping, whose cost grows with the cube of their count
+// at worst; coordinates beyond max_coordinate would overflow the fourth powers of lengths in
+// form factors. Faces beyond either are errors, as are faces that cross themselves.
+inline constexpr std::size_t max_face_vertices = 1000;
+inline constexpr double max_coordinate = 1e30;
+inline constexpr std::size_t max_dropped_listed = 20;
+
 struct SceneBuildOptions {
   // A quad whose vertices leave its mean plane by more than this fraction of its longest
   // diagonal is split into two triangles.
@@ -99,11 +107,11 @@ struct Scene {
   int emitter_count = 0;  // patches with non-zero emission
 
   int input_faces = 0;
-  int dropped_faces = 0;          // zero area, or no part of them could be made
-  std::string first_dropped;      // "origin: why" of the first of them
-  int split_quads = 0;            // not planar within tolerance, or not convex
-  int triangulated_polygons = 0;  // more than four vertices
-  int two_sided_faces = 0;        // each made twice, once facing each way
+  int dropped_faces = 0;             // zero area, or no part of them could be made
+  std::vector<std::string> dropped;  // "origin: why" of the first max_dropped_listed of them
+  int split_quads = 0;               // not planar within tolerance, or not convex
+  int triangulated_polygons = 0;     // more than four vertices
+  int two_sided_faces = 0;           // each made twice, once facing each way
   ContactReport contacts;
   std::vector<Patch> left_out;  // the pieces contacts left out (no light reaches them), to show where
 

@@ -8,19 +8,20 @@
 #include <vector>
 
 #include "solver/cluster.h"
+#include "solver/limits.h"
 #include "solver/link.h"
 
 namespace hrad {
 
 struct SolveOptions {
-  std::string method = "hr";           // hr: link hierarchical radiosity; hmcr: hierarchical Monte Carlo radiosity
-  std::string oracle = "mi";           // tp ks rs ti is mi, or the baselines uniform and none
-  double eps = 0;                      // refine while the oracle's value >= eps (ignored with target_elements)
-  int target_elements = 0;             // > 0: search epsilon for this many leaves, within 3%
-  int max_leaves = 0;                  // > 0: a leaf budget, granted to the links (rays) whose oracle asks most
-  int samples = 0;                     // oracle lines; 0: the paper's counts
-  int transport_samples = 10;          // lines per link where the oracle casts none (TP, TI, baselines)
-  int cluster_samples = 64;            // lines for the form factor of a link with a cluster end
+  std::string method = "hr";   // hr: link hierarchical radiosity; hmcr: hierarchical Monte Carlo radiosity
+  std::string oracle = "mi";   // tp ks rs ti is mi, or the baselines uniform and none
+  double eps = 0;              // refine while the oracle's value >= eps (ignored with target_elements)
+  int target_elements = 0;     // > 0: search epsilon for this many leaves, within 3%
+  int max_leaves = 0;          // > 0: a leaf budget, granted to the links (rays) whose oracle asks most
+  int samples = 0;             // oracle lines; 0: the paper's counts
+  int transport_samples = 10;  // lines per link where the oracle casts none (TP, TI, baselines)
+  int cluster_samples = 64;    // lines for the form factor of a link with a cluster end
   // Of the adaptive cubature of unoccluded form factors: it bounds the difference of a cell's
   // estimate and its children's, and the value returned is their Richardson extrapolation,
   // far closer: 0.006% error by power on the row corrections' pairs, 0.1% at most
@@ -37,7 +38,7 @@ struct SolveOptions {
   // Off by default until links with a cluster end are as accurate as the corrected element
   // links they replace (the README's clustering section: measured).
   bool clustering = false;
-  double min_area = 1e-5;    // no element below this fraction of A_T is split
+  double min_area = 1e-5;  // no element below this fraction of A_T is split
   int max_depth = 12;
   std::uint64_t seed = 1;
   int max_passes = 4;  // hr: refine/solve rounds
@@ -56,6 +57,8 @@ struct SolveOptions {
   // pair (Bekaert et al.), which smooths the noise but biases the leaves below a coarse
   // receiver by the hierarchical approximation (README: measured).
   std::string deposit = "leaf";
+  // The memory budget, the element limit and the request to stop (limits.h).
+  Limits limits;
 };
 
 struct SolveStats {
@@ -70,14 +73,14 @@ struct SolveStats {
   std::uint64_t radiosity_rays = 0;  // hmcr: rays that carried power (the paper's budget counts these)
   std::uint64_t oracle_lines = 0;    // hmcr: visibility rays of the oracles' lines
   int incremental_iterations = 0, regular_iterations = 0;  // hmcr
-  std::uint64_t pairs_evaluated = 0;  // hmcr: oracle evaluations (cache misses)
+  std::uint64_t pairs_evaluated = 0;                       // hmcr: oracle evaluations (cache misses)
   double refine_seconds = 0, solve_seconds = 0, search_seconds = 0;
-  double correction_seconds = 0;  // part of solve_seconds
+  double correction_seconds = 0;      // part of solve_seconds
   std::uint64_t correction_rays = 0;  // part of rays: the row corrections' own lines
   bool rows_corrected = false;
   double residual = 0;
   bool converged = false;
-  int clamped_rows = 0;  // leaves whose row (uncorrected) or column (corrected) summed above 1, scaled to 1
+  int clamped_rows = 0;            // leaves whose row (uncorrected) or column (corrected) summed above 1, scaled to 1
   Rgb emitted, absorbed, escaped;  // W
   double entropy = 0;              // H_dv (6), bits
   double mutual_information = 0;   // I_dv (7), bits
@@ -99,11 +102,12 @@ struct ElementFields {
 
 struct Solution {
   Hierarchy hierarchy;
-  std::vector<Link> links;  // hr, between elements; hmcr: the distinct (deposit receiver, accepted source) pairs of the last iteration
-  ClusterTree clusters;             // hr with clustering
+  std::vector<Link> links;  // hr, between elements; hmcr: the distinct (deposit receiver, accepted source) pairs of the
+                            // last iteration
+  ClusterTree clusters;     // hr with clustering
   std::vector<ClusterLink> cluster_links;  // hr: links with a cluster end (cluster.h)
-  std::vector<ElementFields> fields;  // per element
-  std::vector<Rgb> radiosity_stderr;  // hmcr: per element, the standard error of its radiosity; empty for hr
+  std::vector<ElementFields> fields;       // per element
+  std::vector<Rgb> radiosity_stderr;       // hmcr: per element, the standard error of its radiosity; empty for hr
   SolveStats stats;
 };
 

@@ -23,7 +23,7 @@ Solution solve(const Scene& scene, const RayCaster& caster, const SolveOptions& 
   if (hmcr && options.deposit != "leaf" && options.deposit != "accepted")
     throw std::invalid_argument("unknown deposit '" + options.deposit + "' (leaf, accepted)");
   if (!hmcr && !options.clustering && options.oracle != "uniform") {
-    const std::uint64_t initial = count_initial_links(scene);
+    const std::uint64_t initial = count_initial_links(scene, options.limits.stop);
     if (initial > options.max_initial_links)
       throw std::runtime_error(
           "link HR would start from " + std::to_string(initial) + " initial links between the scene's " +

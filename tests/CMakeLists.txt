@@ -23,6 +23,8 @@ add_executable(hrad_tests
   hmcr_test.cpp
   oracle_test.cpp
   mgf_reader_test.cpp
+  run_control_test.cpp
+  fuzz_regression_test.cpp
 )
 target_link_libraries(hrad_tests PRIVATE
   hrad::app GTest::gtest GTest::gmock GTest::gtest_main hrad_warnings

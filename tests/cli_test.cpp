@@ -252,7 +252,8 @@ TEST(CliMgf, LinkHrRefusesTheOfficeAtOnceSayingWhy) {
       {"solve", "office", "--method", "hr", "--oracle", "tp", "--target-elements", "19000", "-o", dir.path().string()});
   EXPECT_EQ(r.exit_code, 1);
   // Counted, not built: about two million links between its 3,750 patches (cut at contacts).
-  EXPECT_THAT(r.err, testing::ContainsRegex("link HR would start from [0-9]{7} initial links between the scene's 3[0-9]{3} patches"));
+  EXPECT_THAT(r.err, testing::ContainsRegex(
+                         "link HR would start from [0-9]{7} initial links between the scene's 3[0-9]{3} patches"));
   EXPECT_THAT(r.err, HasSubstr("--method hmcr"));
   EXPECT_FALSE(std::filesystem::exists(dir.path() / "leaves.vtu"));
 }
@@ -290,10 +291,29 @@ TEST(CliBadBytes, AFaceThatCannotBeMadeIsNamedWithItsReason) {
   auto huge = dir.write("huge.obj", "v 0 0 0\nv 1e300 0 0\nv 0 1e300 0\nf 1 2 3\n");
   auto r = run_hrad({"info", huge.string()});
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_THAT(r.err, HasSubstr("huge.obj:4: its area overflows (coordinates too large)"));
+  EXPECT_THAT(r.err, HasSubstr("huge.obj:4: face has a coordinate of 1e+300, beyond 1e+30"));
   auto flat = dir.write("flat.obj", "v 0 0 0\nv 1 1 1\nv 2 2 2\nf 1 2 3\n");
   r = run_hrad({"info", flat.string()});
   EXPECT_THAT(r.err, HasSubstr("flat.obj:4: zero area"));
+  // A pentagon whose outline crosses itself has no inside to make patches of.
+  auto crossing = dir.write("crossing.obj", "v 0 0 0\nv 2 0 0\nv 0 1 0\nv 2 1 0\nv 1 2 0\nf 1 2 3 4 5\n");
+  r = run_hrad({"info", crossing.string()});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_THAT(r.err, HasSubstr("crossing.obj:6: face crosses itself: its edges 2 and 5 cross"));
+}
+
+TEST(CliBadBytes, EachDroppedFaceIsListedWithItsLine) {
+  test::TempDir dir;
+  const std::string lit = "newmtl light\nKe 1 1 1\n";
+  dir.write("lit.mtl", lit);
+  auto obj = dir.write("some_flat.obj",
+                       "mtllib lit.mtl\nusemtl light\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 2 2 2\n"
+                       "f 1 2 3\nf 1 4 4\nf 2 2 4\n");
+  auto r = run_hrad({"info", obj.string()});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("dropped 2 face(s)"));
+  EXPECT_THAT(r.err, HasSubstr("some_flat.obj:8: zero area"));
+  EXPECT_THAT(r.err, HasSubstr("some_flat.obj:9: zero area"));
 }
 
 }  // namespace

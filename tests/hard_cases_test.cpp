@@ -172,8 +172,141 @@ TEST_P(HardCase, ClosedBoxWithReflectanceNinetyNinePercent) {
   for (const Element& e : cut.hierarchy.elements) ASSERT_LE(e.radiosity.g, 1 / (1 - 0.99));
 }
 
+TEST_P(HardCase, ABoxPushedThroughTheFloor) {
+  // A closed room, and a box that reaches through its floor: the floor inside the box and the
+  // box below the floor get no light. The room loses no power and creates none.
+  std::vector<test::TestFace> faces;
+  const auto cube = test::cube_faces(1);
+  for (size_t i = 0; i < cube.size(); ++i) faces.push_back({cube[i], {0.5, 0.5, 0.5}, {}});
+  faces.push_back({rectangle(2, 0.999, 0.4, 0.6, 0.4, 0.6, true), {}, {1, 1, 1}});
+  for (const Polygon& side : {rectangle(0, 0.3, 0.3, 0.5, -0.1, 0.2, true), rectangle(0, 0.5, 0.3, 0.5, -0.1, 0.2),
+                              rectangle(1, 0.3, -0.1, 0.2, 0.3, 0.5, true), rectangle(1, 0.5, -0.1, 0.2, 0.3, 0.5),
+                              rectangle(2, 0.2, 0.3, 0.5, 0.3, 0.5), rectangle(2, -0.1, 0.3, 0.5, 0.3, 0.5, true)})
+    faces.push_back({side, {0.5, 0.5, 0.5}, {}});
+  Scene scene = test::make_scene(faces, true);
+  // Hidden, and left out: the floor inside the box, and the ceiling above the light (0.2 x 0.2
+  // each). The box below the floor looks into the open, and gets nothing.
+  EXPECT_NEAR(scene.contacts.hidden_area, 0.08, 0.004);
+  RayCaster caster(scene);
+  SolveOptions o = deep(GetParam());
+  o.eps = 1e-3;
+  const Solution s = solve(scene, caster, o);
+  expect_sound(scene, s);
+  EXPECT_NEAR(s.stats.absorbed.g / s.stats.emitted.g, 1, 0.02);
+  for (const Element& e : s.hierarchy.elements) {
+    if (e.is_leaf() && e.surface.centroid.z < 0) {
+      EXPECT_EQ(e.irradiance.g, 0) << "below the floor";
+    }
+  }
+}
+
+TEST_P(HardCase, AnEmitterFacingAwayFromEverything) {
+  // It faces up into the open; the floor lies below it. All its power escapes.
+  Scene scene = test::make_scene(
+      {{rectangle(2, 0, -1, 1, -1, 1), {0.5, 0.5, 0.5}, {}}, {rectangle(2, 0.5, -0.1, 0.1, -0.1, 0.1), {}, {1, 1, 1}}},
+      true);
+  RayCaster caster(scene);
+  const Solution s = solve(scene, caster, deep(GetParam()));
+  expect_sound(scene, s);
+  EXPECT_EQ(s.stats.absorbed.g, 0);
+  EXPECT_EQ(s.stats.escaped.g, s.stats.emitted.g);
+  // Asked for a leaf count, it says why there is nothing to refine.
+  SolveOptions target = deep(GetParam());
+  target.target_elements = 1000;
+  EXPECT_NE(test::message_of([&] { solve(scene, caster, target); }).find("asks for no refinement"), std::string::npos);
+}
+
 INSTANTIATE_TEST_SUITE_P(Oracles, HardCase, testing::Values("tp", "ks", "rs", "ti", "is", "mi"),
                          [](const auto& info) { return info.param; });
+
+// The Cornell box scaled by `factor` (its emission per unit area kept), through the same path
+// as the unscaled one.
+Scene scaled_cornell_box(double factor) {
+  const Scene box = test::cornell_box();
+  std::vector<test::TestFace> faces;
+  for (const Patch& p : box.patches) {
+    Polygon shape = p.shape;
+    for (int k = 0; k < shape.count; ++k) shape.vertex[k] = shape.vertex[k] * factor;
+    const Material& m = box.material(p);
+    faces.push_back({shape, m.reflectance, m.emission});
+  }
+  return test::make_scene(faces, true);
+}
+
+TEST(HardCases, TheCornellBoxAMillionTimesSmallerOrLargerHasTheSameAnswer) {
+  const Scene unit = scaled_cornell_box(1);
+  const RayCaster unit_caster(unit);
+  SolveOptions o;
+  o.oracle = "tp";
+  o.information_samples = 0;
+  o.eps = 40;  // about 1,500 leaves
+  const Solution reference = solve(unit, unit_caster, o);
+  for (const double factor : {1e-6, 1e6}) {
+    const Scene scene = scaled_cornell_box(factor);
+    ASSERT_EQ(scene.patches.size(), unit.patches.size()) << factor;
+    const RayCaster caster(scene);
+    SolveOptions scaled = o;
+    scaled.eps = o.eps * factor * factor;  // TP's value is a power: it scales with area
+    const Solution s = solve(scene, caster, scaled);
+    EXPECT_EQ(s.stats.leaves, reference.stats.leaves) << factor;
+    // Radiosity is power per area: the same at every scale.
+    for (size_t p = 0; p < unit.patches.size(); ++p)
+      EXPECT_NEAR(s.hierarchy.elements[p].radiosity.g, reference.hierarchy.elements[p].radiosity.g,
+                  1e-3 * reference.hierarchy.elements[p].radiosity.g + 1e-9)
+          << "patch " << p << " at scale " << factor;
+  }
+}
+
+TEST(HardCases, TenThousandTinyTrianglesAroundTheEmitter) {
+  // A closed room whose ceiling is 10,368 small triangles around an emitter hanging below it (the
+  // 200-odd right above it, which no light reaches, are left out).
+  // hmcr, whose cost grows with its rays, solves it; link HR without clustering refuses it with
+  // the reason. The floor gets what it gets under a ceiling of one quad, to the rays' noise.
+  auto room = [](bool tiny) {
+    std::vector<test::TestFace> faces;
+    const auto cube = test::cube_faces(1);
+    for (size_t i = 0; i < cube.size(); ++i)
+      if (i != 5 || !tiny) faces.push_back({cube[i], {0.5, 0.5, 0.5}, {}});
+    if (tiny) {
+      const int n = 72;
+      for (int a = 0; a < n; ++a)
+        for (int b = 0; b < n; ++b) {
+          const Vec3 p{double(a) / n, double(b) / n, 1}, q{double(a + 1) / n, double(b + 1) / n, 1};
+          faces.push_back({make_triangle(p, {p.x, q.y, 1}, q), {0.5, 0.5, 0.5}, {}});
+          faces.push_back({make_triangle(p, q, {q.x, p.y, 1}), {0.5, 0.5, 0.5}, {}});
+        }
+    }
+    faces.push_back({rectangle(2, 0.99, 0.4, 0.6, 0.4, 0.6, true), {}, {1, 1, 1}});
+    return test::make_scene(faces, true);
+  };
+  const Scene tiny = room(true), plain = room(false);
+  ASSERT_GE(tiny.patches.size(), 10000u);
+  SolveOptions o;
+  o.method = "hmcr";
+  o.oracle = "tp";  // the oracle is not what is tried here; TP casts no lines of its own
+  o.information_samples = 0;
+  o.target_elements = 2000;
+  o.rays = 200000;
+  auto floor_power = [&](const Scene& scene) {
+    const RayCaster caster(scene);
+    const Solution s = solve(scene, caster, o);
+    for (const Element& e : s.hierarchy.elements)
+      for (int c = 0; c < 3; ++c) EXPECT_TRUE(std::isfinite(e.radiosity[c]));
+    EXPECT_NEAR(s.stats.absorbed.g / s.stats.emitted.g, 1, 0.01);
+    double power = 0;
+    for (const Element& e : s.hierarchy.elements)
+      if (e.is_leaf() && e.surface.normal.z > 0.5) power += e.irradiance.g * e.surface.area;
+    return power;
+  };
+  const double expected = floor_power(plain);
+  EXPECT_NEAR(floor_power(tiny), expected, 0.02 * expected);
+  const RayCaster caster(tiny);
+  SolveOptions hr;
+  hr.oracle = "tp";
+  hr.eps = 1e-3;
+  EXPECT_NE(test::message_of([&] { solve(tiny, caster, hr); }).find("more than 100000 (--max-initial-links)"),
+            std::string::npos);
+}
 
 }  // namespace
 }  // namespace hrad

@@ -160,6 +160,28 @@ TEST(MgfReader, ArraysAndRepeats) {
   EXPECT_NEAR(in.faces[60].vertices[0].x, 3, 1e-12);  // -i 3: the step three times, once
 }
 
+TEST(MgfReader, ArraysAndIncludesThatMultiplyPastTheBudgetsStopAtTheirLine) {
+  // Four nested arrays of 1,000 hold 10^12 faces; the budget stops them at 10,000, with the
+  // line of the face that passed it.
+  const std::string nested =
+      "m\n\trd 0.5\nv a =\n\tp 0 0 0\nv b =\n\tp 1 0 0\nv c =\n\tp 0 1 0\n"
+      "xf -a 1000 -t 1 0 0\nxf -a 1000 -t 0 1 0\nxf -a 1000 -t 0 0 1\nxf -a 1000 -t 1 1 1\n"
+      "f a b c\nxf\nxf\nxf\nxf\n";
+  MgfOptions budget;
+  budget.max_faces = 10000;
+  EXPECT_THAT(message_of([&] {
+                read_mgf("t.mgf", files({{"t.mgf", nested}}), budget);
+              }),
+              HasSubstr("t.mgf:13: the scene passes 10000 faces (arrays and includes multiply what they hold)"));
+  // Arrays of nothing run their statements all the same.
+  const std::string empty = "xf -a 1000 -t 1 0 0\nxf -a 1000 -t 0 1 0\nxf -a 1000 -t 0 0 1\no x\no\nxf\nxf\nxf\n";
+  budget.max_statements = 100000;
+  EXPECT_THAT(message_of([&] {
+                read_mgf("t.mgf", files({{"t.mgf", empty}}), budget);
+              }),
+              HasSubstr("the arrays and includes run more than 100000 statements"));
+}
+
 TEST(MgfReader, IncludesRelativeToTheIncludingFileWithTransformsAndArrays) {
   SceneInput in =
       read_mgf("scenes/main.mgf",
@@ -227,8 +249,8 @@ TEST(MgfReader, ClosedSolidsFaceOutAndAreOneSided) {
       "m\n\trd 0.5\nv c =\n\tp 0 0 0\n\tn 0 1 0\n"
       "sph c 1\n"
       "torus c 2 3\n" +
-      unit_square + "prism a b c d 1\n",  // the specification's unit cube: it extends to -z
-      4, false);                           // the three solids cross each other: count them whole
+          unit_square + "prism a b c d 1\n",  // the specification's unit cube: it extends to -z
+      4, false);                              // the three solids cross each other: count them whole
   EXPECT_EQ(s.two_sided_faces, 0);
   EXPECT_EQ(s.unmodelled.front().count, 3);
   EXPECT_THAT(s.unmodelled.front().what, HasSubstr("closed solids"));

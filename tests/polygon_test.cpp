@@ -86,3 +86,21 @@ TEST(Polygon, EarClippingTriangulatesConcavePolygons) {
 
 }  // namespace
 }  // namespace hrad
+
+namespace hrad {
+namespace {
+
+TEST(PolygonCrossing, FindsABowTieButNotTheSeamAroundAHole) {
+  const Vec3 up{0, 0, 1};
+  const std::vector<Vec3> bow_tie{{0, 0, 0}, {1, 1, 0}, {1, 0, 0}, {0, 1, 0}};
+  EXPECT_EQ(crossing_edges(bow_tie, up), (std::array<int, 2>{0, 2}));
+  // MGF's hole: the outline, a seam in to the hole, the hole the other way round, the seam back.
+  const std::vector<Vec3> holed{{0, 0, 0}, {4, 0, 0}, {4, 4, 0}, {0, 4, 0}, {0, 0, 0},
+                                {1, 1, 0}, {1, 3, 0}, {3, 3, 0}, {3, 1, 0}, {1, 1, 0}};
+  EXPECT_EQ(crossing_edges(holed, up), (std::array<int, 2>{-1, -1}));
+  const std::vector<Vec3> square{{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+  EXPECT_EQ(crossing_edges(square, up), (std::array<int, 2>{-1, -1}));
+}
+
+}  // namespace
+}  // namespace hrad

@@ -334,6 +334,7 @@ class HierarchicalMonteCarlo {
     if (record_pairs_) pairs_.clear();
     for (std::uint64_t first = 0; first < n; first += chunk_rays) {
       const std::uint64_t last = std::min(n, first + chunk_rays);
+      options_.limits.stop.check();
       std::vector<RayState> rays = trace(sources, iteration, first, last);
       const auto t = Clock::now();
       std::vector<std::size_t> active(rays.size());
@@ -356,6 +357,7 @@ class HierarchicalMonteCarlo {
           split_element(e);
           if (leaf_limit_ > 0 && leaves_ > leaf_limit_) return false;
         }
+        options_.limits.check(s_.hierarchy.elements.size(), leaves_, 0);
         std::erase_if(active, [&](std::size_t k) { return rays[k].waiting < 0; });
         std::sort(active.begin(), active.end());
       }

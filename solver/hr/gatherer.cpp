@@ -29,9 +29,10 @@ Gatherer::Gatherer(const Scene& scene, Hierarchy& h, const std::vector<Link>& li
   pull_cluster_radiosity(clusters_, h_);
 }
 
-Iteration Gatherer::solve(double tolerance, int max_iterations) {
+Iteration Gatherer::solve(double tolerance, int max_iterations, const StopToken& stop) {
   Iteration it;
   for (it.count = 1; it.count <= max_iterations; ++it.count) {
+    stop.check();
     if (rows_.per_link()) send_along_links();
     gather();
     gather_clusters();

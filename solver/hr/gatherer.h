@@ -25,7 +25,7 @@ class Gatherer {
            const RowScales& rows, ClusterTree& clusters, const std::vector<ClusterLink>& cluster_links,
            const ClusterLeafLight& leaf_light);
 
-  Iteration solve(double tolerance, int max_iterations);
+  Iteration solve(double tolerance, int max_iterations, const StopToken& stop = {});
   // Power absorbed by the leaves, from the irradiance they gathered (black patches count too).
   Rgb absorbed() const;
 

@@ -29,10 +29,12 @@ void solve_links(const Scene& scene, const RayCaster& caster, Solution& s, const
                     .tolerance = options.quadrature_tolerance,
                     .caster = &caster,
                     .lines = options.correction_lines,
-                    .seed = options.seed};
+                    .seed = options.seed,
+                    .limits = options.limits};
   // Per leaf visibility only in the final, corrected solve: the passes before guide refinement.
-  const ClusterLeafLight leaf_light = cluster_leaf_light(s.clusters, s.hierarchy, s.cluster_links, caster,
-                                                         correction == Correction::full ? 4 : 0, options.seed);
+  const ClusterLeafLight leaf_light =
+      cluster_leaf_light(s.clusters, s.hierarchy, s.cluster_links, caster, correction == Correction::full ? 4 : 0,
+                         options.seed, weighed_patches, options.limits.stop);
   if (how.correct && !s.cluster_links.empty())
     how.cluster_column = cluster_columns(s.hierarchy, s.clusters, s.cluster_links, leaf_light);
   CorrectionCost cost;
@@ -45,7 +47,7 @@ void solve_links(const Scene& scene, const RayCaster& caster, Solution& s, const
   st.rays += leaf_light.rays;
   st.correction_rays += leaf_light.rays;
   Gatherer gatherer(scene, s.hierarchy, s.links, by_receiver, rows, s.clusters, s.cluster_links, leaf_light);
-  const Iteration it = gatherer.solve(options.tolerance, options.max_iterations);
+  const Iteration it = gatherer.solve(options.tolerance, options.max_iterations, options.limits.stop);
   st.solve_seconds += seconds_since(t);
   st.iterations += it.count;
   st.residual = it.residual;
@@ -134,10 +136,11 @@ void correct_rows_and_solve(const Scene& scene, const RayCaster& caster, Solutio
   solve_links(scene, caster, s, options, options.oracle == "uniform" ? Correction::patch_sources : Correction::full);
 }
 
-std::uint64_t count_initial_links(const Scene& scene) {
+std::uint64_t count_initial_links(const Scene& scene, const StopToken& stop) {
   const size_t n = scene.patches.size();
   std::vector<std::uint64_t> per_receiver(n, 0);
   parallel_for_index(n, [&](size_t i) {
+    stop.check();
     for (size_t j = 0; j < n; ++j) per_receiver[i] += can_interact(scene.patches[i], scene.patches[j]);
   });
   return std::accumulate(per_receiver.begin(), per_receiver.end(), std::uint64_t{0});

@@ -19,13 +19,13 @@ std::optional<Solution> solve_link_hr(const Scene& scene, const RayCaster& caste
                                       int leaf_limit);
 
 // Corrects each leaf's row and column (rows.h) and solves again, if options.correct_rows.
-void correct_rows_and_solve(const Scene& scene, const RayCaster& caster, Solution& solution, const SolveOptions& options,
-                            const Progress& progress);
+void correct_rows_and_solve(const Scene& scene, const RayCaster& caster, Solution& solution,
+                            const SolveOptions& options, const Progress& progress);
 
 // The largest oracle value on the initial links: where the epsilon search starts.
 // Link HR's initial links: the pairs of patches that face each other. It grows with the square
 // of the input, so a furnished scene is refused before memory runs out.
-std::uint64_t count_initial_links(const Scene& scene);
+std::uint64_t count_initial_links(const Scene& scene, const StopToken& stop = {});
 
 double largest_initial_oracle(const Scene& scene, const RayCaster& caster, const SolveOptions& options);
 

@@ -12,6 +12,28 @@
 
 namespace hrad {
 
+namespace {
+// Grows v to n elements a million at a time, asking whether to stop in between: tens of millions
+// of links take seconds to copy into a larger array and to initialise.
+template <typename T>
+void grow(std::vector<T>& v, std::size_t n, const StopToken& stop) {
+  constexpr std::size_t step = std::size_t{1} << 20;
+  if (n > v.capacity()) {
+    std::vector<T> larger;
+    larger.reserve(std::max(n, 2 * v.capacity()));
+    for (std::size_t k = 0; k < v.size(); k += step) {
+      stop.check();
+      larger.insert(larger.end(), v.begin() + k, v.begin() + std::min(v.size(), k + step));
+    }
+    v.swap(larger);
+  }
+  while (v.size() < n) {
+    stop.check();
+    v.resize(std::min(n, v.size() + step));
+  }
+}
+}  // namespace
+
 Refiner::Refiner(const Scene& scene, const RayCaster& caster, const SolveOptions& options)
     : scene_(scene),
       caster_(caster),
@@ -25,6 +47,7 @@ Link Refiner::make_link(const Hierarchy& h, int receiver, int source) const {
   Link link;
   link.receiver = receiver;
   link.source = source;
+  options_.limits.stop.check();
   if (!oracle_) return link;
   const Surface& r = h.elements[receiver].surface;
   const Surface& s = h.elements[source].surface;
@@ -40,6 +63,7 @@ Link Refiner::make_link(const Hierarchy& h, int receiver, int source) const {
 
 void Refiner::ensure_transport(const Hierarchy& h, Link& link) const {
   if (link.has_transport) return;
+  options_.limits.stop.check();
   const Surface& r = h.elements[link.receiver].surface;
   const Surface& s = h.elements[link.source].surface;
   LinkSamples samples =
@@ -61,9 +85,12 @@ int Refiner::element_to_split(const Hierarchy& h, const Link& link, double eps) 
 
 std::vector<Link> Refiner::initial_links(const Hierarchy& h) const {
   std::vector<std::pair<int, int>> pairs;
-  for (int i = 0; i < h.patch_count; ++i)
+  for (int i = 0; i < h.patch_count; ++i) {
+    options_.limits.stop.check();
     for (int j = 0; j < h.patch_count; ++j)
       if (can_interact(h.elements[i].surface, h.elements[j].surface)) pairs.emplace_back(i, j);
+  }
+  options_.limits.check(h.elements.size(), count_leaves(h), pairs.size());
   std::vector<Link> links(pairs.size());
   parallel_for_index(pairs.size(), [&](size_t k) { links[k] = make_link(h, pairs[k].first, pairs[k].second); });
   return links;
@@ -94,6 +121,7 @@ void Refiner::complete_cluster_transport(const Hierarchy& h, const ClusterTree& 
   parallel_for_index(links.size(), [&](size_t k) {
     Link& l = links[k].link;
     if (l.has_transport) return;
+    options_.limits.stop.check();
     // More lines than the oracles take: no per-leaf correction follows, so a link's noise
     // moves the power it carries.
     const ClusterTransport transport =
@@ -178,14 +206,15 @@ int Refiner::refine_clusters(Hierarchy& h, const ClusterTree& t, std::vector<Clu
     }
     std::erase_if(cluster_links, [&](const ClusterLink& l) { return l.link.receiver == replaced; });
     const size_t first_cluster_link = cluster_links.size(), first_link = links.size();
-    cluster_links.resize(first_cluster_link + cluster_pairs.size());
-    links.resize(first_link + element_pairs.size());
+    grow(cluster_links, first_cluster_link + cluster_pairs.size(), options_.limits.stop);
+    grow(links, first_link + element_pairs.size(), options_.limits.stop);
     parallel_for_index(cluster_pairs.size(), [&](size_t k) {
       cluster_links[first_cluster_link + k] = make_cluster_link(h, t, cluster_pairs[k].first, cluster_pairs[k].second);
     });
     parallel_for_index(element_pairs.size(), [&](size_t k) {
       links[first_link + k] = make_link(h, element_pairs[k].first, element_pairs[k].second);
     });
+    options_.limits.check(h.elements.size(), leaves, links.size() + cluster_links.size());
     active.resize(cluster_pairs.size());
     std::iota(active.begin(), active.end(), static_cast<int>(first_cluster_link));
   }
@@ -199,6 +228,7 @@ int Refiner::refine(Hierarchy& h, std::vector<Link>& links, double eps, int leaf
   std::vector<int> active(links.size());
   std::iota(active.begin(), active.end(), 0);
   constexpr int replaced = -1;  // receiver of a link whose children replace it
+  std::size_t replaced_count = 0;
   while (!active.empty()) {
     std::vector<int> split_of(active.size());
     parallel_for_index(active.size(), [&](size_t a) {
@@ -244,7 +274,9 @@ int Refiner::refine(Hierarchy& h, std::vector<Link>& links, double eps, int leaf
     std::vector<size_t> first(granted.size() + 1, links.size());
     for (size_t g = 0; g < granted.size(); ++g) first[g + 1] = first[g] + children[g].count;
     for (int a : granted) links[active[a]].receiver = replaced;
-    links.resize(first.back());
+    replaced_count += granted.size();
+    options_.limits.check(h.elements.size(), leaves, first.back() - replaced_count);
+    grow(links, first.back(), options_.limits.stop);
     parallel_for_index(granted.size(), [&](size_t g) {
       for (int c = 0; c < children[g].count; ++c)
         links[first[g] + c] = make_link(h, children[g].pairs[c].first, children[g].pairs[c].second);
@@ -264,6 +296,7 @@ std::vector<Link> Refiner::uniform_links(Hierarchy& h, int leaves) const {
     for (int s = 0; s < h.patch_count; ++s)
       if (can_interact(h.elements[r].surface, h.elements[s].surface)) pairs.emplace_back(r, s);
   }
+  options_.limits.check(h.elements.size(), count_leaves(h), pairs.size());
   std::vector<Link> links(pairs.size());
   parallel_for_index(pairs.size(), [&](size_t k) { links[k] = make_link(h, pairs[k].first, pairs[k].second); });
   return links;

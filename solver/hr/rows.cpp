@@ -80,11 +80,14 @@ RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, const L
       if (parent >= 0) above[e] = above[parent] + (by_receiver.offset[parent + 1] - by_receiver.offset[parent]);
       if (h.elements[e].is_leaf()) rows.received_first[e] = pairs, pairs += above[e];
     }
-    rows.received.assign(pairs, 0);
     order_leaves(h, rows.leaves, rows.leaves_first, leaf_count);
     rows.sent_first.assign(links.size() + 1, 0);
     for (std::size_t l = 0; l < links.size(); ++l)
       rows.sent_first[l + 1] = rows.sent_first[l] + leaf_count[links[l].source];
+    // These arrays grow with leaves x the links above them, beyond the estimate per leaf and link.
+    how.limits.check(h.elements.size(), rows.leaves.size(), links.size(),
+                     (pairs + rows.sent_first.back()) * sizeof(float));
+    rows.received.assign(pairs, 0);
     rows.sent.assign(rows.sent_first.back(), 0);
     std::vector<double> sends(size, 0);  // per leaf and level: what reaches that ancestor's receivers
     std::atomic<std::uint64_t> rays = 0;
@@ -109,6 +112,7 @@ RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, const L
       const int sent_from = by_source.offset[e], sent_to = by_source.offset[e + 1];
       if (received_from == received_to && sent_from == sent_to) return;
       parallel_over(leaf_count[e], [&](int i) {
+        how.limits.stop.check();
         const int leaf = rows.leaves[rows.leaves_first[e] + i];
         const Surface& x = h.elements[leaf].surface;
         // A leaf's own links were integrated over the leaf already.

@@ -34,6 +34,7 @@
 #include <vector>
 
 #include "solver/cluster.h"
+#include "solver/limits.h"
 #include "solver/link.h"
 
 namespace hrad {
@@ -79,7 +80,9 @@ struct RowCorrection {
   // Per element, what it sends along links with a cluster end, per unit of its area and
   // radiosity (cluster_columns): part of its leaves' columns, kept to 1 with the rest. Empty
   // without clustering.
-  std::vector<double> cluster_column;
+  std::vector<double> cluster_column{};
+  // Checked before the per-link and leaf arrays are made, with their bytes, and while they fill.
+  Limits limits{};
 };
 
 struct CorrectionCost {
