@@ -3,7 +3,6 @@
 #include <unistd.h>
 
 #include <atomic>
-#include <csignal>
 
 namespace hrad {
 
@@ -20,8 +19,6 @@ extern "C" void on_stop_signal(int signal) {
   stop_requested.store(true, std::memory_order_relaxed);
 }
 
-struct sigaction previous_int, previous_term;
-
 void install(int signal, struct sigaction* previous) {
   struct sigaction action {};
   action.sa_handler = on_stop_signal;
@@ -33,13 +30,13 @@ void install(int signal, struct sigaction* previous) {
 }  // namespace
 
 InterruptHandlers::InterruptHandlers() {
-  install(SIGINT, &previous_int);
-  install(SIGTERM, &previous_term);
+  install(SIGINT, &previous_int_);
+  install(SIGTERM, &previous_term_);
 }
 
 InterruptHandlers::~InterruptHandlers() {
-  sigaction(SIGINT, &previous_int, nullptr);
-  sigaction(SIGTERM, &previous_term, nullptr);
+  sigaction(SIGINT, &previous_int_, nullptr);
+  sigaction(SIGTERM, &previous_term_, nullptr);
 }
 
 StopToken interrupt_token() { return StopToken(&stop_requested); }

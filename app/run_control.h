@@ -6,6 +6,7 @@
 // ends the process at once, as the signal's default action does.
 
 #include <CLI/CLI.hpp>
+#include <csignal>
 #include <cstddef>
 
 #include "solver/limits.h"
@@ -19,6 +20,10 @@ class InterruptHandlers {
   ~InterruptHandlers();
   InterruptHandlers(const InterruptHandlers&) = delete;
   InterruptHandlers& operator=(const InterruptHandlers&) = delete;
+
+ private:
+  struct sigaction previous_int_ {
+  }, previous_term_{};  // restored on destruction
 };
 
 // The request the handlers set; a token that never asks before they are installed.

@@ -24,27 +24,8 @@ struct HarnessViolation : std::logic_error {
   using std::logic_error::logic_error;
 };
 
-// No control bytes but line breaks, and only whole UTF-8 sequences (InputError::printable
-// would escape anything else; it also shortens, so it is not simply compared with).
-inline bool printable(const std::string& text) {
-  const auto* b = reinterpret_cast<const unsigned char*>(text.data());
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    const unsigned char c = b[i];
-    if (c < 0x80) {
-      if ((c < 0x20 && c != '\n') || c == 0x7f) return false;
-      continue;
-    }
-    const int continuation = c >= 0xc2 && c < 0xe0 ? 1 : c >= 0xe0 && c < 0xf0 ? 2 : c >= 0xf0 && c < 0xf5 ? 3 : -1;
-    if (continuation < 0 || i + continuation >= text.size()) return false;
-    for (int k = 1; k <= continuation; ++k)
-      if ((b[i + k] & 0xc0) != 0x80) return false;
-    i += continuation;
-  }
-  return true;
-}
-
 inline void expect_printable(const std::string& message) {
-  if (message.empty() || !printable(message))
+  if (message.empty() || !InputError::printable_as_is(message))
     throw HarnessViolation("message not printable as it is: " + InputError::printable(message));
 }
 

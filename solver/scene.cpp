@@ -30,8 +30,9 @@ void check_material(const Material& m) {
     throw SceneError(located(m.origin, "material '" + m.name + "': emission must be finite and >= 0"));
 }
 
-// Why no patch could be made of a polygon: its area is not a number the solver can use, or the
-// polygon crosses itself, or it is (nearly) a line or a point.
+// Why no patch could be made of a polygon (one that crosses itself, or whose coordinates are out
+// of range, is an error before this): it is (nearly) a line or a point, or so is every triangle
+// of it.
 std::string why_dropped(const std::vector<Vec3>& v) {
   const double a = length(newell_normal(v)) / 2;
   if (v.size() > 3 && a > 0 && triangulate(v, newell_normal(v)).empty()) return "no triangle of it has an area";

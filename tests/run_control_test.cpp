@@ -31,9 +31,15 @@ constexpr double stop_seconds = 3;
 constexpr double stop_seconds = 1;
 #endif
 
-SolveOptions fine_tp() {
+SolveOptions tp() {
   SolveOptions o;
   o.oracle = "tp";
+  o.information_samples = 0;
+  return o;
+}
+
+SolveOptions fine_tp() {
+  SolveOptions o = tp();
   o.eps = 1e-6;  // would refine to the minimum area everywhere: millions of links
   return o;
 }
@@ -65,9 +71,7 @@ TEST(Limits, TheElementLimitStopsLinkHrAndHmcr) {
 TEST(Limits, TheSearchTakesTheBudgetForTooFineAndFailsOnlyIfNothingComesClose) {
   const Scene scene = test::cornell_box();
   const RayCaster caster(scene);
-  SolveOptions o;
-  o.oracle = "tp";
-  o.information_samples = 0;
+  SolveOptions o = tp();
   o.target_elements = 200;
   o.limits.max_bytes = 8ull << 20;  // 200 leaves need about 2 MiB, and trials at 10x as many more
   const Solution s = solve(scene, caster, o);
@@ -80,9 +84,7 @@ TEST(Limits, TheSearchTakesTheBudgetForTooFineAndFailsOnlyIfNothingComesClose) {
 TEST(Limits, TheRowCorrectionsArraysAreCountedBeforeTheyAreMade) {
   const Scene scene = test::cornell_box();
   const RayCaster caster(scene);
-  SolveOptions o;
-  o.oracle = "tp";
-  o.information_samples = 0;
+  SolveOptions o = tp();
   o.eps = 30;  // about 2,000 leaves, whose corrections hold a million floats
   const Solution s = solve(scene, caster, o);
   // Just above what the leaves and links alone need: the corrections' floats pass it.
