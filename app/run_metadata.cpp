@@ -37,6 +37,7 @@ std::vector<std::pair<std::string, std::string>> run_metadata(const RunDescripti
       {"solve_seconds", str(s.solve_seconds)},
       {"search_seconds", str(s.search_seconds)},
       {"row_correction", s.rows_corrected ? "yes" : "no"},
+      {"correction_noise", str(run.options.correction_noise)},
       {"correction_lines", str(run.options.correction_lines)},
       {"correction_rays", str(s.correction_rays)},
       {"contacts", describe(run.contacts)},

@@ -148,8 +148,14 @@ void add_solve_command(CLI::App& app) {
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("!--no-row-correction", o->solve.correct_rows,
                 "Skip the final correction of each leaf's row and column (plain hierarchical radiosity)");
+  cmd->add_option("--correction-noise", o->solve.correction_noise,
+                  "Standard deviation allowed to the row corrections' lines in each leaf's row (relative to what it "
+                  "gathers) and column; the lines go to the partly visible links by their shares of these")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   cmd->add_option("--correction-lines", o->solve.correction_lines,
-                  "Lines per leaf and partly visible link in the row corrections (0: the link's visible fraction)")
+                  "The most lines per leaf and partly visible link in the row corrections (0: the links' visible "
+                  "fractions, no lines)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   cmd->add_option("--information-samples", o->solve.information_samples, "Rays for the estimate of I_v")

@@ -111,19 +111,22 @@ UnoccludedFormFactor unoccluded_form_factor(const Surface& receiver, const Surfa
     return result;
   }
   // Far from the source, relative to the receiver's size r, F(x, S_j) is smooth: the midpoint
-  // rule's relative error is of order (r / distance)^2, here below 0.25%. The distance that
-  // counts is to the source's nearest point, not its centroid: that is where F(x, S_j) changes.
+  // rule's relative error is of order (r / gap)^2, so beyond 2 r / sqrt(tolerance) it is within
+  // a quarter of the tolerance (11.5 r at 3e-2; 20 r before, for 30% more evaluations in the
+  // row corrections). The gap that counts is to the source's nearest point, not its centroid:
+  // that is where F(x, S_j) changes. Measured in form_factor_test.cpp.
   const Vec3 between = source.centroid - receiver.centroid;
   const double distance = length(between), receiver_radius = radius(receiver);
   const double gap = std::max(0.0, hrad::distance(receiver.centroid, source) - receiver_radius);
-  if (gap > 20 * receiver_radius) {
+  if (gap * gap * tolerance > 4 * receiver_radius * receiver_radius) {
     result.evaluations = 1;
-    // Far from both ends' sizes, the kernel at the centroids, with the same order of error;
-    // where a horizon may cut the source, the exact inner integral.
+    // Far from both ends' sizes, the kernel at the centroids, with the same order of error in
+    // the source's radius over the distance; where a horizon may cut the source, the exact
+    // inner integral.
     const Vec3 d = between / distance;
     const double cos_x = dot(receiver.normal, d), cos_s = -dot(source.normal, d);
-    const double reach = std::max(source_radius, receiver_radius) / distance;
-    if (distance - receiver_radius > 20 * source_radius && cos_x > reach && cos_s > reach)
+    const double reach = std::max(source_radius, receiver_radius) / distance, apart = distance - receiver_radius;
+    if (apart * apart * tolerance > 4 * source_radius * source_radius && cos_x > reach && cos_s > reach)
       result.value = source.area * cos_x * cos_s / (std::numbers::pi * distance * distance);
     else
       result.value = point_to_polygon(receiver.centroid, receiver.normal, source);

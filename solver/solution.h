@@ -24,7 +24,8 @@ struct SolveOptions {
   int cluster_samples = 64;    // lines for the form factor of a link with a cluster end
   // Of the adaptive cubature of unoccluded form factors: it bounds the difference of a cell's
   // estimate and its children's, and the value returned is their Richardson extrapolation,
-  // far closer: 0.006% error by power on the row corrections' pairs, 0.1% at most
+  // far closer; it also sets where one midpoint is enough (form_factor.cpp): 0.045% error by
+  // power on the row corrections' pairs, 1.2% at most
   // (UnoccludedFormFactor.TheRowCorrectionsPairsMatchATightCubature). 1e-2 made a TP solve at
   // 5,000 leaves 27% slower for the same error against the reference.
   double quadrature_tolerance = 3e-2;
@@ -32,7 +33,11 @@ struct SolveOptions {
   // have infinite variance (see the README for the measurement).
   FormFactorMethod form_factor = FormFactorMethod::point_to_polygon;
   bool correct_rows = true;  // hr: finally, correct each leaf's row and column (rows.h) and solve again
-  int correction_lines = 8;  // hr: lines per leaf and partly visible link in the corrections; 0: the link's fraction
+  // hr: the corrections' lines (rows.h): from each leaf, shared among its partly visible links
+  // by their shares of its row and column, enough for a standard deviation of correction_noise
+  // in each; at most correction_lines per link (0: the links' visible fractions, no lines).
+  double correction_noise = 1e-2;
+  int correction_lines = 64;
   // hr: start from the root cluster linked to itself and refine through a cluster tree over the
   // patches (cluster.h); false: from a link between every pair of patches that face each other.
   // Off by default until links with a cluster end are as accurate as the corrected element

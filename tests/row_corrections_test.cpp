@@ -113,22 +113,26 @@ TEST(RowCorrections, AClosedRoomWithABlockAbsorbsWhatItEmits) {
   }
 }
 
-TEST(RowCorrections, TheClosedCornellBoxAbsorbsWhatItEmits) {
-  // The embedded cornell_box_closed (a black front wall facing in), TP at 2,000 leaves:
-  // measured 0.41% lost (0.53% with directions drawn independently at each point of a leaf's
-  // correction lines), what the leaves' columns kept to 1 cut off their visibility noise next
-  // to the blocks (the README's known limits; the target is 0.5% at 5,000 leaves).
+class ClosedBox : public testing::TestWithParam<std::string> {};
+
+TEST_P(ClosedBox, AbsorbsWhatItEmits) {
+  // The embedded cornell_box_closed (a black front wall facing in) at 5,000 leaves: what is
+  // lost is what the leaves' columns, kept to 1, cut off their lines' noise. Measured 0.23%
+  // (TP, TI, RS) to 0.40% (IS, MI); with eight lines for every leaf and link, KS lost 0.73%.
   Scene scene = read_scene("cornell_box_closed");
   RayCaster caster(scene);
   SolveOptions o;
-  o.oracle = "tp";
-  o.target_elements = 2000;
+  o.oracle = GetParam();
+  o.target_elements = 5000;
   const Solution s = solve(scene, caster, o);
   const double lost = 1 - s.stats.absorbed.g / s.stats.emitted.g;
-  std::printf("measured: tp loses %.2f%% of the power\n", 100 * lost);
+  std::printf("measured: %s loses %.2f%% of the power\n", o.oracle.c_str(), 100 * lost);
   EXPECT_GE(lost, -1e-9);
-  EXPECT_LT(lost, 0.006);
+  EXPECT_LT(lost, 0.005);
 }
+
+INSTANTIATE_TEST_SUITE_P(Oracles, ClosedBox, testing::Values("tp", "ks", "rs", "ti", "is", "mi"),
+                         [](const auto& info) { return info.param; });
 
 // A leaf's irradiance (green) gathered anew from the solution's own leaves: cosine-weighted
 // rays for the reflected light, the emitters' areas sampled for the direct light.
@@ -153,8 +157,7 @@ double final_gather(const Scene& scene, const RayCaster& caster, const Solution&
       if (is_black(scene.material(l).emission)) continue;
       const Vec3 y = sample_point(l.shape, rng.next(), rng.next());
       const double f = point_kernel(p, x.normal, y, l.normal);
-      if (f > 0 && !caster.occluded(Segment{p, y, x.patch, light}))
-        direct += f * l.area * scene.material(l).emission.g;
+      if (f > 0 && !caster.occluded(Segment{p, y, x.patch, light})) direct += f * l.area * scene.material(l).emission.g;
     }
   }
   return (reflected + direct) / rays;

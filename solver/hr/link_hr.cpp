@@ -28,6 +28,7 @@ void solve_links(const Scene& scene, const RayCaster& caster, Solution& s, const
   RowCorrection how{.correct = correction == Correction::full,
                     .tolerance = options.quadrature_tolerance,
                     .caster = &caster,
+                    .noise = options.correction_noise,
                     .lines = options.correction_lines,
                     .seed = options.seed,
                     .limits = options.limits};

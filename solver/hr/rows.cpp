@@ -1,5 +1,6 @@
 #include "solver/hr/rows.h"
 
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -47,6 +48,48 @@ void order_leaves(const Hierarchy& h, std::vector<int>& leaves, std::vector<int>
   }
 }
 
+enum class Seen { not_at_all, partly, wholly };
+
+// What a leaf's lines are shared out by: the links' shares of its row and column, estimated
+// with the links' own form factors (the leaf's are known only as the lines are cast).
+struct LineShares {
+  std::vector<double>
+      row;  // per element: sum over its and its ancestors' partly visible links of B_S F_unoccluded / gathered
+  std::vector<double>
+      column;  // per element: sum over its and its ancestors' partly visible links of F_unoccluded(e, R)
+  std::vector<double> per_gathered;  // per element: 1 / what it gathers (luminance), 0 for nothing
+};
+
+LineShares line_shares(const Hierarchy& h, const std::vector<Link>& links, const LinksByElement& by_receiver,
+                       const LinksByElement& by_source) {
+  const int n = static_cast<int>(h.elements.size());
+  auto partly = [](const Link& l) { return l.visibility > 0 && l.visibility < 1; };
+  // The radiosities are the uncorrected solution's, which the links were refined on.
+  std::vector<double> gathered(n, 0), received(n, 0);
+  LineShares s{std::vector<double>(n, 0), std::vector<double>(n, 0), std::vector<double>(n, 0)};
+  parallel_over(n, [&](int e) {
+    for (int k = by_receiver.offset[e]; k < by_receiver.offset[e + 1]; ++k) {
+      const Link& l = links[by_receiver.order[k]];
+      const double b = luminance(h.elements[l.source].radiosity);
+      gathered[e] += b * l.form_factor;
+      if (partly(l)) received[e] += b * l.form_factor / l.visibility;
+    }
+    const double area = h.elements[e].surface.area;
+    for (int k = by_source.offset[e]; k < by_source.offset[e + 1]; ++k) {
+      const Link& l = links[by_source.order[k]];
+      if (partly(l)) s.column[e] += h.elements[l.receiver].surface.area * l.form_factor / (l.visibility * area);
+    }
+  });
+  // Children are made after their parents.
+  for (int e = 0; e < n; ++e) {
+    const int parent = h.elements[e].parent;
+    if (parent >= 0) gathered[e] += gathered[parent], received[e] += received[parent], s.column[e] += s.column[parent];
+    s.per_gathered[e] = gathered[e] > 0 ? 1 / gathered[e] : 0;
+    s.row[e] = received[e] * s.per_gathered[e];
+  }
+  return s;
+}
+
 }  // namespace
 
 RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, const LinksByElement& by_receiver,
@@ -89,56 +132,117 @@ RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, const L
                      (pairs + rows.sent_first.back()) * sizeof(float));
     rows.received.assign(pairs, 0);
     rows.sent.assign(rows.sent_first.back(), 0);
-    std::vector<double> sends(size, 0);  // per leaf and level: what reaches that ancestor's receivers
     std::atomic<std::uint64_t> rays = 0;
+    const LineShares shares = line_shares(h, links, by_receiver, by_source);
+    const double per_variance = 1 / (4 * how.noise * how.noise);
     // The visible form factor from leaf x of a link's receiver to its source, or from leaf x of
     // its source to its receiver: the link's visible fraction of the exact unoccluded one, or
     // where its lines found it partly blocked, what x's own lines find blocked subtracted.
-    auto visible_form_factor = [&](const Link& l, int x, int other) {
+    // The lines are given to the links in proportion to their shares of x's row (of what it
+    // gathers) and column (Neyman's allocation), which keeps the standard deviation of each
+    // sum within how.noise for the fewest lines: n lines estimate a share's blocked part within
+    // share / (2 sqrt(n)), and with n = share * all shares / (4 noise^2), the sum's variance,
+    // sum share^2 / (4 n), is noise^2. lines_per_unit is the factor on F_unoccluded(x, other).
+    auto visible_form_factor = [&](const Link& l, int x, int other, double lines_per_unit) {
+      if (l.visibility <= 0) return 0.0;
       const Surface &from = h.elements[x].surface, &to = h.elements[other].surface;
       const double unoccluded = unoccluded_form_factor(from, to, how.tolerance).value;
-      if (!how.caster || how.lines <= 0 || l.visibility <= 0 || l.visibility >= 1) return l.visibility * unoccluded;
+      if (!how.caster || how.lines <= 0 || l.visibility >= 1) return l.visibility * unoccluded;
+      const double wanted = std::ceil(lines_per_unit * unoccluded);
+      const int lines = static_cast<int>(std::clamp(wanted, 1.0, static_cast<double>(how.lines)));
       int cast = 0;
-      const double blocked = blocked_form_factor(from, x, to, other, how.lines, how.seed, *how.caster, cast);
+      const double blocked = blocked_form_factor(from, x, to, other, lines, how.seed, *how.caster, cast);
       rays += static_cast<std::uint64_t>(cast);
       return std::max(0.0, unoccluded - blocked);
     };
-    // The slot of a level, a leaf's form factors to an ancestor's sources and the power a
-    // link's source leaves send along it are each filled by one element, so elements fill
-    // theirs in parallel.
+    // A link's shares of a leaf x's row and column, and of what its other end gathers where x
+    // is its source: along a link, the source's leaves' estimates of what reaches the receiver
+    // decide how much the receiver gathers, and they share its variance as its row's links do.
+    struct Shares {
+      double row, column, brightness;
+    };
+    auto shares_of = [&](int x) {
+      const int parent = h.elements[x].parent;
+      return Shares{parent >= 0 ? shares.row[parent] : 0, parent >= 0 ? shares.column[parent] : 0,
+                    luminance(h.elements[x].radiosity) * h.elements[x].surface.area};
+    };
+    auto in_gather = [&](const Shares& x, int receiver) {
+      return x.brightness * shares.per_gathered[receiver] * shares.row[receiver] / h.elements[receiver].surface.area;
+    };
+    // Receiving: a leaf's form factors to its strict ancestors' sources (its own links were
+    // integrated over the leaf already). Each is filled by one element, so elements fill theirs
+    // in parallel. A leaf's factor to a source may serve again below, as what it sends to that
+    // element as a receiver, so its lines are enough for either.
     parallel_over(n, [&](int e) {
-      const Element& el = h.elements[e];
       const int received_from = by_receiver.offset[e], received_to = by_receiver.offset[e + 1];
-      const int sent_from = by_source.offset[e], sent_to = by_source.offset[e + 1];
-      if (received_from == received_to && sent_from == sent_to) return;
+      if (received_from == received_to) return;
       parallel_over(leaf_count[e], [&](int i) {
         how.limits.stop.check();
         const int leaf = rows.leaves[rows.leaves_first[e] + i];
-        const Surface& x = h.elements[leaf].surface;
-        // A leaf's own links were integrated over the leaf already.
-        if (leaf != e) {
-          float* received = rows.received.data() + rows.received_first[leaf] + above[e];
-          for (int k = received_from; k < received_to; ++k) {
-            const Link& l = links[by_receiver.order[k]];
-            *received++ = static_cast<float>(visible_form_factor(l, leaf, l.source));
-          }
-        }
-        double& sent = sends[rows.first[leaf] + el.level];
-        for (int k = sent_from; k < sent_to; ++k) {
-          const int index = by_source.order[k];
-          const Link& l = links[index];
-          const double reaching =
-              leaf == e ? l.visibility * unoccluded_form_factor(x, h.elements[l.receiver].surface, how.tolerance).value
-                        : visible_form_factor(l, leaf, l.receiver);
-          sent += reaching;
-          rows.sent[rows.sent_first[index] + i] = static_cast<float>(reaching * x.area);  // power per unit B
+        if (leaf == e) return;
+        const Shares x = shares_of(leaf);
+        float* received = rows.received.data() + rows.received_first[leaf] + above[e];
+        for (int k = received_from; k < received_to; ++k) {
+          const Link& l = links[by_receiver.order[k]];
+          const double in_row = shares.per_gathered[leaf] * luminance(h.elements[l.source].radiosity) * x.row;
+          const double lines_per_unit = std::max({in_row, x.column, in_gather(x, l.source)}) * per_variance;
+          *received++ = static_cast<float>(visible_form_factor(l, leaf, l.source, lines_per_unit));
         }
       });
     });
+    // Sending, leaf by leaf: what it sends along each link of its ancestry, F(x, R). Where one
+    // of x's ancestors receives from R, x's factor to R is known from above, estimated for this
+    // use too. Not where the two links' lines disagree on whether R is seen, unless x's own lines
+    // settled it: a link's lines that all pass may have missed a small blocker, and those that
+    // all stop may have missed a gap. Nor from x's own links: their visible fraction is the
+    // link's, from its area-uniform samples, and with it a room with a box through its floor
+    // lost 2.9% of its power under MI instead of 1.8%.
     column.assign(n, 0);
+    auto seen = [](const Link& l) {
+      return l.visibility <= 0 ? Seen::not_at_all : l.visibility >= 1 ? Seen::wholly : Seen::partly;
+    };
+    struct Known {
+      float value = -1;  // F(leaf, element), or -1
+      Seen seen;         // as the link from the element found
+    };
+    tbb::enumerable_thread_specific<std::vector<Known>> known_per_thread{std::vector<Known>(n)};
     parallel_over(n, [&](int leaf) {
       if (!h.elements[leaf].is_leaf()) return;
-      for (int level = 0; level <= h.elements[leaf].level; ++level) column[leaf] += sends[rows.first[leaf] + level];
+      how.limits.stop.check();
+      std::vector<Known>& known = known_per_thread.local();  // per element as a source
+      auto ancestors_links = [&](auto body) {
+        // Stored root first, each ancestor's in by_receiver order.
+        for (int a = h.elements[leaf].parent, end = static_cast<int>(above[leaf]); a >= 0; a = h.elements[a].parent) {
+          end -= by_receiver.offset[a + 1] - by_receiver.offset[a];
+          for (int k = by_receiver.offset[a], slot = end; k < by_receiver.offset[a + 1]; ++k, ++slot)
+            body(links[by_receiver.order[k]], slot);
+        }
+      };
+      const float* received = rows.received.data() + rows.received_first[leaf];
+      ancestors_links([&](const Link& l, int slot) { known[l.source] = {received[slot], seen(l)}; });
+      const Shares x = shares_of(leaf);
+      const Surface& surface = h.elements[leaf].surface;
+      const int position = rows.leaves_first[leaf];
+      for (int a = leaf; a >= 0; a = h.elements[a].parent) {
+        for (int k = by_source.offset[a]; k < by_source.offset[a + 1]; ++k) {
+          const int index = by_source.order[k];
+          const Link& l = links[index];
+          const Known& above_x = known[l.receiver];
+          double reaching = 0;
+          if (above_x.value >= 0 && (above_x.seen == Seen::partly || above_x.seen == seen(l)))
+            reaching = above_x.value;
+          else if (a == leaf)
+            reaching = h.elements[l.receiver].surface.area * l.form_factor / surface.area;  // reciprocity
+          else
+            reaching =
+                visible_form_factor(l, leaf, l.receiver, std::max(x.column, in_gather(x, l.receiver)) * per_variance);
+          column[leaf] += reaching;
+          // Power per unit B, at the leaf's place among the leaves of the link's source.
+          rows.sent[rows.sent_first[index] + (position - rows.leaves_first[a])] =
+              static_cast<float>(reaching * surface.area);
+        }
+      }
+      ancestors_links([&](const Link& l, int) { known[l.source].value = -1; });
     });
     if (cost) cost->rays = rays;
   }

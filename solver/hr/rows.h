@@ -17,6 +17,14 @@
 // - sending: a link from source S to R carries sum_x B_x A_x F(x, R) / (A_R F_RS) over the
 //   leaves x of S: what they send to R, by reciprocity, with A_R F_RS as R's leaves sum it, so
 //   that every link delivers exactly what is sent along it.
+// A leaf's lines go to its partly visible links by their shares of its row (of what it gathers,
+// weighed by the sources' radiosities) and column, as many as keep the lines' noise in each
+// within RowCorrection::noise; where the leaf is the source, also by its share of what the
+// receiver gathers along the link. Eight lines for every link and leaf, as before, spent most
+// rays on links that carry little, and left a leaf's column (so a closed box's power) with the
+// noise of the few that carry much: KS lost 0.73% of a closed Cornell box, now 0.3%.
+// A leaf's form factor to an element serves once, whether that element is one of its sources
+// or one of its receivers (a third of the pairs, on TP's Cornell box at 5,000 leaves).
 // Together they approximate F(y, x) between the leaves y of R and x of S by the separable
 // F(y, S) F(R, x) / F(R, S). One ratio per ancestor and level instead, such as
 // sum_j F(leaf, S_j) / sum_j F(ancestor, S_j), would lump the links: at a corner, where a leaf
@@ -72,10 +80,14 @@ struct RowScales {
 struct RowCorrection {
   bool correct = true;      // false: only rows above 1 are scaled, and by_source is not read
   double tolerance = 1e-2;  // of the unoccluded form factors' cubature
-  // With a caster: lines per leaf for each partly visible link of its ancestry, and for each
-  // partly visible link its leaves are a coarse source of; without, the links' fractions.
+  // With a caster: lines from each leaf for each partly visible link of its ancestry, and for
+  // each partly visible link its leaves are a coarse source of, in proportion to the link's
+  // share of the leaf's row or column, enough for the lines' standard deviation in the row (in
+  // what the leaf gathers) and in the column to be `noise`, one at least and `lines` at most.
+  // Without a caster, the links' fractions.
   const RayCaster* caster = nullptr;
-  int lines = 8;
+  double noise = 1e-2;
+  int lines = 64;
   std::uint64_t seed = 1;
   // Per element, what it sends along links with a cluster end, per unit of its area and
   // radiosity (cluster_columns): part of its leaves' columns, kept to 1 with the rest. Empty
