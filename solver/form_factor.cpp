@@ -18,50 +18,42 @@ double point_kernel(const Vec3& x, const Vec3& nx, const Vec3& y, const Vec3& ny
   return cos_x * cos_y / (std::numbers::pi * r2 * r2);
 }
 
-namespace {
-// atan2(y, x) for y > 0, to within 2e-11: point_to_polygon takes one per edge, and libm's
-// atan2 was a quarter of a solve's time. atan is reduced to |u| <= tan(15 deg), where its
-// alternating series converges fast: the first term left out, u^17 / 17, is 1.1e-11 at most.
-double angle(double y, double x) {
-  constexpr double pi = std::numbers::pi, sqrt3 = std::numbers::sqrt3, tan15 = 2 - sqrt3;
-  const double ax = std::fabs(x);
-  const bool steep = y > ax;
-  double t = steep ? ax / y : y / ax;  // in [0, 1]
-  double a = 0;
-  if (t > tan15) t = (sqrt3 * t - 1) / (t + sqrt3), a = pi / 6;  // atan t = pi/6 + atan of this
-  const double t2 = t * t;
-  a +=
-      t * (1 + t2 * (-1.0 / 3 +
-                     t2 * (1.0 / 5 + t2 * (-1.0 / 7 + t2 * (1.0 / 9 + t2 * (-1.0 / 11 + t2 * (1.0 / 13 - t2 / 15)))))));
-  if (steep) a = pi / 2 - a;
-  return x < 0 ? pi - a : a;
-}
-}  // namespace
-
 double point_to_polygon(const Vec3& x, const Vec3& nx, const Surface& polygon) {
   if (dot(polygon.normal, x - polygon.shape.vertex[0]) <= 0) return 0;  // x sees its back
 
-  // Clip to x's upper hemisphere (Sutherland-Hodgman against the tangent plane).
-  Vec3 clipped[8];
-  int count = 0;
-  const auto vertices = polygon.shape.vertices();
-  for (size_t k = 0; k < vertices.size(); ++k) {
-    const Vec3& a = vertices[k];
-    const Vec3& b = vertices[(k + 1) % vertices.size()];
-    double ha = dot(nx, a - x), hb = dot(nx, b - x);
-    if (ha >= 0) clipped[count++] = a;
-    if ((ha < 0) != (hb < 0) && ha != hb) clipped[count++] = a + (b - a) * (ha / (ha - hb));
+  // The vertices relative to x, clipped to x's upper hemisphere (Sutherland-Hodgman against
+  // the tangent plane) where some lie below it.
+  const int n = polygon.shape.count;
+  Vec3 relative[4], clipped[8];
+  double height[4];
+  bool above = true;
+  for (int k = 0; k < n; ++k) {
+    relative[k] = polygon.shape.vertex[k] - x, height[k] = dot(nx, relative[k]);
+    above &= height[k] >= 0;
   }
-  if (count < 3) return 0;
+  const Vec3* r = relative;
+  int count = n;
+  if (!above) {
+    count = 0;
+    for (int k = 0; k < n; ++k) {
+      const int next = k + 1 == n ? 0 : k + 1;
+      const double ha = height[k], hb = height[next];
+      if (ha >= 0) clipped[count++] = relative[k];
+      if ((ha < 0) != (hb < 0) && ha != hb)
+        clipped[count++] = relative[k] + (relative[next] - relative[k]) * (ha / (ha - hb));
+    }
+    if (count < 3) return 0;
+    r = clipped;
+  }
 
   // Lambert: F = 1/(2 pi) sum_k gamma_k nx . unit(R_k x R_k+1), gamma_k the angle between them.
   double sum = 0;
   for (int k = 0; k < count; ++k) {
-    Vec3 a = clipped[k] - x, b = clipped[(k + 1) % count] - x;
+    const Vec3 &a = r[k], &b = r[k + 1 == count ? 0 : k + 1];
     Vec3 c = cross(a, b);
     double c_length = length(c);
     if (c_length == 0) continue;  // x on the edge's line: the edge subtends no area
-    double gamma = angle(c_length, dot(a, b));
+    double gamma = angle_of(c_length, dot(a, b));
     sum += gamma * dot(nx, c) / c_length;
   }
   return std::fabs(sum) / (2 * std::numbers::pi);
@@ -76,12 +68,7 @@ UnoccludedFormFactor unoccluded_form_factor(const Surface& receiver, const Surfa
     bool touches;  // the source's plane
   };
   UnoccludedFormFactor result;
-  auto radius = [](const Surface& s) {
-    double r2 = 0;
-    for (const Vec3& v : s.shape.vertices()) r2 = std::max(r2, dot(v - s.centroid, v - s.centroid));
-    return std::sqrt(r2);
-  };
-  const double source_radius = radius(source);
+  const double source_radius = source.radius, receiver_radius = receiver.radius;
   const double on_plane = 1e-9 * source_radius;  // rounding: vertices this close lie on the plane
   auto height = [&](const Vec3& v) { return dot(source.normal, v - source.centroid); };
   bool front = false, behind = false, touches = false;
@@ -116,9 +103,13 @@ UnoccludedFormFactor unoccluded_form_factor(const Surface& receiver, const Surfa
   // row corrections). The gap that counts is to the source's nearest point, not its centroid:
   // that is where F(x, S_j) changes. Measured in form_factor_test.cpp.
   const Vec3 between = source.centroid - receiver.centroid;
-  const double distance = length(between), receiver_radius = radius(receiver);
-  const double gap = std::max(0.0, hrad::distance(receiver.centroid, source) - receiver_radius);
-  if (gap * gap * tolerance > 4 * receiver_radius * receiver_radius) {
+  const double distance = length(between);
+  auto far = [&](double gap) { return gap > 0 && gap * gap * tolerance > 4 * receiver_radius * receiver_radius; };
+  // Most pairs are far by the centroids' distance, which bounds the nearest point's from below.
+  const double gap = far(distance - source_radius - receiver_radius)
+                         ? distance - source_radius - receiver_radius
+                         : std::max(0.0, hrad::distance(receiver.centroid, source) - receiver_radius);
+  if (far(gap)) {
     result.evaluations = 1;
     // Far from both ends' sizes, the kernel at the centroids, with the same order of error in
     // the source's radius over the distance; where a horizon may cut the source, the exact

@@ -46,19 +46,13 @@ std::vector<Vec3> stratified_points(const Surface& surface, int count, std::uint
   for (auto [u, v] : latin_hypercube(count, rng)) x.push_back(sample_point(map, u, v));
   return x;
 }
-double radius(const Surface& s) {
-  double r2 = 0;
-  for (const Vec3& v : s.shape.vertices()) r2 = std::max(r2, dot(v - s.centroid, v - s.centroid));
-  return std::sqrt(r2);
-}
-
 // Near each other, relative to their sizes (as along a shared edge), the kernel F(x, y) is
 // concentrated where the two come closest, and lines to area-uniform source points miss that
 // concentration: their kernel-weighted visible fraction is then the far part's. A wall leaf at
 // the floor, with blocks hiding part of the floor, gathered 3-7% too little of it, and a closed
 // Cornell box lost 3.5% of its power.
 bool near(const Surface& receiver, const Surface& source) {
-  return length(source.centroid - receiver.centroid) < 2 * (radius(receiver) + radius(source));
+  return length(source.centroid - receiver.centroid) < 2 * (receiver.radius + source.radius);
 }
 
 // Lines from the receiver's points x in directions uniform in the solid angle Omega the source
@@ -74,6 +68,8 @@ SolidAngleLines solid_angle_lines(const Surface& receiver, const Surface& source
                                   int directions_per_point, RandomStream& rng, const RayCaster& caster, int& rays) {
   std::vector<Segment> segments;
   SolidAngleLines lines;
+  segments.reserve(x.size() * directions_per_point);
+  lines.weight.reserve(x.size() * directions_per_point);
   const auto corners = source.shape.vertices();
   // One direction per point: the directions are stratified across the points, as the points
   // are across the receiver.
@@ -81,9 +77,10 @@ SolidAngleLines solid_angle_lines(const Surface& receiver, const Surface& source
   for (size_t p = 0; p < x.size(); ++p) {
     const Vec3& xp = x[p];
     if (dot(xp - source.centroid, source.normal) <= 0) continue;  // behind the source
+    std::array<Vec3, 4> towards{};                                // the corners' directions
+    for (size_t k = 0; k < corners.size(); ++k) towards[k] = normalize(corners[k] - xp);
     std::array<double, 2> omega{};
-    for (size_t t = 0; t + 2 < corners.size(); ++t)
-      omega[t] = solid_angle(corners[0] - xp, corners[t + 1] - xp, corners[t + 2] - xp);
+    for (size_t t = 0; t + 2 < corners.size(); ++t) omega[t] = solid_angle(towards[0], towards[t + 1], towards[t + 2]);
     const double total = omega[0] + omega[1];
     if (!(total > 0)) continue;
     const auto own = latin_hypercube(directions_per_point == 1 ? 0 : directions_per_point, rng);
@@ -91,8 +88,8 @@ SolidAngleLines solid_angle_lines(const Surface& receiver, const Surface& source
       // The first coordinate picks the triangle by its solid angle, then places within it.
       const size_t t = corners.size() == 3 || u * total < omega[0] ? 0 : 1;  // rounding may reach omega[0]
       const double w = t == 0 ? u * total / omega[0] : (u * total - omega[0]) / omega[1];
-      const Vec3 d = spherical_triangle_direction(normalize(corners[0] - xp), normalize(corners[t + 1] - xp),
-                                                  normalize(corners[t + 2] - xp), std::clamp(w, 0.0, 1.0), v);
+      const Vec3 d = spherical_triangle_direction(towards[0], towards[t + 1], towards[t + 2], omega[t],
+                                                  std::clamp(w, 0.0, 1.0), v);
       const double c = dot(d, receiver.normal), along = dot(d, source.normal);
       if (c <= 0 || along >= 0) continue;
       segments.push_back(

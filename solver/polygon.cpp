@@ -19,7 +19,11 @@ Vec3 newell_normal(std::span<const Vec3> polygon) {
 }
 
 Surface make_surface(const Polygon& shape, int patch) {
-  return {shape, unit_normal(shape), centroid(shape), area(shape), patch};
+  Surface s{shape, unit_normal(shape), centroid(shape), area(shape), patch};
+  double r2 = 0;
+  for (const Vec3& v : shape.vertices()) r2 = std::max(r2, dot(v - s.centroid, v - s.centroid));
+  s.radius = std::sqrt(r2);
+  return s;
 }
 
 double area(const Polygon& p) { return 0.5 * length(newell_normal(p.vertices())); }

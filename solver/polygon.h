@@ -23,7 +23,8 @@ struct Surface {
   Vec3 normal;  // unit
   Vec3 centroid;
   double area = 0;
-  int patch = -1;  // the scene patch it lies on; visibility ignores hits on it
+  int patch = -1;     // the scene patch it lies on; visibility ignores hits on it
+  double radius = 0;  // from the centroid to the farthest vertex
 };
 
 Surface make_surface(const Polygon& shape, int patch = -1);

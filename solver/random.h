@@ -41,15 +41,13 @@ class RandomStream {
 // both in random order (so that two sets drawn in turn are not paired by stratum). Stratifies
 // any n, where a jittered grid needs a square.
 inline std::vector<std::pair<double, double>> latin_hypercube(int n, RandomStream& rng) {
-  auto permutation = [&] {
-    std::vector<int> p(n);
-    for (int i = 0; i < n; ++i) p[i] = i;
-    for (int i = n - 1; i > 0; --i) std::swap(p[i], p[rng.below(i + 1)]);
-    return p;
-  };
-  const std::vector<int> row = permutation(), column = permutation();
+  // The strata's permutations are made in place, in one allocation: the row corrections draw
+  // hundreds of thousands of small sets.
   std::vector<std::pair<double, double>> points(n);
-  for (int i = 0; i < n; ++i) points[i] = {(row[i] + rng.next()) / n, (column[i] + rng.next()) / n};
+  for (int i = 0; i < n; ++i) points[i] = {i, i};
+  for (int i = n - 1; i > 0; --i) std::swap(points[i].first, points[rng.below(i + 1)].first);
+  for (int i = n - 1; i > 0; --i) std::swap(points[i].second, points[rng.below(i + 1)].second);
+  for (auto& [row, column] : points) row = (row + rng.next()) / n, column = (column + rng.next()) / n;
   return points;
 }
 

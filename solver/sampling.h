@@ -24,29 +24,32 @@ inline double solid_angle(const Vec3& a, const Vec3& b, const Vec3& c) {
   const double la = length(a), lb = length(b), lc = length(c);
   const double numerator = std::fabs(dot(a, cross(b, c)));
   const double denominator = la * lb * lc + dot(a, b) * lc + dot(a, c) * lb + dot(b, c) * la;
-  return 2 * std::atan2(numerator, denominator);
+  return 2 * angle_of(numerator, denominator);
 }
 
 // A direction uniformly distributed in the solid angle of the spherical triangle ABC (unit
-// vectors), from (u, v) in [0, 1)^2: Arvo, "Stratified sampling of spherical triangles", 1995.
-// u picks the sub-triangle of area u times the whole, v the point along its far edge.
-inline Vec3 spherical_triangle_direction(const Vec3& A, const Vec3& B, const Vec3& C, double u, double v) {
+// vectors; `area` its solid angle, as solid_angle gives it), from (u, v) in [0, 1)^2: Arvo,
+// "Stratified sampling of spherical triangles", 1995. u picks the sub-triangle of area u times
+// the whole, v the point along its far edge. Only the angle at A enters, through its sine and
+// cosine: the row corrections draw millions, and three acos and the angles' sines were a
+// third of their time.
+inline Vec3 spherical_triangle_direction(const Vec3& A, const Vec3& B, const Vec3& C, double area, double u, double v) {
   auto tangent = [](const Vec3& from, const Vec3& to) {  // unit tangent at `from` towards `to`
     const Vec3 t = to - from * dot(to, from);
     const double l = length(t);
     return l > 0 ? t / l : Vec3{};
   };
-  auto angle_at = [&](const Vec3& p, const Vec3& q, const Vec3& r) {
-    return std::acos(std::clamp(dot(tangent(p, q), tangent(p, r)), -1.0, 1.0));
-  };
-  const double alpha = angle_at(A, B, C), beta = angle_at(B, C, A), gamma = angle_at(C, A, B);
-  const double area = alpha + beta + gamma - std::numbers::pi;
-  const double s = std::sin(u * area - alpha), t = std::cos(u * area - alpha);
+  const Vec3 towards_c = tangent(A, C);
+  const double cos_alpha = std::clamp(dot(tangent(A, B), towards_c), -1.0, 1.0);
+  const double sin_alpha = std::sqrt(1 - cos_alpha * cos_alpha);
+  const double sin_area = std::sin(u * area), cos_area = std::cos(u * area);
+  const double s = sin_area * cos_alpha - cos_area * sin_alpha;  // sin(u area - alpha)
+  const double t = cos_area * cos_alpha + sin_area * sin_alpha;  // cos(u area - alpha)
   const double cos_c = dot(A, B);
-  const double p = t - std::cos(alpha), q = s + std::sin(alpha) * cos_c;
-  const double denominator = (q * s + p * t) * std::sin(alpha);
-  const double cos_b = denominator != 0 ? std::clamp(((q * t - p * s) * std::cos(alpha) - q) / denominator, -1.0, 1.0) : 1.0;
-  const Vec3 C_hat = A * cos_b + tangent(A, C) * std::sqrt(1 - cos_b * cos_b);
+  const double p = t - cos_alpha, q = s + sin_alpha * cos_c;
+  const double denominator = (q * s + p * t) * sin_alpha;
+  const double cos_b = denominator != 0 ? std::clamp(((q * t - p * s) * cos_alpha - q) / denominator, -1.0, 1.0) : 1.0;
+  const Vec3 C_hat = A * cos_b + towards_c * std::sqrt(1 - cos_b * cos_b);
   const double z = 1 - v * (1 - dot(C_hat, B));
   return normalize(B * z + tangent(B, C_hat) * std::sqrt(std::max(0.0, 1 - z * z)));
 }

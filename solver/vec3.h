@@ -2,6 +2,7 @@
 // Points and directions in scene units (whatever the input file uses; the Cornell box: mm).
 
 #include <cmath>
+#include <numbers>
 
 namespace hrad {
 
@@ -44,6 +45,26 @@ inline double length(const Vec3& a) { return std::sqrt(dot(a, a)); }
 inline Vec3 normalize(const Vec3& a) { return a / length(a); }
 constexpr Vec3 midpoint(const Vec3& a, const Vec3& b) { return (a + b) * 0.5; }
 inline bool is_finite(const Vec3& a) { return std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z); }
+
+// atan2(y, x) for y >= 0, to within 2e-11: the form factors' inner integrals take one per edge
+// and the correction lines one per triangle, and libm's atan2 was a quarter of a solve's time.
+// atan is reduced to |u| <= tan(15 deg), where its alternating series converges fast: the
+// first term left out, u^17 / 17, is 1.1e-11 at most.
+inline double angle_of(double y, double x) {
+  constexpr double pi = std::numbers::pi, sqrt3 = std::numbers::sqrt3, tan15 = 2 - sqrt3;
+  const double ax = std::fabs(x);
+  if (y == 0 && ax == 0) return 0;
+  const bool steep = y > ax;
+  double t = steep ? ax / y : y / ax;  // in [0, 1]
+  double a = 0;
+  if (t > tan15) t = (sqrt3 * t - 1) / (t + sqrt3), a = pi / 6;  // atan t = pi/6 + atan of this
+  const double t2 = t * t;
+  a +=
+      t * (1 + t2 * (-1.0 / 3 +
+                     t2 * (1.0 / 5 + t2 * (-1.0 / 7 + t2 * (1.0 / 9 + t2 * (-1.0 / 11 + t2 * (1.0 / 13 - t2 / 15)))))));
+  if (steep) a = pi / 2 - a;
+  return x < 0 ? pi - a : a;
+}
 
 struct Box {
   Vec3 lower{INFINITY, INFINITY, INFINITY};

@@ -2,7 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "solver/form_factor.h"
 #include "solver/random.h"
+#include "solver/sampling.h"
 
 namespace hrad {
 namespace {
@@ -47,6 +53,52 @@ TEST(Polygon, SamplingIsAreaUniform) {
   Vec3 c = centroid(p);
   EXPECT_NEAR(mean.x, c.x, 0.02);  // sd of x is about 0.9: 4 sigma = 0.018
   EXPECT_NEAR(mean.y, c.y, 0.006);
+}
+
+TEST(Polygon, SurfaceRadiusReachesTheFarthestVertex) {
+  const Surface s = make_surface(make_quad({0, 0, 0}, {4, 0, 0}, {4, 2, 0}, {0, 2, 0}));
+  EXPECT_DOUBLE_EQ(s.radius, std::sqrt(5.0));
+}
+
+TEST(Angles, AngleOfMatchesAtan2InTheUpperHalfPlane) {
+  double largest = 0;
+  for (int i = 0; i <= 2000; ++i) {
+    const double phi = std::numbers::pi * i / 2000;
+    for (double r : {1e-9, 1.0, 1e9}) {
+      const double y = std::max(0.0, r * std::sin(phi)), x = r * std::cos(phi);
+      largest = std::max(largest, std::fabs(angle_of(y, x) - std::atan2(y, x)));
+    }
+  }
+  EXPECT_LT(largest, 2e-11);
+  EXPECT_EQ(angle_of(0, 1), 0);
+  EXPECT_DOUBLE_EQ(angle_of(0, -1), std::numbers::pi);
+  EXPECT_EQ(angle_of(0, 0), 0);
+}
+
+TEST(SphericalTriangles, DirectionsAreUniformInTheSolidAngle) {
+  // The mean cosine to a receiver's normal over directions uniform in a triangle's solid angle
+  // is pi F / Omega, F the exact point-to-polygon form factor; and the directions stay inside.
+  const Vec3 x{0.1, -0.2, 0}, n{0, 0, 1};
+  const Surface tri = make_surface(make_triangle({-1, -1, 1}, {-1, 2, 0.5}, {2, 0, 1.5}));
+  const Vec3 a = normalize(tri.shape.vertex[0] - x), b = normalize(tri.shape.vertex[1] - x),
+             c = normalize(tri.shape.vertex[2] - x);
+  const double omega = solid_angle(a, b, c);
+  RandomStream rng(7);
+  const int samples = 200000;
+  double sum = 0, sum2 = 0;
+  int outside = 0;
+  for (int k = 0; k < samples; ++k) {
+    const Vec3 d = spherical_triangle_direction(a, b, c, omega, rng.next(), rng.next());
+    const double cosine = dot(d, n);
+    sum += cosine, sum2 += cosine * cosine;
+    // Inside: on the same side of each great circle through two corners as the third.
+    outside += dot(d, cross(a, b)) * dot(c, cross(a, b)) < -1e-12 ||
+               dot(d, cross(b, c)) * dot(a, cross(b, c)) < -1e-12 || dot(d, cross(c, a)) * dot(b, cross(c, a)) < -1e-12;
+  }
+  const double mean = sum / samples, error = std::sqrt((sum2 / samples - mean * mean) / samples);
+  const double exact = std::numbers::pi * point_to_polygon(x, n, tri) / omega;
+  EXPECT_NEAR(mean, exact, 4 * error);
+  EXPECT_EQ(outside, 0);
 }
 
 TEST(Polygon, DistanceToTheNearestPoint) {
