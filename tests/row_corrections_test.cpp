@@ -95,10 +95,11 @@ Scene room_with_block() {
 }
 
 TEST(RowCorrections, AClosedRoomWithABlockAbsorbsWhatItEmits) {
-  // Measured at 2,000 leaves: 0.2% lost (TP, MI), 0.7% (KS). Each link delivers exactly what is
-  // sent along it, so only the leaves' columns lose power, where they are kept to 1 (so that
-  // none is created); with one factor per ancestor and level and the links' own visibility,
-  // 1.6% (TP, MI) and 4.9% (KS) were lost.
+  // Measured at 2,000 leaves: 0.24% lost (TP), 0.31% (KS), 0.35% (MI); with eight lines for
+  // every leaf and link, 0.2% (TP, MI) and 0.7% (KS). Each link delivers exactly what is sent
+  // along it, so only the leaves' columns lose power, where they are kept to 1 (so that none is
+  // created); with one factor per ancestor and level and the links' own visibility, 1.6% (TP,
+  // MI) and 4.9% (KS) were lost.
   Scene scene = room_with_block();
   RayCaster caster(scene);
   for (std::string oracle : {"tp", "ks", "mi"}) {
