@@ -64,7 +64,7 @@ struct SolidAngleLines {
   std::vector<double> weight;
   std::vector<std::uint8_t> blocked;
 };
-SolidAngleLines solid_angle_lines(const Surface& receiver, const Surface& source, const std::vector<Vec3>& x,
+SolidAngleLines solid_angle_lines(const Surface& receiver, const Surface& source, std::span<const Vec3> x,
                                   int directions_per_point, RandomStream& rng, const RayCaster& caster, int& rays) {
   std::vector<Segment> segments;
   SolidAngleLines lines;
@@ -185,15 +185,25 @@ LinkSamples sample_link(const Surface& receiver, int receiver_id, const Surface&
   return s;
 }
 
-double blocked_form_factor(const Surface& receiver, int receiver_id, const Surface& source, int source_id, int points,
-                           std::uint64_t seed, const RayCaster& caster, int& rays) {
-  // Keys of their own, apart from sample_link's, which may join the same two elements.
+// Keys of their own, apart from sample_link's, which may join the same two elements.
+std::vector<Vec3> blocked_points(const Surface& receiver, int receiver_id, int points, std::uint64_t seed) {
+  return stratified_points(receiver, points, stream_key(seed, receiver_id, 0, 1));
+}
+
+double blocked_form_factor(const Surface& receiver, int receiver_id, std::span<const Vec3> points,
+                           const Surface& source, int source_id, std::uint64_t seed, const RayCaster& caster,
+                           int& rays) {
   RandomStream rng(stream_key(seed, receiver_id, source_id + 1, 1));
-  const std::vector<Vec3> x = stratified_points(receiver, points, stream_key(seed, receiver_id, 0, 1));
-  const SolidAngleLines lines = solid_angle_lines(receiver, source, x, 1, rng, caster, rays);
+  const SolidAngleLines lines = solid_angle_lines(receiver, source, points, 1, rng, caster, rays);
   double blocked = 0;
   for (size_t k = 0; k < lines.weight.size(); ++k) blocked += lines.blocked[k] ? lines.weight[k] : 0;
-  return blocked / (std::numbers::pi * points);
+  return blocked / (std::numbers::pi * static_cast<double>(points.size()));
+}
+
+double blocked_form_factor(const Surface& receiver, int receiver_id, const Surface& source, int source_id, int points,
+                           std::uint64_t seed, const RayCaster& caster, int& rays) {
+  return blocked_form_factor(receiver, receiver_id, blocked_points(receiver, receiver_id, points, seed), source,
+                             source_id, seed, caster, rays);
 }
 
 double cheap_form_factor(const Surface& receiver, const Surface& source) {

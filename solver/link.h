@@ -3,6 +3,7 @@
 // lines drawn between the two elements to estimate them.
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "solver/form_factor.h"
@@ -59,6 +60,12 @@ LinkSamples sample_link(const Surface& receiver, int receiver_id, const Surface&
 // rays cast to `rays`.
 double blocked_form_factor(const Surface& receiver, int receiver_id, const Surface& source, int source_id, int points,
                            std::uint64_t seed, const RayCaster& caster, int& rays);
+// The same from the receiver's points, as blocked_points gives them: they depend on the
+// receiver alone, so one set serves all its links with as many lines.
+std::vector<Vec3> blocked_points(const Surface& receiver, int receiver_id, int points, std::uint64_t seed);
+double blocked_form_factor(const Surface& receiver, int receiver_id, std::span<const Vec3> points,
+                           const Surface& source, int source_id, std::uint64_t seed, const RayCaster& caster,
+                           int& rays);
 
 // A form factor estimate with one point and no rays: the exact inner integral F(c_i, S_j) at
 // the receiver's centroid; where that is 0 (the centroid in the source's plane, as when the two

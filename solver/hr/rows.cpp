@@ -50,6 +50,22 @@ void order_leaves(const Hierarchy& h, std::vector<int>& leaves, std::vector<int>
 
 enum class Seen { not_at_all, partly, wholly };
 
+// A leaf's points for its correction lines, by their count: they depend on the leaf alone, so
+// its links with as many lines share one set.
+class LinePoints {
+ public:
+  const std::vector<Vec3>& of(const Surface& leaf, int id, int count, std::uint64_t seed) {
+    if (id != leaf_) sets_.clear(), leaf_ = id;
+    for (const auto& [n, points] : sets_)
+      if (n == count) return points;
+    return sets_.emplace_back(count, blocked_points(leaf, id, count, seed)).second;
+  }
+
+ private:
+  int leaf_ = -1;
+  std::vector<std::pair<int, std::vector<Vec3>>> sets_;
+};
+
 // What a leaf's lines are shared out by: the links' shares of its row and column, estimated
 // with the links' own form factors (the leaf's are known only as the lines are cast).
 struct LineShares {
@@ -143,7 +159,7 @@ RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, const L
     // sum within how.noise for the fewest lines: n lines estimate a share's blocked part within
     // share / (2 sqrt(n)), and with n = share * all shares / (4 noise^2), the sum's variance,
     // sum share^2 / (4 n), is noise^2. lines_per_unit is the factor on F_unoccluded(x, other).
-    auto visible_form_factor = [&](const Link& l, int x, int other, double lines_per_unit) {
+    auto visible_form_factor = [&](const Link& l, int x, int other, double lines_per_unit, LinePoints& points) {
       if (l.visibility <= 0) return 0.0;
       const Surface &from = h.elements[x].surface, &to = h.elements[other].surface;
       const double unoccluded = unoccluded_form_factor(from, to, how.tolerance).value;
@@ -151,7 +167,8 @@ RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, const L
       const double wanted = std::ceil(lines_per_unit * unoccluded);
       const int lines = static_cast<int>(std::clamp(wanted, 1.0, static_cast<double>(how.lines)));
       int cast = 0;
-      const double blocked = blocked_form_factor(from, x, to, other, lines, how.seed, *how.caster, cast);
+      const double blocked =
+          blocked_form_factor(from, x, points.of(from, x, lines, how.seed), to, other, how.seed, *how.caster, cast);
       rays += static_cast<std::uint64_t>(cast);
       return std::max(0.0, unoccluded - blocked);
     };
@@ -181,12 +198,13 @@ RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, const L
         const int leaf = rows.leaves[rows.leaves_first[e] + i];
         if (leaf == e) return;
         const Shares x = shares_of(leaf);
+        LinePoints points;
         float* received = rows.received.data() + rows.received_first[leaf] + above[e];
         for (int k = received_from; k < received_to; ++k) {
           const Link& l = links[by_receiver.order[k]];
           const double in_row = shares.per_gathered[leaf] * luminance(h.elements[l.source].radiosity) * x.row;
           const double lines_per_unit = std::max({in_row, x.column, in_gather(x, l.source)}) * per_variance;
-          *received++ = static_cast<float>(visible_form_factor(l, leaf, l.source, lines_per_unit));
+          *received++ = static_cast<float>(visible_form_factor(l, leaf, l.source, lines_per_unit, points));
         }
       });
     });
@@ -210,6 +228,7 @@ RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, const L
       if (!h.elements[leaf].is_leaf()) return;
       how.limits.stop.check();
       std::vector<Known>& known = known_per_thread.local();  // per element as a source
+      LinePoints points;
       auto ancestors_links = [&](auto body) {
         // Stored root first, each ancestor's in by_receiver order.
         for (int a = h.elements[leaf].parent, end = static_cast<int>(above[leaf]); a >= 0; a = h.elements[a].parent) {
@@ -234,8 +253,8 @@ RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, const L
           else if (a == leaf)
             reaching = h.elements[l.receiver].surface.area * l.form_factor / surface.area;  // reciprocity
           else
-            reaching =
-                visible_form_factor(l, leaf, l.receiver, std::max(x.column, in_gather(x, l.receiver)) * per_variance);
+            reaching = visible_form_factor(l, leaf, l.receiver,
+                                           std::max(x.column, in_gather(x, l.receiver)) * per_variance, points);
           column[leaf] += reaching;
           // Power per unit B, at the leaf's place among the leaves of the link's source.
           rows.sent[rows.sent_first[index] + (position - rows.leaves_first[a])] =
