@@ -220,8 +220,8 @@ RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, const L
       return l.visibility <= 0 ? Seen::not_at_all : l.visibility >= 1 ? Seen::wholly : Seen::partly;
     };
     struct Known {
-      float value = -1;  // F(leaf, element), or -1
-      Seen seen;         // as the link from the element found
+      float value = -1;              // F(leaf, element), or -1
+      Seen seen = Seen::not_at_all;  // as the link from the element found
     };
     tbb::enumerable_thread_specific<std::vector<Known>> known_per_thread{std::vector<Known>(n)};
     parallel_over(n, [&](int leaf) {
