@@ -116,6 +116,14 @@ TEST(RowCorrections, AClosedRoomWithABlockAbsorbsWhatItEmits) {
 
 class ClosedBox : public testing::TestWithParam<std::string> {};
 
+// The budget; instrumented, where the test looks for memory errors and not for the
+// figure, a smaller one spares the suite some minutes (RS alone would take three).
+#ifdef HRAD_SANITIZED
+constexpr int closed_box_leaves = 2000;
+#else
+constexpr int closed_box_leaves = 5000;
+#endif
+
 TEST_P(ClosedBox, AbsorbsWhatItEmits) {
   // The embedded cornell_box_closed (a black front wall facing in) at 5,000 leaves: what is
   // lost is what the leaves' columns, kept to 1, cut off their lines' noise. Measured 0.23%
@@ -124,7 +132,7 @@ TEST_P(ClosedBox, AbsorbsWhatItEmits) {
   RayCaster caster(scene);
   SolveOptions o;
   o.oracle = GetParam();
-  o.target_elements = 5000;
+  o.target_elements = closed_box_leaves;
   const Solution s = solve(scene, caster, o);
   const double lost = 1 - s.stats.absorbed.g / s.stats.emitted.g;
   std::printf("measured: %s loses %.2f%% of the power\n", o.oracle.c_str(), 100 * lost);
