@@ -68,12 +68,11 @@ class LinePoints {
 
 // What a leaf's lines are shared out by: the links' shares of its row and column, estimated
 // with the links' own form factors (the leaf's are known only as the lines are cast).
+// Per element, sums over the partly visible links of it and its ancestors:
 struct LineShares {
-  std::vector<double>
-      row;  // per element: sum over its and its ancestors' partly visible links of B_S F_unoccluded / gathered
-  std::vector<double>
-      column;  // per element: sum over its and its ancestors' partly visible links of F_unoccluded(e, R)
-  std::vector<double> per_gathered;  // per element: 1 / what it gathers (luminance), 0 for nothing
+  std::vector<double> row;           // of B_S F_unoccluded, over what the element gathers
+  std::vector<double> column;        // of F_unoccluded(element, R)
+  std::vector<double> per_gathered;  // 1 / what it gathers (luminance), 0 for nothing
 };
 
 LineShares line_shares(const Hierarchy& h, const std::vector<Link>& links, const LinksByElement& by_receiver,
