@@ -200,12 +200,6 @@ double blocked_form_factor(const Surface& receiver, int receiver_id, std::span<c
   return blocked / (std::numbers::pi * static_cast<double>(points.size()));
 }
 
-double blocked_form_factor(const Surface& receiver, int receiver_id, const Surface& source, int source_id, int points,
-                           std::uint64_t seed, const RayCaster& caster, int& rays) {
-  return blocked_form_factor(receiver, receiver_id, blocked_points(receiver, receiver_id, points, seed), source,
-                             source_id, seed, caster, rays);
-}
-
 double cheap_form_factor(const Surface& receiver, const Surface& source) {
   const double at_receiver = point_to_polygon(receiver.centroid, receiver.normal, source);
   if (at_receiver > 0) return at_receiver;

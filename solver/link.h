@@ -52,16 +52,13 @@ bool can_interact(const Surface& receiver, const Surface& source);
 LinkSamples sample_link(const Surface& receiver, int receiver_id, const Surface& source, int source_id, int points,
                         int lines_per_point, std::uint64_t seed, const RayCaster& caster);
 
-// The part of F_ij that other surfaces block, estimated without bias: from `points` stratified
-// points on the receiver, one line each, in a direction uniform in the solid angle the source
-// subtends there, each blocked line counting its Omega cos / pi. F_ij without visibility minus
-// this is exact where nothing blocks, unlike a visible fraction (a ratio of two sums, whose
-// bias at 8 lines lost 1% of a closed box's power). Reproducible for (seed, ids); adds the
-// rays cast to `rays`.
-double blocked_form_factor(const Surface& receiver, int receiver_id, const Surface& source, int source_id, int points,
-                           std::uint64_t seed, const RayCaster& caster, int& rays);
-// The same from the receiver's points, as blocked_points gives them: they depend on the
-// receiver alone, so one set serves all its links with as many lines.
+// The part of F_ij that other surfaces block, estimated without bias: from stratified points
+// on the receiver (blocked_points), one line each, in a direction uniform in the solid angle
+// the source subtends there, each blocked line counting its Omega cos / pi. F_ij without
+// visibility minus this is exact where nothing blocks, unlike a visible fraction (a ratio of
+// two sums, whose bias at 8 lines lost 1% of a closed box's power). The points depend on the
+// receiver alone, so one set serves all its links with as many lines. Reproducible for (seed,
+// ids); adds the rays cast to `rays`.
 std::vector<Vec3> blocked_points(const Surface& receiver, int receiver_id, int points, std::uint64_t seed);
 double blocked_form_factor(const Surface& receiver, int receiver_id, std::span<const Vec3> points,
                            const Surface& source, int source_id, std::uint64_t seed, const RayCaster& caster,

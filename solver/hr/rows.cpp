@@ -48,7 +48,11 @@ void order_leaves(const Hierarchy& h, std::vector<int>& leaves, std::vector<int>
   }
 }
 
+// Whether a link's lines found its source seen from its receiver.
 enum class Seen { not_at_all, partly, wholly };
+Seen seen(const Link& l) {
+  return l.visibility <= 0 ? Seen::not_at_all : l.visibility >= 1 ? Seen::wholly : Seen::partly;
+}
 
 // A leaf's points for its correction lines, by their count: they depend on the leaf alone, so
 // its links with as many lines share one set.
@@ -78,7 +82,6 @@ struct LineShares {
 LineShares line_shares(const Hierarchy& h, const std::vector<Link>& links, const LinksByElement& by_receiver,
                        const LinksByElement& by_source) {
   const int n = static_cast<int>(h.elements.size());
-  auto partly = [](const Link& l) { return l.visibility > 0 && l.visibility < 1; };
   // The radiosities are the uncorrected solution's, which the links were refined on.
   std::vector<double> gathered(n, 0), received(n, 0);
   LineShares s{std::vector<double>(n, 0), std::vector<double>(n, 0), std::vector<double>(n, 0)};
@@ -87,12 +90,13 @@ LineShares line_shares(const Hierarchy& h, const std::vector<Link>& links, const
       const Link& l = links[by_receiver.order[k]];
       const double b = luminance(h.elements[l.source].radiosity);
       gathered[e] += b * l.form_factor;
-      if (partly(l)) received[e] += b * l.form_factor / l.visibility;
+      if (seen(l) == Seen::partly) received[e] += b * l.form_factor / l.visibility;
     }
     const double area = h.elements[e].surface.area;
     for (int k = by_source.offset[e]; k < by_source.offset[e + 1]; ++k) {
       const Link& l = links[by_source.order[k]];
-      if (partly(l)) s.column[e] += h.elements[l.receiver].surface.area * l.form_factor / (l.visibility * area);
+      if (seen(l) == Seen::partly)
+        s.column[e] += h.elements[l.receiver].surface.area * l.form_factor / (l.visibility * area);
     }
   });
   // Children are made after their parents.
@@ -215,9 +219,6 @@ RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, const L
     // link's, from its area-uniform samples, and with it a room with a box through its floor
     // lost 2.9% of its power under MI instead of 1.8%.
     column.assign(n, 0);
-    auto seen = [](const Link& l) {
-      return l.visibility <= 0 ? Seen::not_at_all : l.visibility >= 1 ? Seen::wholly : Seen::partly;
-    };
     struct Known {
       float value = -1;              // F(leaf, element), or -1
       Seen seen = Seen::not_at_all;  // as the link from the element found
