@@ -102,9 +102,19 @@ UnoccludedFormFactor unoccluded_form_factor(const Surface& receiver, const Surfa
   // a quarter of the tolerance (11.5 r at 3e-2; 20 r before, for 30% more evaluations in the
   // row corrections). The gap that counts is to the source's nearest point, not its centroid:
   // that is where F(x, S_j) changes. Measured in form_factor_test.cpp.
+  // And F(x, S_j) is proportional to x's height above the source's plane, which varies across a
+  // receiver tilted to it by r sin(tilt): its covariance with the rest of the kernel, which
+  // varies by the distance, makes the midpoint rule's relative error about
+  // sin(tilt) r^2 / (2 gap height), held within a quarter of the tolerance too. A ceiling leaf
+  // 9 mm above the plane of a tilted block's face, 314 mm from it, read 3.5% low.
   const Vec3 between = source.centroid - receiver.centroid;
   const double distance = length(between);
-  auto far = [&](double gap) { return gap > 0 && gap * gap * tolerance > 4 * receiver_radius * receiver_radius; };
+  const double above = std::fabs(dot(source.normal, between));
+  const double tilted = length(cross(receiver.normal, source.normal)) * receiver_radius * receiver_radius;
+  auto far = [&](double gap) {
+    return gap > 0 && gap * gap * tolerance > 4 * receiver_radius * receiver_radius &&
+           gap * above * tolerance > 2 * tilted;
+  };
   // Most pairs are far by the centroids' distance, which bounds the nearest point's from below.
   const double gap = far(distance - source_radius - receiver_radius)
                          ? distance - source_radius - receiver_radius

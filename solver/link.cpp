@@ -55,36 +55,52 @@ bool near(const Surface& receiver, const Surface& source) {
   return length(source.centroid - receiver.centroid) < 2 * (receiver.radius + source.radius);
 }
 
+// Whether the source subtends so little at x that its area's points sample its solid angle
+// nearly uniformly: beyond 4 radii, 1 / r^2 and the cosines vary by less than about 15%.
+bool far_from_source(const Vec3& x, const Surface& source) {
+  const Vec3 d = source.centroid - x;
+  return dot(d, d) > 16 * source.radius * source.radius;
+}
+
 // Lines from the receiver's points x in directions uniform in the solid angle Omega the source
 // subtends at each (Arvo's sampling of its triangles), `directions_per_point` from each: a
 // direction estimates the visible form factor from its point as Omega cos / pi, the 1/r^2 of
 // the kernel being in the sampling, so the lines fall where the form factor is and their
-// weights (Omega cos) are bounded.
-struct SolidAngleLines {
-  std::vector<double> weight;
-  std::vector<std::uint8_t> blocked;
-};
-SolidAngleLines solid_angle_lines(const Surface& receiver, const Surface& source, std::span<const Vec3> x,
-                                  int directions_per_point, RandomStream& rng, const RayCaster& caster, int& rays) {
-  std::vector<Segment> segments;
-  SolidAngleLines lines;
-  segments.reserve(x.size() * directions_per_point);
-  lines.weight.reserve(x.size() * directions_per_point);
+// weights (Omega cos) are bounded. Appended to segments and weight; draws is scratch.
+void add_solid_angle_lines(const Surface& receiver, const Surface& source, std::span<const Vec3> x,
+                           int directions_per_point, RandomStream& rng, std::vector<Segment>& segments,
+                           std::vector<double>& weight, std::vector<std::pair<double, double>>& draws) {
   const auto corners = source.shape.vertices();
+  const AreaMap on_source = make_area_map(source.shape);
   // One direction per point: the directions are stratified across the points, as the points
   // are across the receiver.
-  const auto across_points = latin_hypercube(directions_per_point == 1 ? static_cast<int>(x.size()) : 0, rng);
+  const bool across_points = directions_per_point == 1;
+  if (across_points) latin_hypercube(static_cast<int>(x.size()), rng, draws);
   for (size_t p = 0; p < x.size(); ++p) {
     const Vec3& xp = x[p];
     if (dot(xp - source.centroid, source.normal) <= 0) continue;  // behind the source
-    std::array<Vec3, 4> towards{};                                // the corners' directions
+    if (!across_points) latin_hypercube(directions_per_point, rng, draws);
+    const auto point_draws = across_points ? std::span(&draws[p], 1) : std::span(draws);
+    if (far_from_source(xp, source)) {
+      // Far from the source, relative to its size, the solid angle's directions and the area's
+      // points are alike, and a point costs a fifth of a direction: the weight pi A F(x, y)
+      // varies across the source by a few per cent of itself, no noise next to the lines'.
+      for (auto [u, v] : point_draws) {
+        const Vec3 y = sample_point(on_source, u, v);
+        const double f = point_kernel(xp, receiver.normal, y, source.normal);
+        if (f <= 0) continue;
+        segments.push_back({xp, y, receiver.patch, source.patch});
+        weight.push_back(std::numbers::pi * source.area * f);
+      }
+      continue;
+    }
+    std::array<Vec3, 4> towards{};  // the corners' directions
     for (size_t k = 0; k < corners.size(); ++k) towards[k] = normalize(corners[k] - xp);
     std::array<double, 2> omega{};
     for (size_t t = 0; t + 2 < corners.size(); ++t) omega[t] = solid_angle(towards[0], towards[t + 1], towards[t + 2]);
     const double total = omega[0] + omega[1];
     if (!(total > 0)) continue;
-    const auto own = latin_hypercube(directions_per_point == 1 ? 0 : directions_per_point, rng);
-    for (auto [u, v] : directions_per_point == 1 ? std::span(&across_points[p], 1) : std::span(own)) {
+    for (auto [u, v] : point_draws) {
       // The first coordinate picks the triangle by its solid angle, then places within it.
       const size_t t = corners.size() == 3 || u * total < omega[0] ? 0 : 1;  // rounding may reach omega[0]
       const double w = t == 0 ? u * total / omega[0] : (u * total - omega[0]) / omega[1];
@@ -94,23 +110,24 @@ SolidAngleLines solid_angle_lines(const Surface& receiver, const Surface& source
       if (c <= 0 || along >= 0) continue;
       segments.push_back(
           {xp, xp + d * (dot(source.centroid - xp, source.normal) / along), receiver.patch, source.patch});
-      lines.weight.push_back(total * c);
+      weight.push_back(total * c);
     }
   }
-  lines.blocked.assign(segments.size(), 0);
-  caster.occluded(segments, lines.blocked);
-  rays += static_cast<int>(segments.size());
-  return lines;
 }
 
 // The kernel-weighted visible fraction of the source seen from the receiver's points: the
 // ratio of the visible lines' weights to all.
 double solid_angle_visibility(const Surface& receiver, const Surface& source, const std::vector<Vec3>& x,
                               int directions_per_point, RandomStream& rng, const RayCaster& caster, int& rays) {
-  const SolidAngleLines lines = solid_angle_lines(receiver, source, x, directions_per_point, rng, caster, rays);
+  std::vector<Segment> segments;
+  std::vector<double> weight;
+  std::vector<std::pair<double, double>> draws;
+  add_solid_angle_lines(receiver, source, x, directions_per_point, rng, segments, weight, draws);
+  std::vector<std::uint8_t> blocked(segments.size(), 0);
+  caster.occluded(segments, blocked);
+  rays += static_cast<int>(segments.size());
   double all = 0, visible = 0;
-  for (size_t k = 0; k < lines.weight.size(); ++k)
-    all += lines.weight[k], visible += lines.blocked[k] ? 0 : lines.weight[k];
+  for (size_t k = 0; k < weight.size(); ++k) all += weight[k], visible += blocked[k] ? 0 : weight[k];
   return all > 0 ? visible / all : 1;
 }
 }  // namespace
@@ -190,14 +207,24 @@ std::vector<Vec3> blocked_points(const Surface& receiver, int receiver_id, int p
   return stratified_points(receiver, points, stream_key(seed, receiver_id, 0, 1));
 }
 
-double blocked_form_factor(const Surface& receiver, int receiver_id, std::span<const Vec3> points,
-                           const Surface& source, int source_id, std::uint64_t seed, const RayCaster& caster,
-                           int& rays) {
+void BlockedLines::add(const Surface& receiver, int receiver_id, std::span<const Vec3> points, const Surface& source,
+                       int source_id, std::uint64_t seed, int pair) {
   RandomStream rng(stream_key(seed, receiver_id, source_id + 1, 1));
-  const SolidAngleLines lines = solid_angle_lines(receiver, source, points, 1, rng, caster, rays);
-  double blocked = 0;
-  for (size_t k = 0; k < lines.weight.size(); ++k) blocked += lines.blocked[k] ? lines.weight[k] : 0;
-  return blocked / (std::numbers::pi * static_cast<double>(points.size()));
+  const std::size_t first = segments_.size();
+  add_solid_angle_lines(receiver, source, points, 1, rng, segments_, weight_, draws_);
+  const double per_line = 1 / (std::numbers::pi * static_cast<double>(points.size()));
+  for (std::size_t k = first; k < weight_.size(); ++k) weight_[k] *= per_line;
+  pair_.resize(segments_.size(), pair);
+}
+
+std::uint64_t BlockedLines::cast(const RayCaster& caster, std::span<double> blocked) {
+  blocked_.assign(segments_.size(), 0);
+  caster.occluded(segments_, blocked_);
+  for (std::size_t k = 0; k < segments_.size(); ++k)
+    if (blocked_[k]) blocked[pair_[k]] += weight_[k];
+  const std::uint64_t rays = segments_.size();
+  segments_.clear(), weight_.clear(), pair_.clear();
+  return rays;
 }
 
 double cheap_form_factor(const Surface& receiver, const Surface& source) {

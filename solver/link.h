@@ -8,10 +8,9 @@
 
 #include "solver/form_factor.h"
 #include "solver/hierarchy.h"
+#include "solver/ray_caster.h"
 
 namespace hrad {
-
-class RayCaster;
 
 struct Link {
   int receiver = -1, source = -1;  // element indices
@@ -54,15 +53,31 @@ LinkSamples sample_link(const Surface& receiver, int receiver_id, const Surface&
 
 // The part of F_ij that other surfaces block, estimated without bias: from stratified points
 // on the receiver (blocked_points), one line each, in a direction uniform in the solid angle
-// the source subtends there, each blocked line counting its Omega cos / pi. F_ij without
-// visibility minus this is exact where nothing blocks, unlike a visible fraction (a ratio of
-// two sums, whose bias at 8 lines lost 1% of a closed box's power). The points depend on the
-// receiver alone, so one set serves all its links with as many lines. Reproducible for (seed,
-// ids); adds the rays cast to `rays`.
+// the source subtends there (or, far from it, to a point uniform on its area), each blocked line
+// counting its share of the unoccluded form factor. F_ij without visibility minus this is exact
+// where nothing blocks, unlike a visible fraction (a ratio of two sums, whose bias at 8 lines
+// lost 1% of a closed box's power). The points depend on the receiver alone, so one set serves
+// all its links with as many lines. Reproducible for (seed, ids).
 std::vector<Vec3> blocked_points(const Surface& receiver, int receiver_id, int points, std::uint64_t seed);
-double blocked_form_factor(const Surface& receiver, int receiver_id, std::span<const Vec3> points,
-                           const Surface& source, int source_id, std::uint64_t seed, const RayCaster& caster,
-                           int& rays);
+
+// The lines of many pairs, cast in one stream into buffers that are kept: a leaf's row
+// corrections take hundreds of pairs of a few lines each.
+class BlockedLines {
+ public:
+  // The lines from `points` on the receiver to the source, as pair `pair`.
+  void add(const Surface& receiver, int receiver_id, std::span<const Vec3> points, const Surface& source, int source_id,
+           std::uint64_t seed, int pair);
+  // Casts the lines added since the last cast, adds each pair's blocked form factor to
+  // blocked[pair], and returns the rays cast.
+  std::uint64_t cast(const RayCaster& caster, std::span<double> blocked);
+
+ private:
+  std::vector<Segment> segments_;
+  std::vector<double> weight_;  // the form factor a blocked line stands for
+  std::vector<int> pair_;
+  std::vector<std::uint8_t> blocked_;
+  std::vector<std::pair<double, double>> draws_;
+};
 
 // A form factor estimate with one point and no rays: the exact inner integral F(c_i, S_j) at
 // the receiver's centroid; where that is 0 (the centroid in the source's plane, as when the two

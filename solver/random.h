@@ -40,14 +40,18 @@ class RandomStream {
 // n points of a Latin hypercube in [0,1)^2: one per row stratum and one per column stratum,
 // both in random order (so that two sets drawn in turn are not paired by stratum). Stratifies
 // any n, where a jittered grid needs a square.
-inline std::vector<std::pair<double, double>> latin_hypercube(int n, RandomStream& rng) {
-  // The strata's permutations are made in place, in one allocation: the row corrections draw
-  // hundreds of thousands of small sets.
-  std::vector<std::pair<double, double>> points(n);
+inline void latin_hypercube(int n, RandomStream& rng, std::vector<std::pair<double, double>>& points) {
+  // The strata's permutations are made in place, in the caller's buffer: the row corrections
+  // draw hundreds of thousands of small sets.
+  points.resize(n);
   for (int i = 0; i < n; ++i) points[i] = {i, i};
   for (int i = n - 1; i > 0; --i) std::swap(points[i].first, points[rng.below(i + 1)].first);
   for (int i = n - 1; i > 0; --i) std::swap(points[i].second, points[rng.below(i + 1)].second);
   for (auto& [row, column] : points) row = (row + rng.next()) / n, column = (column + rng.next()) / n;
+}
+inline std::vector<std::pair<double, double>> latin_hypercube(int n, RandomStream& rng) {
+  std::vector<std::pair<double, double>> points;
+  latin_hypercube(n, rng, points);
   return points;
 }
 

@@ -134,6 +134,25 @@ TEST(UnoccludedFormFactor, FarApartOneKernelEvaluation) {
   EXPECT_NEAR(unoccluded_form_factor(a, tilted, 1e-2).value, exact, 5e-3 * exact);
 }
 
+// A small receiver tilted to a large source's plane and just above it (9 mm, where its own
+// radius is 24 mm and the source's nearest point 320 mm away): F(x, S_j) is proportional to the
+// height, which varies across the receiver by a half of itself, so one sample is not enough
+// however far the source. Read 3.1% low with the far rule on distance alone; the ceiling's
+// leaves above the Cornell box's tilted tall block, 3.5%.
+TEST(UnoccludedFormFactor, AReceiverJustAboveATiltedSourcesPlaneIsNotFar) {
+  const Surface source = make_surface(rectangle(2, 0, -130, 130, -130, 130));
+  const double tilt = 17.5 * std::numbers::pi / 180, half = 17;
+  const Vec3 centre{460, 0, 9}, across{std::cos(tilt), 0, -std::sin(tilt)}, along{0, 1, 0};
+  const Surface receiver =
+      make_surface(make_quad(centre - across * half - along * half, centre - across * half + along * half,
+                             centre + across * half + along * half, centre + across * half - along * half));
+  ASSERT_GT(dot(receiver.normal, source.centroid - receiver.centroid), 0);  // they face each other
+  const double exact = unoccluded_form_factor(receiver, source, 1e-6, 9).value;
+  const auto f = unoccluded_form_factor(receiver, source, 3e-2);
+  EXPECT_GT(f.evaluations, 1);
+  EXPECT_NEAR(f.value, exact, 5e-3 * exact) << f.evaluations << " evaluations";
+}
+
 // A floor reaching under the wall: only x in [0, w] sees it, and the first three levels of
 // cells all have their centres behind the wall's plane (x < 0), which must not read as 0.
 TEST(UnoccludedFormFactor, ReceiverCutByTheSourcesPlane) {

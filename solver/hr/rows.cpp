@@ -162,18 +162,34 @@ RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, const L
     // sum within how.noise for the fewest lines: n lines estimate a share's blocked part within
     // share / (2 sqrt(n)), and with n = share * all shares / (4 noise^2), the sum's variance,
     // sum share^2 / (4 n), is noise^2. lines_per_unit is the factor on F_unoccluded(x, other).
-    auto visible_form_factor = [&](const Link& l, int x, int other, double lines_per_unit, LinePoints& points) {
+    // Returns the unoccluded part, or the visible form factor where no lines are needed; the
+    // lines go to `pair.lines` as pair.index, whose blocked part the caller subtracts once a
+    // leaf's lines are cast together.
+    struct Pair {
+      BlockedLines& lines;
+      int index;
+    };
+    auto visible_or_unoccluded = [&](const Link& l, int x, int other, double lines_per_unit, LinePoints& points,
+                                     Pair pair) {
       if (l.visibility <= 0) return 0.0;
       const Surface &from = h.elements[x].surface, &to = h.elements[other].surface;
       const double unoccluded = unoccluded_form_factor(from, to, how.tolerance).value;
       if (!how.caster || how.lines <= 0 || l.visibility >= 1) return l.visibility * unoccluded;
       const double wanted = std::ceil(lines_per_unit * unoccluded);
       const int lines = static_cast<int>(std::clamp(wanted, 1.0, static_cast<double>(how.lines)));
-      int cast = 0;
-      const double blocked =
-          blocked_form_factor(from, x, points.of(from, x, lines, how.seed), to, other, how.seed, *how.caster, cast);
-      rays += static_cast<std::uint64_t>(cast);
-      return std::max(0.0, unoccluded - blocked);
+      pair.lines.add(from, x, points.of(from, x, lines, how.seed), to, other, how.seed, pair.index);
+      return unoccluded;
+    };
+    // Per thread: a leaf's lines, and per pair, the value above and the blocked part.
+    struct Scratch {
+      BlockedLines lines;
+      std::vector<double> value, blocked;
+      void start(std::size_t pairs) { value.resize(pairs), blocked.assign(pairs, 0); }
+      double visible(std::size_t pair) const { return std::max(0.0, value[pair] - blocked[pair]); }
+    };
+    tbb::enumerable_thread_specific<Scratch> scratch_per_thread;
+    auto cast = [&](Scratch& scratch) {
+      if (how.caster) rays += scratch.lines.cast(*how.caster, scratch.blocked);
     };
     // A link's shares of a leaf x's row and column, and of what its other end gathers where x
     // is its source: along a link, the source's leaves' estimates of what reaches the receiver
@@ -189,77 +205,80 @@ RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, const L
     auto in_gather = [&](const Shares& x, int receiver) {
       return x.brightness * shares.per_gathered[receiver] * shares.row[receiver] / h.elements[receiver].surface.area;
     };
-    // Receiving: a leaf's form factors to its strict ancestors' sources (its own links were
-    // integrated over the leaf already). Each is filled by one element, so elements fill theirs
-    // in parallel. A leaf's factor to a source may serve again below, as what it sends to that
-    // element as a receiver, so its lines are enough for either.
-    parallel_over(n, [&](int e) {
-      const int received_from = by_receiver.offset[e], received_to = by_receiver.offset[e + 1];
-      if (received_from == received_to) return;
-      parallel_over(leaf_count[e], [&](int i) {
-        how.limits.stop.check();
-        const int leaf = rows.leaves[rows.leaves_first[e] + i];
-        if (leaf == e) return;
-        const Shares x = shares_of(leaf);
-        LinePoints points;
-        float* received = rows.received.data() + rows.received_first[leaf] + above[e];
-        for (int k = received_from; k < received_to; ++k) {
-          const Link& l = links[by_receiver.order[k]];
-          const double in_row = shares.per_gathered[leaf] * luminance(h.elements[l.source].radiosity) * x.row;
-          const double lines_per_unit = std::max({in_row, x.column, in_gather(x, l.source)}) * per_variance;
-          *received++ = static_cast<float>(visible_form_factor(l, leaf, l.source, lines_per_unit, points));
-        }
-      });
-    });
-    // Sending, leaf by leaf: what it sends along each link of its ancestry, F(x, R). Where one
-    // of x's ancestors receives from R, x's factor to R is known from above, estimated for this
-    // use too. Not where the two links' lines disagree on whether R is seen, unless x's own lines
-    // settled it: a link's lines that all pass may have missed a small blocker, and those that
-    // all stop may have missed a gap. Nor from x's own links: their visible fraction is the
-    // link's, from its area-uniform samples, and with it a room with a box through its floor
-    // lost 2.9% of its power under MI instead of 1.8%.
+    // Leaf by leaf, in depth-first order: neighbouring leaves share ancestors, whose links stay
+    // in cache, and write to neighbouring places of each link's weights.
+    // Receiving: the leaf's form factors to its strict ancestors' sources (its own links were
+    // integrated over the leaf already), stored root first, each ancestor's in by_receiver order.
+    // Sending: what it sends along each link of its ancestry, F(x, R). Where one of x's
+    // ancestors receives from R, x's factor to R is known from receiving, whose lines are enough
+    // for either use. Not where the two links' lines disagree on whether R is seen, unless x's
+    // own lines settled it: a link's lines that all pass may have missed a small blocker, and
+    // those that all stop may have missed a gap. Nor from x's own links: their visible fraction
+    // is the link's, from its area-uniform samples, and with it a room with a box through its
+    // floor lost 2.9% of its power under MI instead of 1.8%.
     column.assign(n, 0);
     struct Known {
       float value = -1;              // F(leaf, element), or -1
       Seen seen = Seen::not_at_all;  // as the link from the element found
     };
     tbb::enumerable_thread_specific<std::vector<Known>> known_per_thread{std::vector<Known>(n)};
-    parallel_over(n, [&](int leaf) {
-      if (!h.elements[leaf].is_leaf()) return;
+    tbb::enumerable_thread_specific<std::vector<std::size_t>> sent_at_per_thread;
+    parallel_over(rows.leaves.size(), [&](std::size_t i) {
+      const int leaf = rows.leaves[i];
       how.limits.stop.check();
-      std::vector<Known>& known = known_per_thread.local();  // per element as a source
+      const Shares x = shares_of(leaf);
+      const Surface& surface = h.elements[leaf].surface;
       LinePoints points;
+      Scratch& scratch = scratch_per_thread.local();
+      std::vector<Known>& known = known_per_thread.local();  // per element as a source
       auto ancestors_links = [&](auto body) {
-        // Stored root first, each ancestor's in by_receiver order.
         for (int a = h.elements[leaf].parent, end = static_cast<int>(above[leaf]); a >= 0; a = h.elements[a].parent) {
           end -= by_receiver.offset[a + 1] - by_receiver.offset[a];
           for (int k = by_receiver.offset[a], slot = end; k < by_receiver.offset[a + 1]; ++k, ++slot)
             body(links[by_receiver.order[k]], slot);
         }
       };
-      const float* received = rows.received.data() + rows.received_first[leaf];
-      ancestors_links([&](const Link& l, int slot) { known[l.source] = {received[slot], seen(l)}; });
-      const Shares x = shares_of(leaf);
-      const Surface& surface = h.elements[leaf].surface;
+      scratch.start(above[leaf]);
+      ancestors_links([&](const Link& l, int slot) {
+        const double in_row = shares.per_gathered[leaf] * luminance(h.elements[l.source].radiosity) * x.row;
+        const double lines_per_unit = std::max({in_row, x.column, in_gather(x, l.source)}) * per_variance;
+        scratch.value[slot] = visible_or_unoccluded(l, leaf, l.source, lines_per_unit, points, {scratch.lines, slot});
+      });
+      cast(scratch);
+      float* received = rows.received.data() + rows.received_first[leaf];
+      ancestors_links([&](const Link& l, int slot) {
+        received[slot] = static_cast<float>(scratch.visible(slot));
+        known[l.source] = {received[slot], seen(l)};
+      });
+
       const int position = rows.leaves_first[leaf];
+      std::size_t pairs = 0;
+      for (int a = leaf; a >= 0; a = h.elements[a].parent) pairs += by_source.offset[a + 1] - by_source.offset[a];
+      scratch.start(pairs);
+      std::vector<std::size_t>& sent_at = sent_at_per_thread.local();
+      sent_at.clear();
       for (int a = leaf; a >= 0; a = h.elements[a].parent) {
         for (int k = by_source.offset[a]; k < by_source.offset[a + 1]; ++k) {
           const int index = by_source.order[k];
           const Link& l = links[index];
           const Known& above_x = known[l.receiver];
-          double reaching = 0;
+          double& reaching = scratch.value[sent_at.size()];
           if (above_x.value >= 0 && (above_x.seen == Seen::partly || above_x.seen == seen(l)))
             reaching = above_x.value;
           else if (a == leaf)
             reaching = h.elements[l.receiver].surface.area * l.form_factor / surface.area;  // reciprocity
           else
-            reaching = visible_form_factor(l, leaf, l.receiver,
-                                           std::max(x.column, in_gather(x, l.receiver)) * per_variance, points);
-          column[leaf] += reaching;
-          // Power per unit B, at the leaf's place among the leaves of the link's source.
-          rows.sent[rows.sent_first[index] + (position - rows.leaves_first[a])] =
-              static_cast<float>(reaching * surface.area);
+            reaching =
+                visible_or_unoccluded(l, leaf, l.receiver, std::max(x.column, in_gather(x, l.receiver)) * per_variance,
+                                      points, {scratch.lines, static_cast<int>(sent_at.size())});
+          // At the leaf's place among the leaves of the link's source.
+          sent_at.push_back(rows.sent_first[index] + (position - rows.leaves_first[a]));
         }
+      }
+      cast(scratch);
+      for (std::size_t k = 0; k < pairs; ++k) {
+        column[leaf] += scratch.visible(k);
+        rows.sent[sent_at[k]] = static_cast<float>(scratch.visible(k) * surface.area);  // power per unit B
       }
       ancestors_links([&](const Link& l, int) { known[l.source].value = -1; });
     });
