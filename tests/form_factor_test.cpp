@@ -223,6 +223,37 @@ TEST(FormFactorVisibility, ABlockerBetweenTwoSquaresHidesThem) {
   EXPECT_GT(free.value, 0);
 }
 
+// The row corrections' lines estimate the blocked part of F_ij without bias, in directions
+// uniform in the source's solid angle where it is near (a unit square one side away) and to
+// points uniform on its area where it is far (a 0.2 square two sides away): against the
+// unoccluded form factor minus a tight point-pair estimate of the visible one, a blocker over
+// half of the receiver between them.
+TEST(BlockedLines, MatchPointPairsNearAndFar) {
+  struct Case {
+    double height, side;
+  };
+  for (const Case c : {Case{1, 1}, Case{2, 0.2}}) {
+    const double low = 0.5 - c.side / 2, high = 0.5 + c.side / 2;
+    Scene scene = test::make_scene({{rectangle(2, 0, 0, 1, 0, 1), {0.5, 0.5, 0.5}, {}},
+                                    {rectangle(2, c.height, low, high, low, high, true), {0.5, 0.5, 0.5}, {}},
+                                    {rectangle(2, c.height / 2, 0.5, 3, -2, 3), {0.5, 0.5, 0.5}, {}}},
+                                   false, {.cut = false});
+    RayCaster caster(scene);
+    const Surface &receiver = scene.patches[0], &source = scene.patches[1];
+    const double unoccluded = unoccluded_form_factor(receiver, source, 1e-6, 9).value;
+    const auto visible = estimate_form_factor(receiver, source, 400000, 3, &caster);
+    const int points = 20000;
+    BlockedLines lines;
+    lines.add(receiver, 0, blocked_points(receiver, 0, points, 7), source, 1, 7, 0);
+    std::vector<double> blocked(1, 0);
+    EXPECT_GT(lines.cast(caster, blocked), 0.9 * points);
+    const double lines_error = unoccluded / (2 * std::sqrt(points));  // at most, per line a share of unoccluded
+    const double expected = unoccluded - visible.value;
+    ASSERT_GT(expected, 0.2 * unoccluded);  // the blocker hides a good part
+    EXPECT_NEAR(blocked[0], expected, 4 * std::hypot(visible.standard_error, lines_error)) << c.height;
+  }
+}
+
 TEST(FormFactorVisibility, SameKeySameEstimate) {
   Surface a = make_surface(rectangle(2, 0, 0, 1, 0, 1));
   Surface b = make_surface(rectangle(2, 1, 0, 1, 0, 1, true));
