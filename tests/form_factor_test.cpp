@@ -351,8 +351,9 @@ TEST(LinkVisibility, NextToASharedEdgeItWeighsWhereTheFormFactorIs) {
 // The cubature at the solver's tolerance on the pairs the row corrections integrate (each leaf
 // and the source of each of its ancestors' links; TP on the Cornell box at 2,000 leaves),
 // against the same cubature to 1e-6, whose far rule starts 2,000 radii away: the README's
-// figures. Measured 0.045% by power and 1.2% at most, 3.7 evaluations a pair; with the far rule
-// at 5.8 radii (twice the tolerance), 0.21% and 4.8%, 2.8 evaluations.
+// figures. Measured 0.041% by power and 0.70% at most, 3.8 evaluations a pair; without the far
+// rule's tilt condition, 0.050% and 3.5% (a ceiling leaf above the tall block's tilted top);
+// with the far rule at 5.8 radii (twice the tolerance), 0.21% and 4.8%, 2.8 evaluations.
 TEST(UnoccludedFormFactor, TheRowCorrectionsPairsMatchATightCubature) {
   const Scene scene = test::cornell_box();
   RayCaster caster(scene);
