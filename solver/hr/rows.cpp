@@ -58,15 +58,17 @@ Seen seen(const Link& l) {
 // its links with as many lines share one set.
 class LinePoints {
  public:
-  const std::vector<Vec3>& of(const Surface& leaf, int id, int count, std::uint64_t seed) {
-    if (id != leaf_) sets_.clear(), leaf_ = id;
+  LinePoints(const Surface& leaf, int id, std::uint64_t seed) : leaf_(leaf), id_(id), seed_(seed) {}
+  const std::vector<Vec3>& of(int count) {
     for (const auto& [n, points] : sets_)
       if (n == count) return points;
-    return sets_.emplace_back(count, blocked_points(leaf, id, count, seed)).second;
+    return sets_.emplace_back(count, blocked_points(leaf_, id_, count, seed_)).second;
   }
 
  private:
-  int leaf_ = -1;
+  const Surface& leaf_;
+  int id_;
+  std::uint64_t seed_;
   std::vector<std::pair<int, std::vector<Vec3>>> sets_;
 };
 
@@ -177,7 +179,7 @@ RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, const L
       if (!how.caster || how.lines <= 0 || l.visibility >= 1) return l.visibility * unoccluded;
       const double wanted = std::ceil(lines_per_unit * unoccluded);
       const int lines = static_cast<int>(std::clamp(wanted, 1.0, static_cast<double>(how.lines)));
-      pair.lines.add(from, x, points.of(from, x, lines, how.seed), to, other, how.seed, pair.index);
+      pair.lines.add(from, x, points.of(lines), to, other, how.seed, pair.index);
       return unoccluded;
     };
     // Per thread: a leaf's lines, and per pair, the value above and the blocked part.
@@ -228,7 +230,7 @@ RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, const L
       how.limits.stop.check();
       const Shares x = shares_of(leaf);
       const Surface& surface = h.elements[leaf].surface;
-      LinePoints points;
+      LinePoints points(surface, leaf, how.seed);
       Scratch& scratch = scratch_per_thread.local();
       std::vector<Known>& known = known_per_thread.local();  // per element as a source
       auto ancestors_links = [&](auto body) {
