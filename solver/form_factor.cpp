@@ -59,6 +59,37 @@ double point_to_polygon(const Vec3& x, const Vec3& nx, const Surface& polygon) {
   return std::fabs(sum) / (2 * std::numbers::pi);
 }
 
+namespace {
+
+// The mean of f over a quad by the 2 x 2 Gauss rule on its bilinear map, weighted by the map's
+// Jacobian: exact for cubics in each parameter.
+template <typename Integrand>
+double gauss_mean_over_quad(const Polygon& quad, const Vec3& normal, Integrand f) {
+  constexpr double low = 0.5 - 0.5 / std::numbers::sqrt3, high = 0.5 + 0.5 / std::numbers::sqrt3;
+  const auto& v = quad.vertex;
+  const Vec3 along_u0 = v[1] - v[0], along_u1 = v[2] - v[3], along_v0 = v[3] - v[0], along_v1 = v[2] - v[1];
+  double sum = 0, weight = 0;
+  for (const double a : {low, high})
+    for (const double b : {low, high}) {
+      const Vec3 du = along_u0 * (1 - b) + along_u1 * b, dv = along_v0 * (1 - a) + along_v1 * a;
+      const double jacobian = std::fabs(dot(cross(du, dv), normal));
+      sum += jacobian * f(v[0] + along_u0 * a + dv * b), weight += jacobian;
+    }
+  return sum / weight;
+}
+
+// The mean of f over a triangle by the three-point rule inside it: exact for quadratics.
+template <typename Integrand>
+double mean_over_triangle(const Polygon& triangle, Integrand f) {
+  const auto& v = triangle.vertex;
+  const Vec3 sum = v[0] + v[1] + v[2];
+  double mean = 0;
+  for (int k = 0; k < 3; ++k) mean += f((sum + v[k] * 3) / 6);  // 2/3 of v[k], 1/6 of the others
+  return mean / 3;
+}
+
+}  // namespace
+
 UnoccludedFormFactor unoccluded_form_factor(const Surface& receiver, const Surface& source, double tolerance,
                                             int max_depth) {
   struct Cell {
@@ -71,12 +102,16 @@ UnoccludedFormFactor unoccluded_form_factor(const Surface& receiver, const Surfa
   const double source_radius = source.radius, receiver_radius = receiver.radius;
   const double on_plane = 1e-9 * source_radius;  // rounding: vertices this close lie on the plane
   auto height = [&](const Vec3& v) { return dot(source.normal, v - source.centroid); };
-  bool front = false, behind = false, touches = false;
-  for (const Vec3& v : receiver.shape.vertices()) {
-    const double h = height(v);
-    front |= h > on_plane, behind |= h < -on_plane, touches |= std::fabs(h) <= on_plane;
-  }
-  if (front && behind) {
+  auto cut_by_the_plane = [&] {
+    bool front = false, behind = false;
+    for (const Vec3& v : receiver.shape.vertices()) {
+      const double h = height(v);
+      front |= h > on_plane, behind |= h < -on_plane;
+    }
+    return front && behind;
+  };
+  // A receiver's vertices lie within its radius of its centroid.
+  if (std::fabs(height(receiver.centroid)) <= receiver_radius && cut_by_the_plane()) {
     // Cut by the source's plane, F(x, S_j) falls to 0 along the cut, which samples spread over
     // the whole receiver may all miss: integrate over the part in front, as triangles.
     std::vector<Vec3> part;
@@ -122,15 +157,49 @@ UnoccludedFormFactor unoccluded_form_factor(const Surface& receiver, const Surfa
   if (far(gap)) {
     result.evaluations = 1;
     // Far from both ends' sizes, the kernel at the centroids, with the same order of error in
-    // the source's radius over the distance; where a horizon may cut the source, the exact
-    // inner integral.
-    const Vec3 d = between / distance;
+    // the source's radius over the distance. Nearer, over a quad, the kernel at its 2 x 2
+    // Gauss points, whose relative error is within about 4 (r_S / d)^4: its largest measured from 4
+    // to 11.5 source radii, over random orientations with the source above the horizon. Where
+    // a horizon may cut the source, the exact inner integral.
+    const double per_distance = 1 / distance;
+    const Vec3 d = between * per_distance;
     const double cos_x = dot(receiver.normal, d), cos_s = -dot(source.normal, d);
-    const double reach = std::max(source_radius, receiver_radius) / distance, apart = distance - receiver_radius;
-    if (apart * apart * tolerance > 4 * source_radius * source_radius && cos_x > reach && cos_s > reach)
-      result.value = source.area * cos_x * cos_s / (std::numbers::pi * distance * distance);
+    const double reach = std::max(source_radius, receiver_radius) * per_distance, apart = distance - receiver_radius;
+    const double apart2 = apart * apart, source_radius2 = source_radius * source_radius;
+    if (cos_x <= reach || cos_s <= reach)
+      result.value = point_to_polygon(receiver.centroid, receiver.normal, source);
+    else if (apart2 * tolerance > 4 * source_radius2)
+      result.value = source.area * cos_x * cos_s * per_distance * per_distance / std::numbers::pi;
+    else if (source.shape.count == 4 && apart2 * apart2 * tolerance > 16 * source_radius2 * source_radius2)
+      result.value = source.area * gauss_mean_over_quad(source.shape, source.normal, [&](const Vec3& y) {
+                       const Vec3 to_y = y - receiver.centroid;
+                       const double r2 = dot(to_y, to_y);
+                       return dot(receiver.normal, to_y) * -dot(source.normal, to_y) / (std::numbers::pi * r2 * r2);
+                     });
     else
       result.value = point_to_polygon(receiver.centroid, receiver.normal, source);
+    return result;
+  }
+  // Nearer, F(x, S_j) is still smooth over the receiver while the source is a few of its sizes
+  // away: x's horizon is the receiver's plane for every x, and the height factor is linear. So
+  // a rule exact for cubics (over a quad, 2 x 2 Gauss points) errs by about (r / gap)^4 and,
+  // with the tilt, sin(tilt) r^4 / (gap^3 height); one exact for quadratics (over a triangle,
+  // three points) by a quarter of (r / gap)^3 and sin(tilt) r^3 / (gap^2 height). Each is held
+  // within a quarter of the tolerance, as for one sample. Over random receivers from one to 20
+  // of their radii from sources of one to 20 times their size, tilted and just above the
+  // source's plane included, the largest errors measured were 0.21 and 0.26 of the quad's
+  // terms and 0.27 and 0.22 of the triangle's. Four or three evaluations, where the cubature
+  // below takes five to eight.
+  const double r2 = receiver_radius * receiver_radius;
+  const bool smooth = receiver.shape.count == 4 ? gap * gap * gap * gap * tolerance > 4 * r2 * r2 &&
+                                                      gap * gap * gap * above * tolerance > 4 * tilted * r2
+                                                : gap * gap * gap * tolerance > r2 * receiver_radius &&
+                                                      gap * gap * above * tolerance > tilted * receiver_radius;
+  if (gap > 0 && smooth) {
+    auto at = [&](const Vec3& x) { return point_to_polygon(x, receiver.normal, source); };
+    result.evaluations = receiver.shape.count;
+    result.value = receiver.shape.count == 4 ? gauss_mean_over_quad(receiver.shape, receiver.normal, at)
+                                             : mean_over_triangle(receiver.shape, at);
     return result;
   }
   // Within a receiver's size of the source, F(x, S_j) peaks inside the receiver, and one and four

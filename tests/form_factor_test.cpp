@@ -134,6 +134,48 @@ TEST(UnoccludedFormFactor, FarApartOneKernelEvaluation) {
   EXPECT_NEAR(unoccluded_form_factor(a, tilted, 1e-2).value, exact, 5e-3 * exact);
 }
 
+// A few of a receiver's sizes from a source, F(x, S_j) is smooth across the receiver, and a rule
+// exact for cubics (2 x 2 Gauss points on a quad) or quadratics (three points in a triangle)
+// is within a twentieth of a per cent where the centroid alone is not within the tolerance's
+// quarter: a skewed quad and a triangle at right angles to the source, their centroids about
+// one radius above its plane and seven from its edge. The centroid reads 0.6-0.8% high, the
+// quad's four quarters' centroids 0.6%, the rules 0.005%.
+TEST(UnoccludedFormFactor, ReceiversAFewSizesAwayTakeAFewPoints) {
+  const Surface source = make_surface(rectangle(2, 0, -1, 1, -1, 1));
+  const Surface quad =
+      make_surface(make_quad({2.3, -0.1, 0.3}, {2.3, 0.08, 0.32}, {2.3, 0.12, 0.09}, {2.3, -0.1, 0.1}));
+  const Surface triangle = make_surface(make_triangle({2.3, 0.0, 0.32}, {2.3, 0.12, 0.09}, {2.3, -0.1, 0.1}));
+  for (const Surface* receiver : {&quad, &triangle}) {
+    ASSERT_GT(dot(receiver->normal, source.centroid - receiver->centroid), 0);  // they face each other
+    const double exact = unoccluded_form_factor(*receiver, source, 1e-7, 10).value;
+    const double one_sample = point_to_polygon(receiver->centroid, receiver->normal, source);
+    const auto f = unoccluded_form_factor(*receiver, source, 3e-2);
+    EXPECT_EQ(f.evaluations, receiver->shape.count);
+    EXPECT_GT(one_sample / exact - 1, 4e-3);
+    EXPECT_NEAR(f.value, exact, 5e-4 * exact);
+  }
+}
+
+// Over a quad source a few of its sizes away, the 2 x 2 Gauss rule on the kernel: a skewed
+// source 4.7 to 10 of its radii from a small tilted receiver, within 0.02% of the exact inner
+// integral, where the kernel at the source's centroid is 0.13-0.66% off.
+TEST(UnoccludedFormFactor, ASourceAFewSizesAwayTakesGaussPoints) {
+  const Surface source = make_surface(make_quad({-1, -1, 0}, {1.3, -0.8, 0}, {0.9, 1.2, 0}, {-1.1, 0.8, 0}));
+  for (double d : {7.0, 10.0, 15.0}) {
+    const Vec3 centre{d * 0.6, 0.3, d * 0.8}, a{0.8, 0, -0.6}, b{0, 1, 0};
+    const double e = 1e-3;  // the receiver's half size: far by its own radius
+    const Surface receiver = make_surface(
+        make_quad(centre - a * e - b * e, centre - a * e + b * e, centre + a * e + b * e, centre + a * e - b * e));
+    const double exact = point_to_polygon(receiver.centroid, receiver.normal, source);
+    const double centroid_kernel =
+        point_kernel(receiver.centroid, receiver.normal, source.centroid, source.normal) * source.area;
+    const auto f = unoccluded_form_factor(receiver, source, 3e-2);
+    ASSERT_GT(std::fabs(centroid_kernel / exact - 1), 1e-3) << d;
+    EXPECT_EQ(f.evaluations, 1);
+    EXPECT_NEAR(f.value, exact, 2e-4 * exact) << d;
+  }
+}
+
 // A small receiver tilted to a large source's plane and just above it (9 mm, where its own
 // radius is 24 mm and the source's nearest point 320 mm away): F(x, S_j) is proportional to the
 // height, which varies across the receiver by a half of itself, so one sample is not enough

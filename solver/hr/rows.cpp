@@ -155,6 +155,8 @@ RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, const L
     rows.sent.assign(rows.sent_first.back(), 0);
     std::atomic<std::uint64_t> rays = 0;
     const LineShares shares = line_shares(h, links, by_receiver, by_source);
+    std::vector<double> brightness(n);  // luminance, apart from the elements for the cache's sake
+    parallel_over(n, [&](int e) { brightness[e] = luminance(h.elements[e].radiosity); });
     const double per_variance = 1 / (4 * how.noise * how.noise);
     // The visible form factor from leaf x of a link's receiver to its source, or from leaf x of
     // its source to its receiver: the link's visible fraction of the exact unoccluded one, or
@@ -242,7 +244,7 @@ RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, const L
       };
       scratch.start(above[leaf]);
       ancestors_links([&](const Link& l, int slot) {
-        const double in_row = shares.per_gathered[leaf] * luminance(h.elements[l.source].radiosity) * x.row;
+        const double in_row = shares.per_gathered[leaf] * brightness[l.source] * x.row;
         const double lines_per_unit = std::max({in_row, x.column, in_gather(x, l.source)}) * per_variance;
         scratch.value[slot] = visible_or_unoccluded(l, leaf, l.source, lines_per_unit, points, {scratch.lines, slot});
       });
