@@ -61,12 +61,17 @@ void print(const char* what, const ErrorMeasures& m) {
 }
 
 void run_error(const ErrorCommandOptions& o) {
-  if (!std::filesystem::exists(o.solution)) throw std::runtime_error(o.solution + ": no such file");
+  // A solve's output folder stands for its leaves.
+  std::filesystem::path solution = o.solution;
+  if (std::filesystem::is_directory(solution)) solution /= "leaves.vtu";
+  if (!std::filesystem::exists(solution)) throw std::runtime_error(solution.string() + ": no such file");
   vtkNew<vtkXMLUnstructuredGridReader> reader;
-  reader->SetFileName(o.solution.c_str());
+  // Asked first, quietly: reading would print VTK's parser errors before ours.
+  if (!reader->CanReadFile(solution.c_str())) throw std::runtime_error(solution.string() + ": not a leaves .vtu");
+  reader->SetFileName(solution.c_str());
   reader->Update();
   if (reader->GetErrorCode() != 0 || reader->GetOutput()->GetNumberOfCells() == 0)
-    throw std::runtime_error(o.solution + ": not a leaves .vtu");
+    throw std::runtime_error(solution.string() + ": not a leaves .vtu");
   const SolutionError e = solution_error(reader->GetOutput(), read_reference_vtp(o.reference));
   std::cout << "reference points " << e.points << " (" << e.located
             << " located in their face's leaves: " << e.reflecting_points << " reflecting, " << e.emitter_points
@@ -111,7 +116,7 @@ void add_reference_commands(CLI::App& app) {
 
   auto e = std::make_shared<ErrorCommandOptions>();
   CLI::App* err = app.add_subcommand("error", "A solution's error against a reference");
-  err->add_option("solution", e->solution, "Leaves .vtu (hrad solve)")->required();
+  err->add_option("solution", e->solution, "Leaves .vtu, or hrad solve's output folder")->required();
   err->add_option("reference", e->reference, "Reference .vtp (hrad reference)")->required();
   err->callback([e] { run_error(*e); });
 }

@@ -54,7 +54,8 @@ void run_render(RenderCommandOptions o) {
 void add_render_command(CLI::App& app) {
   auto o = std::make_shared<RenderCommandOptions>();
   CLI::App* cmd = app.add_subcommand("render", "Render a solution offscreen to a PNG");
-  cmd->add_option("file", o->input, "A leaves .vtu, or a .vtm bundle (its first block)")->required();
+  cmd->add_option("file", o->input, "A leaves .vtu, a .vtm bundle (its first block), or hrad solve's output folder")
+      ->required();
   cmd->add_option("--field", o->render.field, "radiosity, or a scalar cell array (level, entropy, delta_density, ...)")
       ->capture_default_str();
   cmd->add_option("-o,--output", o->output, "PNG to write")->capture_default_str();

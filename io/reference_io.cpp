@@ -56,6 +56,9 @@ void write_reference_vtp(const std::vector<ReferencePoint>& points, const std::f
 std::vector<ReferencePoint> read_reference_vtp(const std::filesystem::path& path) {
   if (!std::filesystem::exists(path)) throw std::runtime_error(path.string() + ": no such file");
   vtkNew<vtkXMLPolyDataReader> reader;
+  const char* expected = ": not an hrad reference (.vtp with radiosity, stderr, patch_id, normal)";
+  // Asked first, quietly: reading would print VTK's parser errors before ours.
+  if (!reader->CanReadFile(path.c_str())) throw std::runtime_error(path.string() + expected);
   reader->SetFileName(path.c_str());
   reader->Update();
   vtkPolyData* poly = reader->GetOutput();
@@ -63,7 +66,7 @@ std::vector<ReferencePoint> read_reference_vtp(const std::filesystem::path& path
   vtkDataArray *radiosity = pd->GetArray("radiosity"), *standard_error = pd->GetArray("stderr");
   vtkDataArray *patch = pd->GetArray("patch_id"), *normal = pd->GetArray("normal"), *face = pd->GetArray("face_id");
   if (reader->GetErrorCode() != 0 || !radiosity || !standard_error || !patch || !normal)
-    throw std::runtime_error(path.string() + ": not an hrad reference (.vtp with radiosity, stderr, patch_id, normal)");
+    throw std::runtime_error(path.string() + expected);
   std::vector<ReferencePoint> points(poly->GetNumberOfPoints());
   for (vtkIdType k = 0; k < poly->GetNumberOfPoints(); ++k) {
     ReferencePoint& p = points[k];

@@ -206,6 +206,29 @@ TEST(CliSolve, UnknownOracle) {
   EXPECT_THAT(r.err, HasSubstr("xyz"));
 }
 
+// hrad error takes a solve's output folder for its leaves, and files that are not VTK XML get
+// hrad's own message alone, without VTK's parser printing its errors first.
+TEST(CliError, TakesASolvesFolderAndRefusesOtherFilesQuietly) {
+  test::TempDir dir;
+  const std::string solution = (dir.path() / "tp").string(), reference = (dir.path() / "reference.vtp").string();
+  ASSERT_EQ(test::run_hrad({"solve", "--oracle", "tp", "--target-elements", "200", "-o", solution}).exit_code, 0);
+  ASSERT_EQ(test::run_hrad({"reference", "--points", "100", "--paths", "8", "-o", reference}).exit_code, 0);
+  auto r = test::run_hrad({"error", solution, reference});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("linear"));
+  const std::string text = dir.write("notes.vtu", "not XML\n").string();
+  for (const auto& [arguments, message] :
+       {std::pair{std::vector<std::string>{"error", text, reference}, text + ": not a leaves .vtu"},
+        std::pair{std::vector<std::string>{"error", solution, text}, text + ": not an hrad reference"},
+        std::pair{std::vector<std::string>{"render", text, "-o", (dir.path() / "x.png").string()},
+                  text + ": not a VTK unstructured grid"}}) {
+    r = test::run_hrad(arguments);
+    EXPECT_EQ(r.exit_code, 1) << arguments[0];
+    EXPECT_THAT(r.err, HasSubstr("hrad: error: " + message));
+    EXPECT_THAT(r.err, testing::Not(HasSubstr("vtkXML"))) << arguments[0];
+  }
+}
+
 TEST(CliSolve, UnwritableOutputFailsBeforeSolving) {
   test::TempDir dir;
   dir.write("blocker", "");

@@ -354,7 +354,8 @@ void write_png(vtkImageData* image, const std::filesystem::path& path) {
   std::filesystem::rename(tmp, path);
 }
 
-vtkSmartPointer<vtkDataSet> read_leaves(const std::filesystem::path& path) {
+vtkSmartPointer<vtkDataSet> read_leaves(const std::filesystem::path& given) {
+  const std::filesystem::path path = std::filesystem::is_directory(given) ? given / "leaves.vtu" : given;
   if (!std::filesystem::exists(path)) throw std::runtime_error(path.string() + ": no such file");
   if (path.extension() == ".vtm") {
     auto bundle = read_bundle(path);
@@ -362,15 +363,18 @@ vtkSmartPointer<vtkDataSet> read_leaves(const std::filesystem::path& path) {
     return bundle.front().second;
   }
   vtkNew<vtkXMLUnstructuredGridReader> reader;
+  const std::string expected = path.string() + ": not a VTK unstructured grid with cells";
+  // Asked first, quietly: reading would print VTK's parser errors before ours.
+  if (!reader->CanReadFile(path.c_str())) throw std::runtime_error(expected);
   reader->SetFileName(path.c_str());
   reader->Update();
-  if (reader->GetErrorCode() != 0 || reader->GetOutput()->GetNumberOfCells() == 0)
-    throw std::runtime_error(path.string() + ": not a VTK unstructured grid with cells");
+  if (reader->GetErrorCode() != 0 || reader->GetOutput()->GetNumberOfCells() == 0) throw std::runtime_error(expected);
   return vtkSmartPointer<vtkDataSet>(reader->GetOutput());
 }
 
 std::vector<std::pair<std::string, vtkSmartPointer<vtkDataSet>>> read_bundle(const std::filesystem::path& path) {
   vtkNew<vtkXMLMultiBlockDataReader> reader;
+  if (!reader->CanReadFile(path.c_str())) throw std::runtime_error(path.string() + ": not a VTK multiblock file");
   reader->SetFileName(path.c_str());
   reader->Update();
   auto* blocks = vtkMultiBlockDataSet::SafeDownCast(reader->GetOutput());

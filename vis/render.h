@@ -59,7 +59,8 @@ vtkSmartPointer<vtkImageData> tile(const std::vector<vtkSmartPointer<vtkImageDat
 // Writes a PNG through a temporary file; throws naming the path on failure.
 void write_png(vtkImageData* image, const std::filesystem::path& path);
 
-// Reads the leaves of a .vtu, or of the first block of a .vtm.
+// Reads the leaves of a .vtu, or of the first block of a .vtm; a folder stands for the
+// leaves.vtu in it (hrad solve's output).
 vtkSmartPointer<vtkDataSet> read_leaves(const std::filesystem::path& path);
 // The blocks of a .vtm bundle with their names, in order.
 std::vector<std::pair<std::string, vtkSmartPointer<vtkDataSet>>> read_bundle(const std::filesystem::path& path);
