@@ -88,6 +88,32 @@ double mean_over_triangle(const Polygon& triangle, Integrand f) {
   return mean / 3;
 }
 
+// F(x, S_j) at a point x with normal nx that stands for a receiver of radius x_radius (0 for a
+// point alone), `between` being S_j's centroid - x and `distance` its length. Far from both
+// sizes, the kernel at the centroids, with the same order of error in the source's radius over
+// the distance as the receiver's midpoint rule in its own. Nearer, over a quad, the kernel at
+// its 2 x 2 Gauss points, whose relative error is within about 4 (r_S / d)^4: its largest
+// measured from 4 to 11.5 source radii, over random orientations with the source above the
+// horizon. Where a horizon may cut the source, or nearer still, the exact inner integral.
+double inner_integral(const Vec3& x, const Vec3& nx, double x_radius, const Surface& source, const Vec3& between,
+                      double distance, double tolerance) {
+  const double per_distance = 1 / distance;
+  const Vec3 d = between * per_distance;
+  const double cos_x = dot(nx, d), cos_s = -dot(source.normal, d);
+  const double reach = std::max(source.radius, x_radius) * per_distance, apart = distance - x_radius;
+  const double apart2 = apart * apart, source_radius2 = source.radius * source.radius;
+  if (cos_x <= reach || cos_s <= reach) return point_to_polygon(x, nx, source);
+  if (apart2 * tolerance > 4 * source_radius2)
+    return source.area * cos_x * cos_s * per_distance * per_distance / std::numbers::pi;
+  if (source.shape.count == 4 && apart2 * apart2 * tolerance > 16 * source_radius2 * source_radius2)
+    return source.area * gauss_mean_over_quad(source.shape, source.normal, [&](const Vec3& y) {
+             const Vec3 to_y = y - x;
+             const double r2 = dot(to_y, to_y);
+             return dot(nx, to_y) * -dot(source.normal, to_y) / (std::numbers::pi * r2 * r2);
+           });
+  return point_to_polygon(x, nx, source);
+}
+
 }  // namespace
 
 UnoccludedFormFactor unoccluded_form_factor(const Surface& receiver, const Surface& source, double tolerance,
@@ -156,28 +182,8 @@ UnoccludedFormFactor unoccluded_form_factor(const Surface& receiver, const Surfa
                          : std::max(0.0, hrad::distance(receiver.centroid, source) - receiver_radius);
   if (far(gap)) {
     result.evaluations = 1;
-    // Far from both ends' sizes, the kernel at the centroids, with the same order of error in
-    // the source's radius over the distance. Nearer, over a quad, the kernel at its 2 x 2
-    // Gauss points, whose relative error is within about 4 (r_S / d)^4: its largest measured from 4
-    // to 11.5 source radii, over random orientations with the source above the horizon. Where
-    // a horizon may cut the source, the exact inner integral.
-    const double per_distance = 1 / distance;
-    const Vec3 d = between * per_distance;
-    const double cos_x = dot(receiver.normal, d), cos_s = -dot(source.normal, d);
-    const double reach = std::max(source_radius, receiver_radius) * per_distance, apart = distance - receiver_radius;
-    const double apart2 = apart * apart, source_radius2 = source_radius * source_radius;
-    if (cos_x <= reach || cos_s <= reach)
-      result.value = point_to_polygon(receiver.centroid, receiver.normal, source);
-    else if (apart2 * tolerance > 4 * source_radius2)
-      result.value = source.area * cos_x * cos_s * per_distance * per_distance / std::numbers::pi;
-    else if (source.shape.count == 4 && apart2 * apart2 * tolerance > 16 * source_radius2 * source_radius2)
-      result.value = source.area * gauss_mean_over_quad(source.shape, source.normal, [&](const Vec3& y) {
-                       const Vec3 to_y = y - receiver.centroid;
-                       const double r2 = dot(to_y, to_y);
-                       return dot(receiver.normal, to_y) * -dot(source.normal, to_y) / (std::numbers::pi * r2 * r2);
-                     });
-    else
-      result.value = point_to_polygon(receiver.centroid, receiver.normal, source);
+    result.value =
+        inner_integral(receiver.centroid, receiver.normal, receiver_radius, source, between, distance, tolerance);
     return result;
   }
   // Nearer, F(x, S_j) is still smooth over the receiver while the source is a few of its sizes
@@ -189,14 +195,17 @@ UnoccludedFormFactor unoccluded_form_factor(const Surface& receiver, const Surfa
   // of their radii from sources of one to 20 times their size, tilted and just above the
   // source's plane included, the largest errors measured were 0.21 and 0.26 of the quad's
   // terms and 0.27 and 0.22 of the triangle's. Four or three evaluations, where the cubature
-  // below takes five to eight.
+  // below takes five to eight. Each point's inner integral is taken as one sample's is.
   const double r2 = receiver_radius * receiver_radius;
   const bool smooth = receiver.shape.count == 4 ? gap * gap * gap * gap * tolerance > 4 * r2 * r2 &&
                                                       gap * gap * gap * above * tolerance > 4 * tilted * r2
                                                 : gap * gap * gap * tolerance > r2 * receiver_radius &&
                                                       gap * gap * above * tolerance > tilted * receiver_radius;
   if (gap > 0 && smooth) {
-    auto at = [&](const Vec3& x) { return point_to_polygon(x, receiver.normal, source); };
+    auto at = [&](const Vec3& x) {
+      const Vec3 to_source = source.centroid - x;
+      return inner_integral(x, receiver.normal, 0, source, to_source, length(to_source), tolerance);
+    };
     result.evaluations = receiver.shape.count;
     result.value = receiver.shape.count == 4 ? gauss_mean_over_quad(receiver.shape, receiver.normal, at)
                                              : mean_over_triangle(receiver.shape, at);
