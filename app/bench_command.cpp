@@ -133,6 +133,29 @@ std::string targets(const std::vector<Row>& rows, double raw, double bench_secon
        << nearest->peak_bytes / 1048576 << " MiB against " << budget / 1048576 << " MiB, "
        << (nearest->peak_bytes <= budget ? "met" : "not met") << "\n";
   }
+  md << "\nLink HR's row corrections at most a quarter of refine + solve (issue 13; on the bench's 2 threads, where "
+        "the issue measured one), at the budgets nearest 5,000 and 20,000 leaves:\n";
+  for (const std::string& oracle : oracles) {
+    std::string shares;
+    int met = 0, runs = 0;
+    const Row* previous = nullptr;
+    for (int target : {5000, 20000}) {
+      const Row* nearest = nullptr;
+      for (const Row& r : rows)
+        if (series_name(r) == oracle && r.method == "hr" && r.oracle != "uniform" &&  // uniform: one factor a leaf
+            (!nearest || std::abs(r.budget - target) < std::abs(nearest->budget - target)))
+          nearest = &r;
+      if (!nearest || nearest == previous) continue;
+      previous = nearest;
+      const double share = nearest->stats.correction_seconds /
+                           std::max(1e-9, nearest->stats.refine_seconds + nearest->stats.solve_seconds);
+      std::ostringstream one;
+      one << std::fixed << std::setprecision(0) << 100 * share << "% at " << nearest->stats.leaves;
+      shares += (shares.empty() ? "" : ", ") + one.str();
+      met += share <= 0.25, ++runs;
+    }
+    if (runs > 0) md << "- " << oracle << ": " << shares << " leaves, met at " << met << " of " << runs << "\n";
+  }
   md << "\nThe whole bench in under 10 minutes: " << std::setprecision(1) << bench_seconds / 60 << " minutes, "
      << (bench_seconds < 600 ? "met" : "not met") << "\n";
   // The issue's orientation: a RenderPark-lineage Galerkin solver's error (image space, grey
@@ -417,6 +440,7 @@ void run_bench(BenchOptions o) {
                             {"rays", s.rays},
                             {"refine_seconds", s.refine_seconds},
                             {"solve_seconds", s.solve_seconds},
+                            {"correction_seconds", s.correction_seconds},
                             {"search_seconds", s.search_seconds},
                             {"wall_seconds", r.wall_seconds},
                             {"peak_bytes", r.peak_bytes},

@@ -238,6 +238,16 @@ TEST(Bench, WritesTablesAndPlots) {
   EXPECT_THAT(md, HasSubstr("- ks: "));
   EXPECT_THAT(md, HasSubstr("- uniform at "));
   EXPECT_THAT(md, HasSubstr("The whole bench in under 10 minutes: "));
+  // The row corrections' share, link HR's oracles only (the uniform baseline has no rows to
+  // correct), each budget once.
+  const std::string shares_title = "Link HR's row corrections at most a quarter of refine + solve";
+  ASSERT_THAT(md, HasSubstr(shares_title));
+  const std::string shares =
+      md.substr(md.find(shares_title), md.find("\n\n", md.find(shares_title)) - md.find(shares_title));
+  EXPECT_THAT(shares, testing::ContainsRegex("- ks: [0-9]+% at [0-9]+ leaves, met at [01] of 1"));
+  EXPECT_THAT(shares, testing::ContainsRegex("- is: [0-9]+% at [0-9]+ leaves, met at [01] of 1"));
+  EXPECT_THAT(shares, testing::Not(HasSubstr("uniform")));
+  EXPECT_THAT(shares, testing::Not(HasSubstr("hmcr")));
   EXPECT_THAT(md, HasSubstr("- 1.1% in 19.00 s: "));
   EXPECT_THAT(md, HasSubstr("- ks (hmcr): "));
   EXPECT_THAT(md, HasSubstr("## hmcr"));
