@@ -106,11 +106,8 @@ double inner_integral(const Vec3& x, const Vec3& nx, double x_radius, const Surf
   if (apart2 * tolerance > 4 * source_radius2)
     return source.area * cos_x * cos_s * per_distance * per_distance / std::numbers::pi;
   if (source.shape.count == 4 && apart2 * apart2 * tolerance > 16 * source_radius2 * source_radius2)
-    return source.area * gauss_mean_over_quad(source.shape, source.normal, [&](const Vec3& y) {
-             const Vec3 to_y = y - x;
-             const double r2 = dot(to_y, to_y);
-             return dot(nx, to_y) * -dot(source.normal, to_y) / (std::numbers::pi * r2 * r2);
-           });
+    return source.area * gauss_mean_over_quad(source.shape, source.normal,
+                                              [&](const Vec3& y) { return point_kernel(x, nx, y, source.normal); });
   return point_to_polygon(x, nx, source);
 }
 
