@@ -115,12 +115,6 @@ double inner_integral(const Vec3& x, const Vec3& nx, double x_radius, const Surf
 
 UnoccludedFormFactor unoccluded_form_factor(const Surface& receiver, const Surface& source, double tolerance,
                                             int max_depth) {
-  struct Cell {
-    Polygon shape;
-    double area, value;  // value: F(x, S_j) at the centroid
-    int depth;
-    bool touches;  // the source's plane
-  };
   UnoccludedFormFactor result;
   const double source_radius = source.radius, receiver_radius = receiver.radius;
   const double on_plane = 1e-9 * source_radius;  // rounding: vertices this close lie on the plane
@@ -133,28 +127,6 @@ UnoccludedFormFactor unoccluded_form_factor(const Surface& receiver, const Surfa
     }
     return front && behind;
   };
-  // A receiver's vertices lie within its radius of its centroid.
-  if (std::fabs(height(receiver.centroid)) <= receiver_radius && cut_by_the_plane()) {
-    // Cut by the source's plane, F(x, S_j) falls to 0 along the cut, which samples spread over
-    // the whole receiver may all miss: integrate over the part in front, as triangles.
-    std::vector<Vec3> part;
-    const auto vertices = receiver.shape.vertices();
-    for (size_t k = 0; k < vertices.size(); ++k) {
-      const Vec3 &a = vertices[k], &b = vertices[(k + 1) % vertices.size()];
-      const double ha = height(a), hb = height(b);
-      if (ha >= 0) part.push_back(a);
-      if ((ha < 0) != (hb < 0)) part.push_back(a + (b - a) * (ha / (ha - hb)));
-    }
-    for (size_t k = 1; k + 1 < part.size(); ++k) {
-      Surface piece = make_surface(make_triangle(part[0], part[k], part[k + 1]), receiver.patch);
-      if (!(piece.area > 0)) continue;
-      piece.normal = receiver.normal;
-      const UnoccludedFormFactor f = unoccluded_form_factor(piece, source, tolerance, max_depth);
-      result.value += f.value * piece.area / receiver.area;
-      result.evaluations += f.evaluations;
-    }
-    return result;
-  }
   // Far from the source, relative to the receiver's size r, F(x, S_j) is smooth: the midpoint
   // rule's relative error is of order (r / gap)^2, so beyond 2 r / sqrt(tolerance) it is within
   // a quarter of the tolerance (11.5 r at 3e-2; 20 r before, for 30% more evaluations in the
@@ -177,7 +149,11 @@ UnoccludedFormFactor unoccluded_form_factor(const Surface& receiver, const Surfa
   const double gap = far(distance - source_radius - receiver_radius)
                          ? distance - source_radius - receiver_radius
                          : std::max(0.0, hrad::distance(receiver.centroid, source) - receiver_radius);
-  if (far(gap)) {
+  // Cut by the source's plane, F(x, S_j) falls to 0 along the cut, which samples spread over the
+  // whole receiver may all miss: only the part in front is integrated, as triangles. A
+  // receiver's vertices lie within its radius of its centroid.
+  const bool cut = std::fabs(height(receiver.centroid)) <= receiver_radius && cut_by_the_plane();
+  if (!cut && far(gap)) {
     result.evaluations = 1;
     result.value =
         inner_integral(receiver.centroid, receiver.normal, receiver_radius, source, between, distance, tolerance);
@@ -198,7 +174,7 @@ UnoccludedFormFactor unoccluded_form_factor(const Surface& receiver, const Surfa
                                                       gap * gap * gap * above * tolerance > 4 * tilted * r2
                                                 : gap * gap * gap * tolerance > r2 * receiver_radius &&
                                                       gap * gap * above * tolerance > tilted * receiver_radius;
-  if (gap > 0 && smooth) {
+  if (!cut && gap > 0 && smooth) {
     auto at = [&](const Vec3& x) {
       const Vec3 to_source = source.centroid - x;
       return inner_integral(x, receiver.normal, 0, source, to_source, length(to_source), tolerance);
@@ -208,14 +184,40 @@ UnoccludedFormFactor unoccluded_form_factor(const Surface& receiver, const Surfa
                                              : mean_over_triangle(receiver.shape, at);
     return result;
   }
+
+  // Adaptive midpoint cubature with Richardson extrapolation, over the receiver's quadtree or,
+  // cut, over the triangles of its part in front.
+  std::vector<Polygon> roots;
+  if (cut) {
+    std::vector<Vec3> part;
+    const auto vertices = receiver.shape.vertices();
+    for (size_t k = 0; k < vertices.size(); ++k) {
+      const Vec3 &a = vertices[k], &b = vertices[(k + 1) % vertices.size()];
+      const double ha = height(a), hb = height(b);
+      if (ha >= 0) part.push_back(a);
+      if ((ha < 0) != (hb < 0)) part.push_back(a + (b - a) * (ha / (ha - hb)));
+    }
+    for (size_t k = 1; k + 1 < part.size(); ++k) {
+      const Polygon piece = make_triangle(part[0], part[k], part[k + 1]);
+      if (area(piece) > 0) roots.push_back(piece);
+    }
+  } else {
+    roots.push_back(receiver.shape);
+  }
   // Within a receiver's size of the source, F(x, S_j) peaks inside the receiver, and one and four
   // samples can agree by chance (a 200 mm floor sliver 15 mm from a wall read 21% high): the
   // first comparison is of four and 16. Touching the source's plane, as along a shared edge, the
   // peak is at the edge and four and 16 can agree too (a 65 x 236 mm sliver along a wall, 6%
   // high): there, 16 and 64. Only the cells along the edge hold the peak, so only they are held
-  // to that depth; the others are judged as cells near the source.
+  // to that depth.
+  struct Cell {
+    Polygon shape;
+    double area, value;  // value: F(x, S_j) at the centroid
+    int depth;
+    bool touches;  // the source's plane
+  };
   const bool close = gap < 2 * receiver_radius;
-  auto min_depth = [&](const Cell& c) { return close ? (c.touches ? 3 : 2) : 1; };
+  auto min_depth = [&](const Cell& c) { return std::min(max_depth, close ? (c.touches ? 3 : 2) : 1); };
   auto cell = [&](const Polygon& shape, int depth) {
     ++result.evaluations;
     bool on_the_plane = false;  // matters only close to the source
@@ -223,26 +225,64 @@ UnoccludedFormFactor unoccluded_form_factor(const Surface& receiver, const Surfa
       for (const Vec3& v : shape.vertices()) on_the_plane |= std::fabs(height(v)) <= on_plane;
     return Cell{shape, area(shape), point_to_polygon(centroid(shape), receiver.normal, source), depth, on_the_plane};
   };
-  std::vector<Cell> open{cell(receiver.shape, 0)};
-  double allowed = 0;   // error allowed per unit area of the receiver, from the first estimate that is not 0
-  double integral = 0;  // of F(x, S_j) over the receiver
-  while (!open.empty()) {
-    const Cell parent = open.back();
-    open.pop_back();
-    const auto shapes = subdivide(parent.shape);
+  // A cell whose four children are evaluated: their estimate, and how far it is from the cell's
+  // own. The error is held to the tolerance over the whole receiver, the cell that differs most
+  // split first, so that near a shared edge or a contact the few cells that hold the peak take
+  // the depth. A bound per unit of area instead split every cell along an edge down to
+  // max_depth, and the slivers of a cut to rounding: RenderPark's office had 240,000 links of
+  // more than 1,024 evaluations each.
+  struct Region {
+    Cell parent;
     std::array<Cell, 4> children;
+    double estimate, error;
+  };
+  std::vector<Region> regions;
+  std::vector<std::pair<double, int>> open;  // (error, region): a heap, the largest first
+  std::vector<Cell> unsplit;
+  double settled = 0;              // the regions at max_depth
+  double estimate = 0, error = 0;  // of every region; of those that may be split
+  for (const Polygon& p : roots) unsplit.push_back(cell(p, 0));
+  auto split = [&](const Cell& c) {
+    Region r{c, {}, 0, 0};
+    const auto shapes = subdivide(c.shape);
     double fine = 0;
     for (int k = 0; k < 4; ++k)
-      children[k] = cell(shapes[k], parent.depth + 1), fine += children[k].area * children[k].value;
-    if (allowed == 0) allowed = tolerance * fine / receiver.area;
-    const double coarse = parent.area * parent.value;
-    const bool agree = parent.depth + 1 >= min_depth(parent) && std::fabs(fine - coarse) <= allowed * parent.area;
-    if (parent.depth + 1 >= max_depth || agree) {
-      integral += fine + (fine - coarse) / 3;  // Richardson: the midpoint rule's error is O(h^2)
-      continue;
+      r.children[k] = cell(shapes[k], c.depth + 1), fine += r.children[k].area * r.children[k].value;
+    const double coarse = c.area * c.value;
+    r.estimate = fine + (fine - coarse) / 3;  // Richardson: the midpoint rule's error is O(h^2)
+    r.error = std::fabs(fine - coarse);
+    if (c.depth + 1 < min_depth(c)) {
+      unsplit.insert(unsplit.end(), r.children.begin(), r.children.end());
+      return;
     }
-    open.insert(open.end(), children.begin(), children.end());
+    estimate += r.estimate;
+    if (c.depth + 1 >= max_depth) {
+      settled += r.estimate;
+      return;
+    }
+    error += r.error;
+    open.emplace_back(r.error, static_cast<int>(regions.size()));
+    std::push_heap(open.begin(), open.end());
+    regions.push_back(r);
+  };
+  auto split_unsplit = [&] {
+    while (!unsplit.empty()) {
+      const Cell c = unsplit.back();
+      unsplit.pop_back();
+      split(c);
+    }
+  };
+  split_unsplit();
+  while (!open.empty() && error > tolerance * std::fabs(estimate)) {
+    std::pop_heap(open.begin(), open.end());
+    const Region& worst = regions[open.back().second];
+    open.pop_back();
+    estimate -= worst.estimate, error -= worst.error;
+    unsplit.assign(worst.children.begin(), worst.children.end());
+    split_unsplit();
   }
+  double integral = settled;
+  for (const auto& [e, r] : open) integral += regions[r].estimate;
   result.value = integral / receiver.area;
   return result;
 }

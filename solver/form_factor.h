@@ -24,9 +24,9 @@ struct UnoccludedFormFactor {
 };
 
 // F_ij without visibility: the exact inner integral F(x, S_j) integrated over the receiver by
-// adaptive midpoint cubature on its quadtree, a cell split while its four children's estimate
-// differs from its own by more than `tolerance` of the whole (shared per unit area), down to
-// max_depth. Deterministic. F(x, S_j) is smooth except next to a shared edge, where its
+// adaptive midpoint cubature on its quadtree: while the cells' differences from their four
+// children's estimates sum to more than `tolerance` of the whole, the cell that differs most is
+// split, down to max_depth. Deterministic. F(x, S_j) is smooth except next to a shared edge, where its
 // derivative has a log singularity and the cells crowd towards the edge.
 UnoccludedFormFactor unoccluded_form_factor(const Surface& receiver, const Surface& source, double tolerance = 1e-3,
                                             int max_depth = 6);

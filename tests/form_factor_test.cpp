@@ -195,6 +195,28 @@ TEST(UnoccludedFormFactor, AReceiverJustAboveATiltedSourcesPlaneIsNotFar) {
   EXPECT_NEAR(f.value, exact, 5e-3 * exact) << f.evaluations << " evaluations";
 }
 
+// Two small facing pieces of a chair in RenderPark's office (10 mm across, their planes 46 degrees
+// apart, meeting along a seam), the receiver cut by the source's plane. With the error bounded
+// per unit of area the cubature split every cell along the seam, and the cut's slivers, whose
+// cells differ by rounding alone, down to the deepest level: 3,615 evaluations. Bounded over
+// the whole receiver, the cells that differ most split first: a few hundred, within the
+// tolerance.
+TEST(UnoccludedFormFactor, AContactTakesAFewHundredEvaluations) {
+  const Surface receiver = make_surface(make_quad({-1.5358441932202662, 1.6544644610179244, -0.58644299151020129},
+                                                  {-1.5400278635854745, 1.6544644610179244, -0.60205666187541906},
+                                                  {-1.54719147644009, 1.6594198861132081, -0.60013717759615282},
+                                                  {-1.5440650858955267, 1.6594198861132081, -0.58846932923943462}));
+  const Surface source = make_surface(make_quad({-1.5417094995080514, 1.6594198861132081, -0.59254932454414277},
+                                                {-1.5358441932202676, 1.6544644610179244, -0.58644299151018608},
+                                                {-1.551457863585485, 1.6544644610179244, -0.58225932114494161},
+                                                {-1.5533773478647668, 1.6594198861132081, -0.58942293399955303}));
+  const double exact = unoccluded_form_factor(receiver, source, 1e-5, 9).value;
+  ASSERT_NEAR(exact, 0.09404, 1e-4);
+  const auto f = unoccluded_form_factor(receiver, source, 3e-2);
+  EXPECT_LT(f.evaluations, 600);
+  EXPECT_NEAR(f.value, exact, 1e-2 * exact);
+}
+
 // A floor reaching under the wall: only x in [0, w] sees it, and the first three levels of
 // cells all have their centres behind the wall's plane (x < 0), which must not read as 0.
 TEST(UnoccludedFormFactor, ReceiverCutByTheSourcesPlane) {
