@@ -6,6 +6,8 @@
 
 namespace hrad {
 
-void compute_fields(const Scene& scene, Solution& solution, double eps);
+// `light`: how the solve's links with a cluster end lit the leaves (cluster.h); their part of
+// the leaves' rows is left out without it.
+void compute_fields(const Scene& scene, Solution& solution, double eps, const ClusterLeafLight& light = {});
 
 }  // namespace hrad

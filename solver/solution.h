@@ -97,7 +97,8 @@ struct SolveStats {
 
 std::string describe(const SolveStats& stats);
 
-// Per element, over the links (hmcr: its rays' pairs) it gathers from, its ancestors' included.
+// Per element, over the links (hmcr: its rays' pairs) it gathers from, its ancestors' included;
+// for a leaf, also the links with a cluster end that light it (fields.cpp).
 struct ElementFields {
   double entropy = 0;             // -sum F_ij log F_ij, bits
   double mutual_information = 0;  // sum of I_ij, each scaled to this element's share of its receiver

@@ -14,6 +14,7 @@
 
 #include "io/scene_reader.h"
 #include "io/solution_writer.h"
+#include "solver/fields.h"
 #include "solver/form_factor.h"
 #include "solver/ray_caster.h"
 #include "solver/solver.h"
@@ -205,6 +206,34 @@ TEST(Clusters, AFurnishedRoomNeedsFarFewerLinksThanAllPairs) {
   EXPECT_LT(std::fabs(lost), 0.01);
   const double total = (with.stats.absorbed.g + without.stats.absorbed.g) / 2;
   EXPECT_NEAR(with.stats.absorbed.g / total, without.stats.absorbed.g / total, 0.005);
+}
+
+// The information of the links with a cluster end reaches the leaves they light: the room's
+// H_dv through clusters is that from all pairs of patches on the same number of leaves (1.1%
+// apart), and I_dv 6% below it, as a link between coarser ends holds less of the mutual
+// information (eq. 11; the rest is its delta). Without the cluster links' part, H_dv read 24%
+// low and I_dv 11%.
+TEST(Clusters, TheFieldsCarryTheInformationOfClusterLinks) {
+  const Scene scene = furnished_room();
+  RayCaster caster(scene);
+  SolveOptions o;
+  o.oracle = "tp";
+  o.target_elements = 1500;
+  o.clustering = true;
+  Solution with = solve(scene, caster, o);
+  o.clustering = false;
+  const Solution without = solve(scene, caster, o);
+  const double entropy = with.stats.entropy, mutual_information = with.stats.mutual_information;
+  std::printf("measured: H_dv %.4f through clusters, %.4f from all pairs; I_dv %.4f, %.4f; %d and %d leaves\n", entropy,
+              without.stats.entropy, mutual_information, without.stats.mutual_information, with.stats.leaves,
+              without.stats.leaves);
+  EXPECT_NEAR(entropy / without.stats.entropy, 1, 0.03);
+  EXPECT_GT(mutual_information / without.stats.mutual_information, 0.9);
+  compute_fields(scene, with, with.stats.eps);  // without the leaves' light from the cluster links
+  std::printf("measured: without the cluster links' part, H_dv %.4f, I_dv %.4f\n", with.stats.entropy,
+              with.stats.mutual_information);
+  EXPECT_LT(with.stats.entropy, 0.9 * entropy);
+  EXPECT_LT(with.stats.mutual_information, mutual_information);
 }
 
 TEST(Clusters, TheOutputShowsClustersAndTheirLinks) {

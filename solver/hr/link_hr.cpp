@@ -58,9 +58,12 @@ void solve_links(const Scene& scene, const RayCaster& caster, Solution& s, const
   st.absorbed = gatherer.absorbed();
   st.emitted = scene.emitted_power;
   st.escaped = st.emitted - st.absorbed;
+  // Here, where the leaves' light from the cluster links is known (the final solve's with the
+  // visibility of their lines).
+  compute_fields(scene, s, st.eps, leaf_light);
 }
 
-void complete_stats(const Scene& scene, const RayCaster& caster, Solution& s, std::uint64_t rays_before, double eps) {
+void complete_stats(const RayCaster& caster, Solution& s, std::uint64_t rays_before) {
   SolveStats& st = s.stats;
   st.leaves = count_leaves(s.hierarchy);
   st.elements = static_cast<int>(s.hierarchy.elements.size());
@@ -68,7 +71,6 @@ void complete_stats(const Scene& scene, const RayCaster& caster, Solution& s, st
   st.cluster_links = static_cast<int>(s.cluster_links.size());
   st.links = static_cast<int>(s.links.size()) + st.cluster_links;
   st.rays = caster.rays_cast() - rays_before;
-  compute_fields(scene, s, eps);
 }
 
 }  // namespace
@@ -119,12 +121,12 @@ std::optional<Solution> solve_link_hr(const Scene& scene, const RayCaster& caste
                std::to_string(s.links.size()) + " links; solving");
     solve_links(scene, caster, s, options, Correction::none);
     if (on_pass) {
-      complete_stats(scene, caster, s, rays_before, eps);
+      complete_stats(caster, s, rays_before);
       on_pass(s);
     }
     if (!refiner.oracle()) break;
   }
-  complete_stats(scene, caster, s, rays_before, eps);
+  complete_stats(caster, s, rays_before);
   return s;
 }
 
