@@ -72,7 +72,8 @@ void run_error(const ErrorCommandOptions& o) {
   reader->Update();
   if (reader->GetErrorCode() != 0 || reader->GetOutput()->GetNumberOfCells() == 0)
     throw std::runtime_error(solution.string() + ": not a leaves .vtu");
-  const SolutionError e = solution_error(reader->GetOutput(), read_reference_vtp(o.reference));
+  const std::vector<ReferencePoint> reference = read_reference_vtp(o.reference);
+  const SolutionError e = solution_error(reader->GetOutput(), reference);
   std::cout << "reference points " << e.points << " (" << e.located
             << " located in their face's leaves: " << e.reflecting_points << " reflecting, " << e.emitter_points
             << " on emitters, " << e.unreached_points << " that no light reaches; " << e.outside_points
@@ -83,6 +84,16 @@ void run_error(const ErrorCommandOptions& o) {
   print("linear", e.linear);
   std::cout << std::left << std::setw(22) << "resolved down to" << std::right << " " << std::setprecision(4)
             << e.linear.resolution << " (the reference's noise: an rms below it is within that)\n";
+  // A hot spot (beside a lamp's bulb) can hold most of a scene's error in one point.
+  std::cout << "the point with the largest error: its share of the squared error, the rms without it\n";
+  for (const auto& [name, m] : {std::pair{"flat", &e.flat}, {"gouraud", &e.gouraud}, {"linear", &e.linear}}) {
+    if (m->largest_point < 0) continue;
+    const ReferencePoint& p = reference[static_cast<size_t>(m->largest_point)];
+    std::cout << std::left << std::setw(22) << name << std::right << " share " << std::setprecision(3)
+              << m->largest_share << "  rms " << std::setprecision(4) << m->rms_without_largest << "  (point "
+              << m->largest_point << ", face " << p.face << ", at " << std::setprecision(4) << p.position.x << " "
+              << p.position.y << " " << p.position.z << ")\n";
+  }
   const char* channel[3] = {"flat R", "flat G", "flat B"};
   for (int c = 0; c < 3; ++c) print(channel[c], e.flat_channels[c]);
   std::cout << "apart:\n";

@@ -19,22 +19,33 @@ namespace {
 
 struct Samples {
   std::vector<double> solution, reference, noise_variance;
+  std::vector<int> point;  // index of each sample's reference point
 };
 
-ErrorMeasures measures(const Samples& s) {
+// The measures of all samples but `left_out` (none if -1).
+ErrorMeasures measures(const Samples& s, int left_out = -1) {
   ErrorMeasures m;
-  const double n = static_cast<double>(s.reference.size());
-  if (n == 0) return m;
-  double mean_ref = 0, mean_diff = 0, mean_sq = 0, mean_noise = 0, mean_noise2 = 0;
+  const double n = static_cast<double>(s.reference.size()) - (left_out >= 0);
+  if (n <= 0) return m;
+  double mean_ref = 0, mean_diff = 0, mean_sq = 0, mean_noise = 0, mean_noise2 = 0, largest = -1, sum_sq = 0;
+  int largest_sample = -1;
   for (size_t k = 0; k < s.reference.size(); ++k) {
+    if (static_cast<int>(k) == left_out) continue;
     const double d = s.solution[k] - s.reference[k], v = s.noise_variance[k];
     mean_ref += s.reference[k] / n, mean_diff += d / n, mean_sq += d * d / n;
     mean_noise += v / n, mean_noise2 += v * v / n;
+    sum_sq += d * d;
+    if (d * d > largest) largest = d * d, largest_sample = static_cast<int>(k);
   }
   if (!(mean_ref > 0)) return m;
   m.rms = std::sqrt(std::max(0.0, mean_sq - mean_noise)) / mean_ref;
   m.bias = mean_diff / mean_ref;
   m.resolution = std::sqrt(std::sqrt(2 * mean_noise2 / n)) / mean_ref;
+  if (left_out < 0 && largest_sample >= 0 && n > 1) {
+    m.largest_point = s.point[static_cast<size_t>(largest_sample)];
+    m.largest_share = sum_sq > 0 ? largest / sum_sq : 0;
+    m.rms_without_largest = measures(s, largest_sample).rms;
+  }
   return m;
 }
 
@@ -58,10 +69,11 @@ std::vector<LinearLeaf> fit_leaves(vtkUnstructuredGrid* leaves, vtkDataArray* fa
   return linear_fits(values, slack);
 }
 
-void add(Samples& s, double solution, double reference, double standard_error) {
+void add(Samples& s, double solution, double reference, double standard_error, int point) {
   s.solution.push_back(solution);
   s.reference.push_back(reference);
   s.noise_variance.push_back(standard_error * standard_error);
+  s.point.push_back(point);
 }
 
 }  // namespace
@@ -111,7 +123,8 @@ SolutionError solution_error(vtkUnstructuredGrid* leaves, const std::vector<Refe
   double leaked = 0;
   vtkNew<vtkGenericCell> cell;
   std::vector<double> weights(64);
-  for (const ReferencePoint& p : reference) {
+  for (int point = 0; point < static_cast<int>(reference.size()); ++point) {
+    const ReferencePoint& p = reference[static_cast<size_t>(point)];
     const int key = by_face ? p.face : p.patch;
     const auto it = cells_of.find(key);
     if (it == cells_of.end()) continue;
@@ -151,7 +164,7 @@ SolutionError solution_error(vtkUnstructuredGrid* leaves, const std::vector<Refe
     const double se_luminance = luminance(p.standard_error);
     if (!is_black(
             Rgb{emission->GetComponent(best, 0), emission->GetComponent(best, 1), emission->GetComponent(best, 2)})) {
-      add(emitters, luminance(flat_b), luminance(p.radiosity), se_luminance);
+      add(emitters, luminance(flat_b), luminance(p.radiosity), se_luminance, point);
       continue;
     }
     if (is_black(p.radiosity) && is_black(p.standard_error)) {
@@ -159,16 +172,16 @@ SolutionError solution_error(vtkUnstructuredGrid* leaves, const std::vector<Refe
       leaked += luminance(smooth_b);
       continue;
     }
-    add(flat, luminance(flat_b), luminance(p.radiosity), se_luminance);
-    add(gouraud, luminance(smooth_b), luminance(p.radiosity), se_luminance);
+    add(flat, luminance(flat_b), luminance(p.radiosity), se_luminance, point);
+    add(gouraud, luminance(smooth_b), luminance(p.radiosity), se_luminance, point);
     const double linear_b = luminance(evaluate(fits[static_cast<size_t>(best)], flat_b, p.position));
-    add(linear, linear_b, luminance(p.radiosity), se_luminance);
-    add(linear_face[key], linear_b, luminance(p.radiosity), se_luminance);
-    add(flat_face[key], luminance(flat_b), luminance(p.radiosity), se_luminance);
-    add(gouraud_face[key], luminance(smooth_b), luminance(p.radiosity), se_luminance);
+    add(linear, linear_b, luminance(p.radiosity), se_luminance, point);
+    add(linear_face[key], linear_b, luminance(p.radiosity), se_luminance, point);
+    add(flat_face[key], luminance(flat_b), luminance(p.radiosity), se_luminance, point);
+    add(gouraud_face[key], luminance(smooth_b), luminance(p.radiosity), se_luminance, point);
     for (int c = 0; c < 3; ++c) {
-      add(flat_channel[c], flat_b[c], p.radiosity[c], p.standard_error[c]);
-      add(gouraud_channel[c], smooth_b[c], p.radiosity[c], p.standard_error[c]);
+      add(flat_channel[c], flat_b[c], p.radiosity[c], p.standard_error[c], point);
+      add(gouraud_channel[c], smooth_b[c], p.radiosity[c], p.standard_error[c], point);
     }
   }
   e.flat = measures(flat);

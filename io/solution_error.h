@@ -18,6 +18,12 @@ struct ErrorMeasures {
   // by sqrt(2 mean(stderr_ref^4) / N) (Gaussian noise, N points), here as an rms by mean(Y_ref).
   // An rms below it is within the reference's noise; one whose mean square falls below 0 reads 0.
   double resolution = 0;
+  // The point whose squared error is largest (an index into the reference), its share of the
+  // summed squared error, and the rms of the other points: one point beside a lamp's bulb held
+  // 98% of RenderPark's office's flat error, whose rms read 60% with it and 9% without.
+  int largest_point = -1;
+  double largest_share = 0;
+  double rms_without_largest = 0;
 };
 
 // The statistics are of reflected light: points on emitting patches (whose E is known exactly

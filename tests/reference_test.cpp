@@ -142,6 +142,22 @@ TEST_F(KnownError, TheReferencesNoiseIsSubtracted) {
   EXPECT_NEAR(e.flat.bias, 0.1, 1e-9);
 }
 
+// A hot spot holds most of the error in one point: it is named, with its share of the squared
+// error and the rms of the other points (those are 10% too bright; it, 11 times).
+TEST_F(KnownError, ThePointWithTheLargestErrorIsNamedWithItsShare) {
+  std::vector<ReferencePoint> points = reference(0);
+  const int hot = 3;
+  points[hot].radiosity = Rgb{0.1, 0.1, 0.1};
+  const SolutionError e = solution_error(leaves_, points);
+  const double n = static_cast<double>(points.size());
+  for (const ErrorMeasures* m : {&e.flat, &e.gouraud, &e.linear}) {
+    EXPECT_EQ(m->largest_point, hot);
+    EXPECT_NEAR(m->largest_share, 1.0 / (1 + 0.01 * (n - 1)), 1e-9);
+    EXPECT_NEAR(m->rms_without_largest, 0.1, 1e-9);
+  }
+  EXPECT_GT(e.flat.rms, 1.5 * e.flat.rms_without_largest);
+}
+
 TEST_F(KnownError, AnExactlySolvedEmitterLeavesTheErrorUnchanged) {
   // Points on the emitter (patch 2) where the solution is exact: under the old metric they
   // raised the mean that normalises the error, and so lowered it.
