@@ -188,16 +188,30 @@ Scene furnished_room() {
   return test::make_scene(faces, true);
 }
 
+// The furnished room at 1,500 leaves with TP, through clusters and from all pairs of patches:
+// solved once for the tests that compare the two.
+struct RoomSolutions {
+  Scene scene;
+  Solution with, without;  // clustering
+};
+const RoomSolutions& room_both_ways() {
+  static const RoomSolutions solved = [] {
+    RoomSolutions r{furnished_room(), {}, {}};
+    RayCaster caster(r.scene);
+    SolveOptions o;
+    o.oracle = "tp";
+    o.target_elements = 1500;
+    o.clustering = true;
+    r.with = solve(r.scene, caster, o);
+    o.clustering = false;
+    r.without = solve(r.scene, caster, o);
+    return r;
+  }();
+  return solved;
+}
+
 TEST(Clusters, AFurnishedRoomNeedsFarFewerLinksThanAllPairs) {
-  const Scene scene = furnished_room();
-  RayCaster caster(scene);
-  SolveOptions o;
-  o.oracle = "tp";
-  o.target_elements = 1500;
-  o.clustering = true;
-  const Solution with = solve(scene, caster, o);
-  o.clustering = false;
-  const Solution without = solve(scene, caster, o);
+  const auto& [scene, with, without] = room_both_ways();
   const double lost = 1 - with.stats.absorbed.g / with.stats.emitted.g;
   std::printf("measured: %zu patches; %d links (%d with a cluster end) against %d from all pairs; %.2f%% lost\n",
               scene.patches.size(), with.stats.links, with.stats.cluster_links, without.stats.links, 100 * lost);
@@ -214,21 +228,14 @@ TEST(Clusters, AFurnishedRoomNeedsFarFewerLinksThanAllPairs) {
 // information (eq. 11; the rest is its delta). Without the cluster links' part, H_dv read 24%
 // low and I_dv 11%.
 TEST(Clusters, TheFieldsCarryTheInformationOfClusterLinks) {
-  const Scene scene = furnished_room();
-  RayCaster caster(scene);
-  SolveOptions o;
-  o.oracle = "tp";
-  o.target_elements = 1500;
-  o.clustering = true;
-  Solution with = solve(scene, caster, o);
-  o.clustering = false;
-  const Solution without = solve(scene, caster, o);
-  const double entropy = with.stats.entropy, mutual_information = with.stats.mutual_information;
+  const auto& [scene, solved_with, without] = room_both_ways();
+  const double entropy = solved_with.stats.entropy, mutual_information = solved_with.stats.mutual_information;
   std::printf("measured: H_dv %.4f through clusters, %.4f from all pairs; I_dv %.4f, %.4f; %d and %d leaves\n", entropy,
-              without.stats.entropy, mutual_information, without.stats.mutual_information, with.stats.leaves,
+              without.stats.entropy, mutual_information, without.stats.mutual_information, solved_with.stats.leaves,
               without.stats.leaves);
   EXPECT_NEAR(entropy / without.stats.entropy, 1, 0.03);
   EXPECT_GT(mutual_information / without.stats.mutual_information, 0.9);
+  Solution with = solved_with;
   compute_fields(scene, with, with.stats.eps);  // without the leaves' light from the cluster links
   std::printf("measured: without the cluster links' part, H_dv %.4f, I_dv %.4f\n", with.stats.entropy,
               with.stats.mutual_information);
