@@ -382,6 +382,7 @@ struct LeafWeighing {
   const ClusterTree& t;
   const Hierarchy& h;
   const RayCaster& caster;
+  double tolerance;
   int lines;
   std::uint64_t seed;
   int max_patches;
@@ -418,7 +419,7 @@ struct LeafWeighing {
         const Surface& y = h.elements[leaves[i]].surface;
         double w = 0;
         for (const Surface* q : polygons)
-          if (dot(y.centroid - q->centroid, q->normal) > 0) w += point_to_polygon(y.centroid, y.normal, *q);
+          if (dot(y.centroid - q->centroid, q->normal) > 0) w += inner_integral(y.centroid, y.normal, *q, tolerance);
         weight[i] = w;
         if (!(w > 0) || !partly_visible) continue;
         RandomStream rng(stream_key(seed, static_cast<std::uint64_t>(leaves[i]), node_key(other), 6));
@@ -464,12 +465,12 @@ void flatten(const std::vector<std::vector<std::pair<int, float>>>& per_link, st
 }  // namespace
 
 ClusterLeafLight cluster_leaf_light(const ClusterTree& t, const Hierarchy& h, const std::vector<ClusterLink>& links,
-                                    const RayCaster& caster, int lines, std::uint64_t seed, int max_source_patches,
-                                    const StopToken& stop) {
+                                    const RayCaster& caster, double tolerance, int lines, std::uint64_t seed,
+                                    int max_source_patches, const StopToken& stop) {
   const int n = static_cast<int>(links.size());
   std::vector<std::vector<std::pair<int, float>>> received(n), sent(n);
   std::vector<int> rays(n, 0);
-  const LeafWeighing weigh{t, h, caster, lines, seed, max_source_patches};
+  const LeafWeighing weigh{t, h, caster, tolerance, lines, seed, max_source_patches};
   tbb::parallel_for(0, n, [&](int k) {
     stop.check();
     const auto& [l, receiving, sending] = links[k];

@@ -122,7 +122,8 @@ ClusterTransport cluster_transport(const ClusterTree& t, const Hierarchy& h, int
 // those below its source. Receiving: per link, the leaves and the irradiance each gets per unit
 // of the link's own (F_RS times what it carries). Sending: the leaves and the weight of each
 // one's radiosity in what the link carries. A leaf's part follows its own inner integral to the
-// other end, F(c_y, other) at its centroid (summed over a cluster's patches), times the
+// other end, F(c_y, other) at its centroid (summed over a cluster's patches; inner_integral to
+// `tolerance`, which takes the kernel where the patch is far for its size), times the
 // visible fraction of `lines` lines where the link is partly visible, across a cluster end's
 // leaves as a whole. Where the other end is a cluster of more than weighed_patches patches, each
 // patch of a cluster end keeps its PatchShare and its leaves weigh by area. A whole floor lit
@@ -141,7 +142,7 @@ struct ClusterLeafLight {
   std::uint64_t rays = 0;
 };
 ClusterLeafLight cluster_leaf_light(const ClusterTree& t, const Hierarchy& h, const std::vector<ClusterLink>& links,
-                                    const RayCaster& caster, int lines = 4, std::uint64_t seed = 1,
+                                    const RayCaster& caster, double tolerance, int lines = 4, std::uint64_t seed = 1,
                                     int max_patches = weighed_patches, const StopToken& stop = {});
 
 // Pulls radiosity up from the patches: each cluster's is the area-weighted mean of its patches'.

@@ -88,13 +88,8 @@ double mean_over_triangle(const Polygon& triangle, Integrand f) {
   return mean / 3;
 }
 
-// F(x, S_j) at a point x with normal nx that stands for a receiver of radius x_radius (0 for a
-// point alone), `between` being S_j's centroid - x and `distance` its length. Far from both
-// sizes, the kernel at the centroids, with the same order of error in the source's radius over
-// the distance as the receiver's midpoint rule in its own. Nearer, over a quad, the kernel at
-// its 2 x 2 Gauss points, whose relative error is within about 4 (r_S / d)^4: its largest
-// measured from 4 to 11.5 source radii, over random orientations with the source above the
-// horizon. Where a horizon may cut the source, or nearer still, the exact inner integral.
+}  // namespace
+
 double inner_integral(const Vec3& x, const Vec3& nx, double x_radius, const Surface& source, const Vec3& between,
                       double distance, double tolerance) {
   const double per_distance = 1 / distance;
@@ -111,7 +106,12 @@ double inner_integral(const Vec3& x, const Vec3& nx, double x_radius, const Surf
   return point_to_polygon(x, nx, source);
 }
 
-}  // namespace
+double inner_integral(const Vec3& x, const Vec3& nx, const Surface& source, double tolerance) {
+  const Vec3 between = source.centroid - x;
+  const double distance = length(between);
+  return distance > 0 ? inner_integral(x, nx, 0, source, between, distance, tolerance)
+                      : point_to_polygon(x, nx, source);
+}
 
 UnoccludedFormFactor unoccluded_form_factor(const Surface& receiver, const Surface& source, double tolerance,
                                             int max_depth) {

@@ -18,6 +18,18 @@ double point_kernel(const Vec3& x, const Vec3& nx, const Vec3& y, const Vec3& ny
 // above x's tangent plane. Bounded (<= 1) even where the polygon touches x.
 double point_to_polygon(const Vec3& x, const Vec3& nx, const Surface& polygon);
 
+// F(x, S_j) at a point x with normal nx that stands for a receiver of radius x_radius (0 for a
+// point alone), `between` being S_j's centroid - x and `distance` its length. Far from both
+// sizes, the kernel at the centroids, with the same order of error in the source's radius over
+// the distance as the receiver's midpoint rule in its own. Nearer, over a quad, the kernel at
+// its 2 x 2 Gauss points, whose relative error is within about 4 (r_S / d)^4: its largest
+// measured from 4 to 11.5 source radii, over random orientations with the source above the
+// horizon. Where a horizon may cut the source, or nearer still, the exact inner integral.
+double inner_integral(const Vec3& x, const Vec3& nx, double x_radius, const Surface& source, const Vec3& between,
+                      double distance, double tolerance);
+// The same at a point alone.
+double inner_integral(const Vec3& x, const Vec3& nx, const Surface& source, double tolerance);
+
 struct UnoccludedFormFactor {
   double value = 0;     // F_ij without visibility
   int evaluations = 0;  // of F(x, S_j)

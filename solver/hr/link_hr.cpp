@@ -34,8 +34,8 @@ void solve_links(const Scene& scene, const RayCaster& caster, Solution& s, const
                     .limits = options.limits};
   // Per leaf visibility only in the final, corrected solve: the passes before guide refinement.
   const ClusterLeafLight leaf_light =
-      cluster_leaf_light(s.clusters, s.hierarchy, s.cluster_links, caster, correction == Correction::full ? 4 : 0,
-                         options.seed, weighed_patches, options.limits.stop);
+      cluster_leaf_light(s.clusters, s.hierarchy, s.cluster_links, caster, options.quadrature_tolerance,
+                         correction == Correction::full ? 4 : 0, options.seed, weighed_patches, options.limits.stop);
   if (how.correct && !s.cluster_links.empty())
     how.cluster_column = cluster_columns(s.hierarchy, s.clusters, s.cluster_links, leaf_light);
   CorrectionCost cost;
