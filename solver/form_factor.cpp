@@ -232,7 +232,6 @@ UnoccludedFormFactor unoccluded_form_factor(const Surface& receiver, const Surfa
   // max_depth, and the slivers of a cut to rounding: RenderPark's office had 240,000 links of
   // more than 1,024 evaluations each.
   struct Region {
-    Cell parent;
     std::array<Cell, 4> children;
     double estimate, error;
   };
@@ -243,7 +242,7 @@ UnoccludedFormFactor unoccluded_form_factor(const Surface& receiver, const Surfa
   double estimate = 0, error = 0;  // of every region; of those that may be split
   for (const Polygon& p : roots) unsplit.push_back(cell(p, 0));
   auto split = [&](const Cell& c) {
-    Region r{c, {}, 0, 0};
+    Region r{{}, 0, 0};
     const auto shapes = subdivide(c.shape);
     double fine = 0;
     for (int k = 0; k < 4; ++k)
