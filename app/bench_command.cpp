@@ -64,6 +64,20 @@ void reset_peak() {
   std::ofstream("/proc/self/clear_refs") << "5";
 }
 
+// A solve with its wall time and the peak resident memory it added.
+struct MeasuredSolve {
+  Solution solution;
+  double seconds, peak_bytes;
+};
+MeasuredSolve measured_solve(const Scene& scene, const RayCaster& caster, const SolveOptions& options) {
+  reset_peak();
+  const double before = status_kib("VmRSS:");
+  const auto start = std::chrono::steady_clock::now();
+  Solution s = solve(scene, caster, options);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return {std::move(s), seconds, 1024 * (status_kib("VmHWM:") - before)};
+}
+
 double raw_rays_per_second(const Scene& scene, const RayCaster& caster) {
   const auto segments = random_surface_segments(scene, 1 << 18, 11);
   std::vector<std::uint8_t> blocked(segments.size());
@@ -285,6 +299,54 @@ std::string hmcr_targets(const std::vector<Row>& rows, const Scene& scene, const
   return md.str();
 }
 
+// Clustering's scaling target: link HR with clustering on the scene as given and with every quad
+// cut 16 x 16 (the same answer from many more patches), same oracle, at 20,000 leaves; the whole
+// solve's time, search included, and its peak memory, measured here in one run.
+std::string clustering_targets(const Scene& scene, const BenchOptions& o) {
+  constexpr int leaves = 20000;
+  std::ostringstream md;
+  md << std::fixed << "\n## Clustering\n\n";
+  if (std::find(o.methods.begin(), o.methods.end(), "hr") == o.methods.end()) return {};
+  if (std::find(o.elements.begin(), o.elements.end(), leaves) == o.elements.end()) {
+    md << "The scene with every quad cut 16 x 16 against the scene as given: not measured (it needs the " << leaves
+       << "-leaf budget)\n";
+    return md.str();
+  }
+  const std::string oracle =
+      std::find(o.oracles.begin(), o.oracles.end(), "tp") != o.oracles.end() ? "tp" : o.oracles.front();
+  SolveOptions options;
+  options.oracle = oracle;
+  options.target_elements = leaves;
+  options.clustering = true;
+  options.seed = o.seed;
+  options.limits = o.limits;
+  auto run = [&](const Scene& s) {
+    MeasuredSolve m = measured_solve(s, RayCaster(s), options);
+    Solution figures_only;  // the rest is not kept while the other scene is solved
+    figures_only.stats = m.solution.stats;
+    m.solution = std::move(figures_only);
+    return m;
+  };
+  const MeasuredSolve whole = run(scene);
+  const Scene cut = cut_quads(scene, 16);
+  const MeasuredSolve parts = run(cut);
+  const double time_ratio = parts.seconds / whole.seconds, memory_ratio = parts.peak_bytes / whole.peak_bytes;
+  const double budget = estimated_bytes(parts.solution.stats.leaves, parts.solution.stats.links);
+  md << "Link HR with clustering, " << oracle << " at " << leaves << " leaves, the whole solve (search included), "
+     << "the scene with every quad cut 16 x 16 (" << cut.patches.size() << " patches) against the scene as given ("
+     << scene.patches.size() << "):\n"
+     << "- " << parts.solution.stats.leaves << " leaves and " << parts.solution.stats.links << " links in "
+     << std::setprecision(1) << parts.seconds << " s and " << parts.peak_bytes / 1048576 << " MiB, against "
+     << whole.solution.stats.leaves << " leaves and " << whole.solution.stats.links << " links in " << whole.seconds
+     << " s and " << whole.peak_bytes / 1048576 << " MiB\n"
+     << "- time " << std::setprecision(2) << time_ratio
+     << "x (target at most 2x): " << (time_ratio <= 2 ? "met" : "not met") << "\n- memory " << memory_ratio
+     << "x (target at most 2x): " << (memory_ratio <= 2 ? "met" : "not met")
+     << "\n- the cut scene's peak within 1 KiB per leaf + 256 B per link (" << std::setprecision(1) << budget / 1048576
+     << " MiB): " << (parts.peak_bytes <= budget ? "met" : "not met") << "\n";
+  return md.str();
+}
+
 // Each face's error and bias, as judged() reads them, by the face's own mean, at the largest
 // budget, per method and oracle: a global RMS hides where the errors sit, at contacts, edges and emitters.
 std::string per_face_table(const std::vector<Row>& rows, const Scene& scene) {
@@ -384,13 +446,11 @@ void run_bench(BenchOptions o) {
         options.target_elements = budget;
         options.seed = o.seed;
         options.limits = o.limits;
-        reset_peak();
-        const double before = status_kib("VmRSS:");
-        const auto start = std::chrono::steady_clock::now();
-        Solution s = solve(scene, caster, options);
+        const MeasuredSolve m = measured_solve(scene, caster, options);
+        const Solution& s = m.solution;
         Row row;
-        row.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        row.peak_bytes = 1024 * (status_kib("VmHWM:") - before);
+        row.wall_seconds = m.seconds;
+        row.peak_bytes = m.peak_bytes;
         row.method = method;
         row.oracle = oracle;
         row.budget = budget;
@@ -456,6 +516,7 @@ void run_bench(BenchOptions o) {
      << " threads.\n";
   if (std::find(o.methods.begin(), o.methods.end(), "hmcr") != o.methods.end())
     md << hmcr_targets(rows, scene, caster, o, threads);
+  md << clustering_targets(scene, o);
   const double bench_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - bench_start).count();
   md << targets(rows, raw, bench_seconds) << accuracy_targets(rows);
   json["bench_seconds"] = bench_seconds;

@@ -52,7 +52,7 @@ void add_limit_options(CLI::App* cmd, Limits& limits) {
   limits.stop = interrupt_token();
   cmd->add_option("--max-memory", limits.max_bytes,
                   "Memory budget of a solve, in bytes or with a unit (8GB, 512MB; 1024-based); a refinement that "
-                  "would pass it stops with an error, and the epsilon search takes it as too fine. 0: none. "
+                  "would pass it stops with an error (hmcr's epsilon search takes it as too fine). 0: none. "
                   "Default: half the physical memory")
       ->transform(CLI::AsSizeValue(false));
   cmd->add_option("--max-elements", limits.max_elements, "No solve makes more elements than this (0: no limit)")

@@ -8,6 +8,20 @@
 
 namespace hrad {
 
+namespace {
+// How far to lower epsilon after a step that gave `leaves`: along the power law through it and
+// the step before, at most a decade (a step far below the target gives a poor fit, and a smaller
+// epsilon makes more links per leaf as well as more leaves).
+struct Step {
+  double eps, leaves;
+};
+double decades_down(double target, const Step& last, const std::optional<Step>& before) {
+  if (!before || before->leaves >= last.leaves) return 1;
+  const double slope = std::log10(last.leaves / before->leaves) / std::log10(before->eps / last.eps);
+  return std::clamp(std::log10(target / last.leaves) / slope, 0.05, 1.0);
+}
+}  // namespace
+
 // Leaves fall as epsilon grows, roughly as a power of it. Start where nothing is refined and
 // come down along the power law fitted to the last two trials, at most a decade a step (a trial
 // far below the target gives a poor fit, and a smaller epsilon makes more links per leaf as well
@@ -20,10 +34,7 @@ Solution search_epsilon(int target_leaves, double start_eps, const TrialSolve& t
   const double target = target_leaves;
   const int leaf_limit = static_cast<int>(1.2 * target);
   double eps = start_eps;
-  struct Trial {
-    double eps, leaves;
-  };
-  std::optional<Trial> above, below, previous;  // leaves above and below the target; the trial before the last
+  std::optional<Step> above, below, previous;  // leaves above and below the target; the trial before the last
   // Only the last trial is kept, so that the search needs the memory of one solve; the best is
   // solved again (deterministically) if it was not the last.
   std::optional<Solution> last;
@@ -56,16 +67,11 @@ Solution search_epsilon(int target_leaves, double start_eps, const TrialSolve& t
                (s ? std::to_string(s->stats.leaves) : "over " + std::to_string(leaf_limit)) + " leaves");
     keep(std::move(s), 0, error);
     if (error <= 0.03) break;
-    const Trial t{eps, leaves};
+    const Step t{eps, leaves};
     (leaves > target ? above : below) = t;
     if (!above) {
-      double decades = 1;
-      if (previous && previous->leaves < leaves) {
-        const double slope = std::log10(leaves / previous->leaves) / std::log10(previous->eps / eps);
-        decades = std::clamp(std::log10(target / leaves) / slope, 0.05, 1.0);
-      }
+      eps /= std::pow(10, decades_down(target, t, previous));
       previous = t;
-      eps /= std::pow(10, decades);
       continue;
     }
     if (!below) {
@@ -100,6 +106,40 @@ Solution search_epsilon(int target_leaves, double start_eps, const TrialSolve& t
   best.stats.searches = searches + 1;
   best.stats.search_seconds = seconds_since(start);
   return best;
+}
+
+// A link refined at epsilon would be refined at any smaller one, so the solution at the last step
+// is one refinement through the steps' epsilons: none of it is thrown away. With the target as
+// the leaf budget no step passes it, and the last one is granted to the links that ask most.
+Solution descend_epsilon(int target_leaves, double start_eps, int passes, Solution s, const RefineFurther& refine,
+                         const Progress& progress) {
+  const auto start = Clock::now();
+  const double target = target_leaves;
+  double eps = start_eps;
+  std::optional<Step> previous;
+  int steps = 0;
+  while (steps < 40) {
+    try {
+      refine(s, eps, 1);
+      if (s.stats.leaves >= 0.97 * target && passes > 1) refine(s, s.stats.eps, passes - 1);
+    } catch (const LimitExceeded& e) {
+      throw LimitExceeded(std::string(e.what()) + " (for " + std::to_string(target_leaves) +
+                          " leaves; within the limits, eps " + std::to_string(previous ? previous->eps : eps) +
+                          " gave " +
+                          (previous ? std::to_string(static_cast<int>(previous->leaves)) + " leaves" : "none") + ")");
+    }
+    ++steps;
+    const Step step{eps, static_cast<double>(s.stats.leaves)};
+    if (progress)
+      progress("search " + std::to_string(steps) + ": eps " + std::to_string(s.stats.eps) + " gives " +
+               std::to_string(s.stats.leaves) + " leaves");
+    if (step.leaves >= 0.97 * target) break;
+    eps /= std::pow(10, decades_down(target, step, previous));
+    previous = step;
+  }
+  s.stats.searches = steps;
+  s.stats.search_seconds = seconds_since(start);
+  return s;
 }
 
 }  // namespace hrad

@@ -28,8 +28,8 @@ class StopToken {
   const std::atomic<bool>* flag_ = nullptr;
 };
 
-// A refinement that would pass the memory budget or the element limit. The epsilon search takes
-// it for "too fine" and tries a coarser epsilon; a solve at a given epsilon fails with it.
+// A refinement that would pass the memory budget or the element limit. hmcr's epsilon search
+// takes it for "too fine" and tries a coarser epsilon; a solve fails with it.
 struct LimitExceeded : std::runtime_error {
   using std::runtime_error::runtime_error;
 };

@@ -1,5 +1,6 @@
 #include "solver/solver.h"
 
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -8,6 +9,7 @@
 #include "solver/hr/link_hr.h"
 #include "solver/information.h"
 #include "solver/oracle.h"
+#include "solver/parallel.h"
 #include "solver/ray_caster.h"
 
 namespace hrad {
@@ -34,24 +36,46 @@ Solution solve(const Scene& scene, const RayCaster& caster, const SolveOptions& 
   }
   const bool baseline = options.oracle == "uniform" || options.oracle == "none";
   if (!baseline) make_oracle(options.oracle);  // validates the name
-  const TrialSolve trial = [&](double eps, int max_leaves, int leaf_limit, const PassObserver& observer) {
+  auto hmcr_trial = [&](double eps, int max_leaves, int leaf_limit, const PassObserver& observer) {
     SolveOptions o = options;
     if (max_leaves > 0) o.max_leaves = max_leaves;
-    return hmcr ? solve_hmcr(scene, caster, o, eps, progress, observer, leaf_limit)
-                : solve_link_hr(scene, caster, o, eps, leaf_limit > 0 ? Progress{} : progress, observer, leaf_limit);
+    return solve_hmcr(scene, caster, o, eps, progress, observer, leaf_limit);
   };
 
+  const auto nothing_asked = [&] {
+    return std::runtime_error("oracle " + options.oracle + " asks for no refinement anywhere in this scene");
+  };
   Solution s;
-  if (options.target_elements > 0 && !baseline) {
-    const double start =
-        hmcr ? largest_sampled_oracle(scene, caster, options) : largest_initial_oracle(scene, caster, options);
-    if (!(start > 0))
-      throw std::runtime_error("oracle " + options.oracle + " asks for no refinement anywhere in this scene");
-    s = search_epsilon(options.target_elements, start, trial, progress, on_pass);
+  if (options.target_elements > 0 && !baseline && hmcr) {
+    const double start = largest_sampled_oracle(scene, caster, options);
+    if (!(start > 0)) throw nothing_asked();
+    s = search_epsilon(options.target_elements, start, hmcr_trial, progress, on_pass);
+  } else if (options.target_elements > 0 && !baseline) {
+    SolveOptions o = options;
+    o.max_leaves = options.target_elements;
+    const RefineFurther refine = [&](Solution& s, double eps, int passes) {
+      o.max_passes = passes;
+      refine_link_hr(scene, caster, o, eps, s, progress, on_pass);
+    };
+    // At an infinite epsilon only what must be split is (clusters too close for a link), and
+    // every link's oracle is evaluated with B = E: the largest is where the search starts.
+    const auto search_start = Clock::now();
+    s = start_link_hr(scene, caster, o);
+    refine(s, std::numeric_limits<double>::infinity(), 1);
+    const double start = largest_oracle(s);
+    if (!(start > 0)) throw nothing_asked();
+    s = descend_epsilon(options.target_elements, start, options.max_passes, std::move(s), refine, progress);
+    s.stats.searches += 1;
+    s.stats.search_seconds = seconds_since(search_start);
   } else {
     if (!baseline && !(options.eps > 0))
       throw std::invalid_argument("give --eps > 0 or --target-elements for oracle " + options.oracle);
-    s = *trial(options.eps, 0, 0, on_pass);
+    if (hmcr) {
+      s = *hmcr_trial(options.eps, 0, 0, on_pass);
+    } else {
+      s = start_link_hr(scene, caster, options);
+      refine_link_hr(scene, caster, options, options.eps, s, progress, on_pass);
+    }
   }
   if (!hmcr) correct_rows_and_solve(scene, caster, s, options, progress);
   SolveStats& st = s.stats;
@@ -94,7 +118,9 @@ std::string describe(const SolveStats& s) {
     if (s.rows_corrected) o << " (row corrections " << s.correction_seconds << " s)";
     o << "\n";
   }
-  if (s.searches > 0) o << "epsilon search  " << s.searches << " solves, " << s.search_seconds << " s\n";
+  if (s.searches > 0)
+    o << "epsilon search  " << s.searches << (s.method == "hmcr" ? " trials, " : " steps, ") << s.search_seconds
+      << " s\n";
   o << "emitted power   " << s.emitted.r << " " << s.emitted.g << " " << s.emitted.b << " W\n"
     << "absorbed power  " << s.absorbed.r << " " << s.absorbed.g << " " << s.absorbed.b << " W\n"
     << "escaped power   " << s.escaped.r << " " << s.escaped.g << " " << s.escaped.b << " W\n";

@@ -14,6 +14,7 @@ add_executable(hrad_tests
   cli_test.cpp
   display_test.cpp
   solver_test.cpp
+  epsilon_search_test.cpp
   hard_cases_test.cpp
   row_corrections_test.cpp
   cluster_test.cpp

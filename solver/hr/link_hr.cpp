@@ -63,71 +63,77 @@ void solve_links(const Scene& scene, const RayCaster& caster, Solution& s, const
   compute_fields(scene, s, st.eps, leaf_light);
 }
 
-void complete_stats(const RayCaster& caster, Solution& s, std::uint64_t rays_before) {
+void complete_stats(Solution& s, std::uint64_t rays) {
   SolveStats& st = s.stats;
   st.leaves = count_leaves(s.hierarchy);
   st.elements = static_cast<int>(s.hierarchy.elements.size());
   st.clusters = static_cast<int>(s.clusters.clusters.size());
   st.cluster_links = static_cast<int>(s.cluster_links.size());
   st.links = static_cast<int>(s.links.size()) + st.cluster_links;
-  st.rays = caster.rays_cast() - rays_before;
+  st.rays = rays;
 }
 
 }  // namespace
 
-std::optional<Solution> solve_link_hr(const Scene& scene, const RayCaster& caster, const SolveOptions& options,
-                                      double eps, const Progress& progress, const PassObserver& on_pass,
-                                      int leaf_limit) {
+Solution start_link_hr(const Scene& scene, const RayCaster& caster, const SolveOptions& options) {
   const auto rays_before = caster.rays_cast();
   Refiner refiner(scene, caster, options);
   Solution s;
   s.hierarchy = make_hierarchy(scene);
-  SolveStats& st = s.stats;
-  st.oracle = options.oracle;
-  st.eps = eps;
-  st.leaf_budget = options.max_leaves;
-
-  const bool clustering = options.clustering && options.oracle != "uniform";
+  s.stats.oracle = options.oracle;
   if (options.oracle == "uniform") {
     s.links = refiner.uniform_links(s.hierarchy, options.target_elements > 0 ? options.target_elements : 1000);
-  } else if (clustering) {
+  } else if (options.clustering) {
     s.clusters = build_cluster_tree(scene);
     if (!s.clusters.clusters.empty())
       s.cluster_links = {refiner.make_cluster_link(s.hierarchy, s.clusters, s.clusters.root(), s.clusters.root())};
   } else {
     s.links = refiner.initial_links(s.hierarchy);
   }
+  complete_stats(s, caster.rays_cast() - rays_before);
+  return s;
+}
+
+void refine_link_hr(const Scene& scene, const RayCaster& caster, const SolveOptions& options, double eps, Solution& s,
+                    const Progress& progress, const PassObserver& on_pass) {
+  const auto rays_before = caster.rays_cast();
+  SolveStats& st = s.stats;
+  const std::uint64_t rays_until_now = st.rays;
+  const auto rays = [&] { return rays_until_now + (caster.rays_cast() - rays_before); };
+  Refiner refiner(scene, caster, options);
+  st.leaf_budget = options.max_leaves;
+  // A refined solution is solved already: it needs no solve unless something is refined.
+  const bool solved = st.passes > 0;
+  const bool clustering = !s.clusters.clusters.empty();
   for (int pass = 1; pass <= options.max_passes; ++pass) {
     const auto t = Clock::now();
     int refined = 0;
+    // Under a leaf budget the element links go first as well: the budget may raise eps, and the
+    // links with a cluster end are then refined to the raised one.
+    if (refiner.oracle() && options.max_leaves > 0) refined += refiner.refine(s.hierarchy, s.links, eps);
     if (clustering && (pass == 1 || refiner.oracle())) {
       pull_cluster_radiosity(s.clusters, s.hierarchy);
-      const int split = refiner.refine_clusters(s.hierarchy, s.clusters, s.cluster_links, s.links, eps, leaf_limit);
-      if (split < 0) return std::nullopt;
-      refined += split;
+      refined += refiner.refine_clusters(s.hierarchy, s.clusters, s.cluster_links, s.links, eps);
     }
-    if (refiner.oracle()) {
-      const int split = refiner.refine(s.hierarchy, s.links, eps, leaf_limit);
-      if (split < 0) return std::nullopt;
-      refined += split;
-    }
-    if (pass > 1 && refined == 0) break;
+    if (refiner.oracle()) refined += refiner.refine(s.hierarchy, s.links, eps);
+    if (refined == 0 && (pass > 1 || solved)) break;
     refiner.complete_transport(s.hierarchy, s.links);
     refiner.complete_cluster_transport(s.hierarchy, s.clusters, s.cluster_links);
     st.refine_seconds += seconds_since(t);
-    st.passes = pass;
+    ++st.passes;
+    st.eps = eps;
     if (progress)
-      progress("pass " + std::to_string(pass) + ": " + std::to_string(count_leaves(s.hierarchy)) + " leaves, " +
+      progress("pass " + std::to_string(st.passes) + ": " + std::to_string(count_leaves(s.hierarchy)) + " leaves, " +
                std::to_string(s.links.size()) + " links; solving");
     solve_links(scene, caster, s, options, Correction::none);
     if (on_pass) {
-      complete_stats(caster, s, rays_before);
+      complete_stats(s, rays());
       on_pass(s);
     }
     if (!refiner.oracle()) break;
   }
-  complete_stats(caster, s, rays_before);
-  return s;
+  st.eps = eps;
+  complete_stats(s, rays());
 }
 
 void correct_rows_and_solve(const Scene& scene, const RayCaster& caster, Solution& s, const SolveOptions& options,
@@ -149,29 +155,10 @@ std::uint64_t count_initial_links(const Scene& scene, const StopToken& stop) {
   return std::accumulate(per_receiver.begin(), per_receiver.end(), std::uint64_t{0});
 }
 
-double largest_initial_oracle(const Scene& scene, const RayCaster& caster, const SolveOptions& options) {
-  Refiner refiner(scene, caster, options);
-  Hierarchy h = make_hierarchy(scene);
-  std::vector<Link> links;
-  std::vector<ClusterLink> cluster_links;
-  ClusterTree clusters;
-  if (options.clustering) {
-    // The links that the root's link with itself is split into before any oracle is asked.
-    clusters = build_cluster_tree(scene);
-    pull_cluster_radiosity(clusters, h);
-    if (!clusters.clusters.empty())
-      cluster_links = {refiner.make_cluster_link(h, clusters, clusters.root(), clusters.root())};
-    refiner.refine_clusters(h, clusters, cluster_links, links, std::numeric_limits<double>::infinity());
-  } else {
-    links = refiner.initial_links(h);
-  }
+double largest_oracle(const Solution& s) {
   double largest = 0;
-  for (const Link& l : links)
-    largest = std::max(
-        largest, l.oracle_factor * max_channel(refiner.reflectance(h, l.receiver) * h.elements[l.source].radiosity));
-  for (const auto& [l, receiving, sending] : cluster_links)
-    largest = std::max(largest, l.oracle_factor * max_channel(refiner.reflectance(h, clusters, l.receiver) *
-                                                              node_radiosity(clusters, h, l.source)));
+  for (const Link& l : s.links) largest = std::max(largest, l.oracle);
+  for (const ClusterLink& l : s.cluster_links) largest = std::max(largest, l.link.oracle);
   return largest;
 }
 

@@ -13,20 +13,27 @@ namespace hrad {
 
 class RayCaster;
 
-// One run at epsilon. With leaf_limit > 0, gives up (nullopt) as soon as the leaves exceed it.
-std::optional<Solution> solve_link_hr(const Scene& scene, const RayCaster& caster, const SolveOptions& options,
-                                      double eps, const Progress& progress, const PassObserver& on_pass,
-                                      int leaf_limit);
+// The patches' hierarchy and the initial links: a link between every pair of patches that can
+// interact, the root cluster's link with itself (options.clustering), or the uniform baseline's.
+Solution start_link_hr(const Scene& scene, const RayCaster& caster, const SolveOptions& options);
+
+// Refine / solve rounds at eps (at most options.max_passes) until no link asks for more. From a
+// start, the first round's oracles see B = E; from a refined solution, its last solve, so that
+// a solution can be refined further at a smaller epsilon (the epsilon search, epsilon_search.h).
+// Costs and rays add up in s.stats.
+void refine_link_hr(const Scene& scene, const RayCaster& caster, const SolveOptions& options, double eps, Solution& s,
+                    const Progress& progress, const PassObserver& on_pass);
 
 // Corrects each leaf's row and column (rows.h) and solves again, if options.correct_rows.
 void correct_rows_and_solve(const Scene& scene, const RayCaster& caster, Solution& solution,
                             const SolveOptions& options, const Progress& progress);
 
-// The largest oracle value on the initial links: where the epsilon search starts.
 // Link HR's initial links: the pairs of patches that face each other. It grows with the square
 // of the input, so a furnished scene is refused before memory runs out.
 std::uint64_t count_initial_links(const Scene& scene, const StopToken& stop = {});
 
-double largest_initial_oracle(const Scene& scene, const RayCaster& caster, const SolveOptions& options);
+// The largest oracle value on a solution's links when they were last refined: refined at an
+// infinite epsilon from the start, where the epsilon search starts.
+double largest_oracle(const Solution& s);
 
 }  // namespace hrad

@@ -101,7 +101,9 @@ ClusterLink Refiner::make_cluster_link(const Hierarchy& h, const ClusterTree& t,
   Link& link = made.link;
   link.receiver = receiver;
   link.source = source;
-  if (receiver == source || !oracle_) return made;
+  // Ends too close for a link are split before any oracle is asked: their lines would be wasted
+  // (most of the links that the root's link with itself is split into, in a furnished scene).
+  if (!oracle_ || !well_separated(t, h, receiver, source)) return made;
   // Every oracle needs lines here, as no closed form stands for a cluster: its own sampling, or
   // the transport lines where it casts none.
   const OracleSampling asked = oracle_->sampling();
@@ -142,7 +144,7 @@ void Refiner::complete_cluster_transport(const Hierarchy& h, const ClusterTree& 
 }
 
 int Refiner::refine_clusters(Hierarchy& h, const ClusterTree& t, std::vector<ClusterLink>& cluster_links,
-                             std::vector<Link>& links, double eps, int leaf_limit) const {
+                             std::vector<Link>& links, double eps) const {
   int refined = 0, leaves = count_leaves(h);
   std::vector<int> active(cluster_links.size());
   std::iota(active.begin(), active.end(), 0);
@@ -180,7 +182,6 @@ int Refiner::refine_clusters(Hierarchy& h, const ClusterTree& t, std::vector<Clu
         if (h.elements[end].is_leaf()) {
           if (options_.max_leaves > 0 && leaves + 3 > options_.max_leaves) continue;
           leaves += 3;
-          if (leaf_limit > 0 && leaves > leaf_limit) return -1;
         }
         const int first = split(h, end);
         for (int c = first; c < first + 4; ++c) children.push_back(c);
@@ -221,14 +222,16 @@ int Refiner::refine_clusters(Hierarchy& h, const ClusterTree& t, std::vector<Clu
   return refined;
 }
 
-int Refiner::refine(Hierarchy& h, std::vector<Link>& links, double eps, int leaf_limit) const {
+int Refiner::refine(Hierarchy& h, std::vector<Link>& links, double& eps) const {
   int refined = 0, leaves = count_leaves(h);
   // The radiosities do not change within a pass, so a link that does not ask now never will
-  // (nor will one the budget refused, as the budget only fills): only new links are looked at again.
+  // (nor will one the budget refused, as the budget only fills): only new links are looked at
+  // again, and those a budget deferred.
   std::vector<int> active(links.size());
   std::iota(active.begin(), active.end(), 0);
   constexpr int replaced = -1;  // receiver of a link whose children replace it
   std::size_t replaced_count = 0;
+  const bool budget = options_.max_leaves > 0;
   while (!active.empty()) {
     std::vector<int> split_of(active.size());
     parallel_for_index(active.size(), [&](size_t a) {
@@ -239,18 +242,32 @@ int Refiner::refine(Hierarchy& h, std::vector<Link>& links, double eps, int leaf
     std::vector<int> asking;
     for (size_t a = 0; a < active.size(); ++a)
       if (split_of[a] >= 0) asking.push_back(static_cast<int>(a));
-    if (options_.max_leaves > 0)
+    if (budget)
       std::stable_sort(asking.begin(), asking.end(),
                        [&](int a, int b) { return links[active[a]].oracle > links[active[b]].oracle; });
+    // A budget's round grants, in order, at most half of the leaves left, and defers what comes
+    // after, so that the children of what it grants compete with what it defers: what asks most
+    // is granted first, children included.
+    const int round_leaves = budget ? std::max(3, (options_.max_leaves - leaves) / 2) : 0;
+    int leaves_granted = 0;
     // Split serially, in link order or by the budget's order, so that ids do not depend on threads.
-    std::vector<int> granted;
+    std::vector<int> granted, deferred;
     for (int a : asking) {
       const int e = split_of[a];
-      if (h.elements[e].is_leaf()) {
-        if (options_.max_leaves > 0 && leaves + 3 > options_.max_leaves) continue;
+      if (links[active[a]].oracle < eps) break;  // raised by a refusal below; the rest are sorted
+      const bool needs_leaves = h.elements[e].is_leaf();
+      if (budget && needs_leaves && leaves + 3 > options_.max_leaves) {
+        eps = links[active[a]].oracle;
+        continue;
+      }
+      if (budget && (leaves_granted + (needs_leaves ? 3 : 0) > round_leaves || !deferred.empty())) {
+        deferred.push_back(active[a]);
+        continue;
+      }
+      if (needs_leaves) {
         split(h, e);
         leaves += 3;
-        if (leaf_limit > 0 && leaves > leaf_limit) return -1;
+        leaves_granted += 3;
       }
       granted.push_back(a);
     }
@@ -283,6 +300,7 @@ int Refiner::refine(Hierarchy& h, std::vector<Link>& links, double eps, int leaf
     });
     active.resize(first.back() - first.front());
     std::iota(active.begin(), active.end(), static_cast<int>(first.front()));
+    active.insert(active.end(), deferred.begin(), deferred.end());
   }
   std::erase_if(links, [](const Link& l) { return l.receiver == replaced; });
   return refined;

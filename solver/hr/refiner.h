@@ -34,7 +34,8 @@ class Refiner {
   std::vector<Link> initial_links(const Hierarchy& h) const;
 
   // A link with a cluster end (its ends are nodes, cluster.h) and its oracle factor, from lines
-  // between the two; the root's link with itself is not sampled, as it is always split.
+  // between the two; not sampled where its ends are not well separated (the root's link with
+  // itself too), as it is split at once.
   ClusterLink make_cluster_link(const Hierarchy& h, const ClusterTree& t, int receiver, int source) const;
   // Form factors, information and patch shares of the links with a cluster end, from
   // cluster_samples lines.
@@ -43,14 +44,15 @@ class Refiner {
   // Refines the links with a cluster end: those not well separated always, by splitting their
   // (larger) cluster; the others where the oracle asks, by splitting the larger end, element or
   // cluster. Links between two elements that result join `links`, for refine(). Returns the
-  // links refined, or -1 as refine() does.
+  // links refined.
   int refine_clusters(Hierarchy& h, const ClusterTree& t, std::vector<ClusterLink>& cluster_links,
-                      std::vector<Link>& links, double eps, int leaf_limit = 0) const;
+                      std::vector<Link>& links, double eps) const;
 
-  // Refines with the current radiosities until no link asks for more; returns the links refined,
-  // or -1 as soon as the leaves exceed leaf_limit (> 0), leaving h and links mid-refinement.
-  // With a leaf budget (max_leaves > 0) the links that ask most are granted first.
-  int refine(Hierarchy& h, std::vector<Link>& links, double eps, int leaf_limit = 0) const;
+  // Refines with the current radiosities until no link asks for more; returns the links refined.
+  // With a leaf budget (max_leaves > 0) the links that ask most are granted first, and the
+  // first split it refuses raises eps to that link's oracle value: what is refined is then what
+  // a larger epsilon asks for, not every split below it that needs no new leaf.
+  int refine(Hierarchy& h, std::vector<Link>& links, double& eps) const;
 
   // The uniform baseline: every patch split regularly to the element area that brings the leaf
   // count closest to `leaves` (a patch's count moves in steps of 4), every leaf gathering from
