@@ -23,11 +23,9 @@ double decades_down(double target, const Step& last, const std::optional<Step>& 
 }  // namespace
 
 // Leaves fall as epsilon grows, roughly as a power of it. Start where nothing is refined and
-// come down along the power law fitted to the last two trials, at most a decade a step (a trial
-// far below the target gives a poor fit, and a smaller epsilon makes more links per leaf as well
-// as more leaves); then interpolate log(leaves) against log(epsilon) in the bracket. A trial
-// gives up once its leaves pass 1.2 x the target, so that overshooting costs little more than
-// the target does.
+// come down along the power law fitted to the last two trials (decades_down); then interpolate
+// log(leaves) against log(epsilon) in the bracket. A trial gives up once its leaves pass 1.2 x
+// the target, so that overshooting costs little more than the target does.
 Solution search_epsilon(int target_leaves, double start_eps, const TrialSolve& trial, const Progress& progress,
                         const PassObserver& on_pass) {
   const auto start = Clock::now();
@@ -119,9 +117,11 @@ Solution descend_epsilon(int target_leaves, double start_eps, int passes, Soluti
   std::optional<Step> previous;
   int steps = 0;
   while (steps < 40) {
+    bool reached = false;
     try {
       refine(s, eps, 1);
-      if (s.stats.leaves >= 0.97 * target && passes > 1) refine(s, s.stats.eps, passes - 1);
+      reached = s.stats.leaves >= 0.97 * target;
+      if (reached && passes > 1) refine(s, s.stats.eps, passes - 1);
     } catch (const LimitExceeded& e) {
       throw LimitExceeded(std::string(e.what()) + " (for " + std::to_string(target_leaves) +
                           " leaves; within the limits, eps " + std::to_string(previous ? previous->eps : eps) +
@@ -133,7 +133,7 @@ Solution descend_epsilon(int target_leaves, double start_eps, int passes, Soluti
     if (progress)
       progress("search " + std::to_string(steps) + ": eps " + std::to_string(s.stats.eps) + " gives " +
                std::to_string(s.stats.leaves) + " leaves");
-    if (step.leaves >= 0.97 * target) break;
+    if (reached) break;
     eps /= std::pow(10, decades_down(target, step, previous));
     previous = step;
   }

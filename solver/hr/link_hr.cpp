@@ -109,13 +109,16 @@ void refine_link_hr(const Scene& scene, const RayCaster& caster, const SolveOpti
     const auto t = Clock::now();
     int refined = 0;
     // Under a leaf budget the element links go first as well: the budget may raise eps, and the
-    // links with a cluster end are then refined to the raised one.
-    if (refiner.oracle() && options.max_leaves > 0) refined += refiner.refine(s.hierarchy, s.links, eps);
-    if (clustering && (pass == 1 || refiner.oracle())) {
+    // links with a cluster end are then refined to the raised one. The element links that their
+    // refinement makes are refined after it.
+    const bool elements_first = refiner.oracle() && options.max_leaves > 0;
+    if (elements_first) refined += refiner.refine(s.hierarchy, s.links, eps);
+    const bool refine_clusters = clustering && (pass == 1 || refiner.oracle());
+    if (refine_clusters) {
       pull_cluster_radiosity(s.clusters, s.hierarchy);
       refined += refiner.refine_clusters(s.hierarchy, s.clusters, s.cluster_links, s.links, eps);
     }
-    if (refiner.oracle()) refined += refiner.refine(s.hierarchy, s.links, eps);
+    if (refiner.oracle() && (!elements_first || refine_clusters)) refined += refiner.refine(s.hierarchy, s.links, eps);
     if (refined == 0 && (pass > 1 || solved)) break;
     refiner.complete_transport(s.hierarchy, s.links);
     refiner.complete_cluster_transport(s.hierarchy, s.clusters, s.cluster_links);

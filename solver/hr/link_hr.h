@@ -5,7 +5,6 @@
 // refined, are left to the end.
 
 #include <cstdint>
-#include <optional>
 
 #include "solver/solution.h"
 

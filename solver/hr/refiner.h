@@ -49,9 +49,9 @@ class Refiner {
                       std::vector<Link>& links, double eps) const;
 
   // Refines with the current radiosities until no link asks for more; returns the links refined.
-  // With a leaf budget (max_leaves > 0) the links that ask most are granted first, and the
-  // first split it refuses raises eps to that link's oracle value: what is refined is then what
-  // a larger epsilon asks for, not every split below it that needs no new leaf.
+  // With a leaf budget (max_leaves > 0) the links that ask most are granted first, and each
+  // split it refuses raises eps to that link's oracle value: what is refined is then what the
+  // raised epsilon asks for, not every split below it that needs no new leaf.
   int refine(Hierarchy& h, std::vector<Link>& links, double& eps) const;
 
   // The uniform baseline: every patch split regularly to the element area that brings the leaf
