@@ -51,10 +51,10 @@ void OracleEvaluation(benchmark::State& state, const char* name) {
     for (auto [i, j] : pairs) {
       LinkSamples samples;
       if (sampling.points > 0)
-        samples = sample_link(scene.patches[i], i, scene.patches[j], j, sampling.points, sampling.lines_per_point, seed,
-                              caster);
-      benchmark::DoNotOptimize(
-          oracle->geometric_factor(element_oracle_input(scene.patches[i], scene.patches[j], scene.total_area, samples)));
+        samples = sample_link_looking_again(scene.patches[i], i, scene.patches[j], j, sampling.points,
+                                            sampling.lines_per_point, seed, caster);
+      benchmark::DoNotOptimize(oracle->geometric_factor(
+          element_oracle_input(scene.patches[i], scene.patches[j], scene.total_area, samples)));
     }
   }
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(pairs.size()));

@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <numeric>
+#include <optional>
 
 #include "solver/form_factor.h"
 #include "solver/random.h"
@@ -114,6 +116,22 @@ class NodeSampler {
   int element_ = -1, first_ = 0, count_ = 0;
 };
 
+// A point of the node that light can travel to or from x along a line (both cosines positive):
+// only such a line says whether something blocks what x exchanges with the node. A line to a
+// point behind x's plane runs into whatever x lies on: from the tall block's top, lines to the
+// 60% of a wall below the top's plane all ran into the block, and in the closed Cornell box as
+// a furnace through clusters the top gathered 7% too little. (u, v) first, then up to 16 draws
+// of rng; none where the node hardly faces x.
+std::optional<NodePoint> facing_point(const NodeSampler& on, const Vec3& x, const Vec3& normal,
+                                      std::pair<double, double> uv, RandomStream& rng) {
+  constexpr int tries = 16;
+  for (int k = 0; k < tries; ++k) {
+    const NodePoint y = k == 0 ? on.at(uv.first, uv.second) : on.at(rng.next(), rng.next());
+    if (point_kernel(x, normal, y.x, y.normal) > 0) return y;
+  }
+  return std::nullopt;
+}
+
 // Each patch of a cluster's share of what it exchanges with the other end: its area times its
 // inner integral to an element end, F(c_p, E) at its centroid, or for a cluster end its area
 // times cos / d^2 toward the cluster's centre; times the visible fraction of `lines` lines from
@@ -146,19 +164,21 @@ std::vector<PatchShare> orientation_shares(const ClusterTree& t, const Hierarchy
     RandomStream rng(stream_key(seed, static_cast<std::uint64_t>(patch), node_key(other), 5));
     const auto from = latin_hypercube(lines, rng), to = latin_hypercube(lines, rng);
     for (int l = 0; l < lines; ++l) {
-      const NodePoint y = on_other.at(to[l].first, to[l].second);
-      segments.push_back({sample_point(p.shape, from[l].first, from[l].second), y.x, patch, y.patch});
-      of_share.push_back(k);
+      const Vec3 x = sample_point(p.shape, from[l].first, from[l].second);
+      if (const auto y = facing_point(on_other, x, p.normal, to[l], rng)) {
+        segments.push_back({x, y->x, patch, y->patch});
+        of_share.push_back(k);
+      }
     }
   }
   std::vector<std::uint8_t> blocked(segments.size());
   caster.occluded(segments, blocked);
   rays += static_cast<int>(segments.size());
-  std::vector<int> visible(c.count, 0);
-  for (size_t k = 0; k < segments.size(); ++k) visible[of_share[k]] += !blocked[k];
+  std::vector<int> visible(c.count, 0), cast(c.count, 0);
+  for (size_t k = 0; k < segments.size(); ++k) visible[of_share[k]] += !blocked[k], ++cast[of_share[k]];
   double total = 0;
   for (int k = 0; k < c.count; ++k) {
-    shares[k].share = static_cast<float>(shares[k].share * visible[k] / std::max(lines, 1));
+    if (cast[k] > 0) shares[k].share = static_cast<float>(shares[k].share * visible[k] / cast[k]);
     total += shares[k].share;
   }
   for (PatchShare& s : shares)
@@ -307,15 +327,21 @@ ClusterTransport cluster_transport(const ClusterTree& t, const Hierarchy& h, int
     result.visibility = unoccluded > 0 ? visible / unoccluded : 1;
     result.form_factor = points > 0 ? node_area(t, h, source) * visible / points : 0;
   } else {
-    // Points on the cluster end, the element's polygon integrated exactly from each.
+    // Points on the cluster end, the element's polygon integrated exactly from each, less what
+    // lines from them find blocked (BlockedLines: directions uniform in the solid angle the
+    // element subtends, each blocked one its share of the inner integral). Unbiased, and exact
+    // where nothing blocks. A visible fraction of one line per point to a point uniform on the
+    // element instead weighs the element's far parts as its near ones, and counted lines that
+    // no light could take (Clusters.ABlocksLinkToAWallCountsOnlyLinesThatLightCouldTake).
     const bool element_receives = !is_cluster(receiver);
     const int cluster = element_receives ? source : receiver, element = element_receives ? receiver : source;
     const Surface& e = h.elements[element].surface;
     RandomStream rng(stream_key(seed, static_cast<std::uint64_t>(cluster_index(cluster)), element, 3));
     const NodeSampler on_cluster(t, h, cluster), on_element(t, h, element);
     const auto cluster_uv = latin_hypercube(points, rng), element_uv = latin_hypercube(points, rng);
-    std::vector<Segment> segments;
-    std::vector<double> inner;
+    std::map<int, std::vector<Vec3>> by_patch;  // the points that face the element, by patch
+    std::vector<Segment> segments;              // one per point, for the kernel samples of the information measures
+    double unoccluded = 0;
     for (int p = 0; p < points; ++p) {
       const NodePoint x = on_cluster.at(cluster_uv[p].first, cluster_uv[p].second);
       // One-sided: a point behind the element's plane exchanges nothing with it (point_to_polygon
@@ -323,25 +349,30 @@ ClusterTransport cluster_transport(const ClusterTree& t, const Hierarchy& h, int
       if (dot(x.x - e.centroid, e.normal) <= 0) continue;
       const double f = point_to_polygon(x.x, x.normal, e);
       if (!(f > 0)) continue;
-      const NodePoint y = on_element.at(element_uv[p].first, element_uv[p].second);
-      segments.push_back({x.x, y.x, x.patch, y.patch});
-      inner.push_back(f);
-      result.kernel.push_back(point_kernel(x.x, x.normal, y.x, y.normal));
-    }
-    std::vector<std::uint8_t> blocked(segments.size());
-    caster.occluded(segments, blocked);
-    result.rays = static_cast<int>(segments.size());
-    double all = 0, visible = 0;
-    for (size_t k = 0; k < segments.size(); ++k) {
-      all += inner[k];
-      if (blocked[k]) {
-        result.kernel[k] = 0;
-        continue;
+      unoccluded += f;
+      by_patch[x.patch].push_back(x.x);
+      if (const auto y = facing_point(on_element, x.x, x.normal, element_uv[p], rng)) {
+        segments.push_back({x.x, y->x, x.patch, y->patch});
+        result.kernel.push_back(point_kernel(x.x, x.normal, y->x, y->normal));
       }
-      visible += inner[k];
     }
+    BlockedLines lines;
+    int group = 0;
+    for (const auto& [patch, x] : by_patch)
+      lines.add(h.elements[patch].surface, patch, x, e, element, stream_key(seed, node_key(cluster), 7), group++);
+    std::vector<double> blocked_per_point(by_patch.size(), 0);
+    result.rays = static_cast<int>(lines.cast(caster, blocked_per_point));
+    double blocked = 0;
+    group = 0;
+    for (const auto& [patch, x] : by_patch) blocked += blocked_per_point[group++] * static_cast<double>(x.size());
+    const double visible = std::clamp(unoccluded - blocked, 0.0, unoccluded);
+    result.visibility = unoccluded > 0 ? visible / unoccluded : 1;
+    std::vector<std::uint8_t> hidden(segments.size());
+    caster.occluded(segments, hidden);
+    result.rays += static_cast<int>(segments.size());
+    for (size_t k = 0; k < segments.size(); ++k)
+      if (hidden[k]) result.kernel[k] = 0;
     result.kernel.resize(points, 0);  // the points that see none of the element count as 0
-    result.visibility = all > 0 ? visible / all : 1;
     const double from_cluster = points > 0 ? visible / points : 0;  // F(cluster, element)
     result.form_factor = element_receives ? from_cluster * node_area(t, h, cluster) / e.area : from_cluster;
   }
@@ -387,14 +418,53 @@ struct LeafWeighing {
   std::uint64_t seed;
   int max_patches;
 
+  // What a leaf's lines found: its inner integral to the polygons they went to, what its lines
+  // stand for, blocked and in all, and its visible fraction (no lines: -1).
+  struct Seen {
+    double unoccluded = 0, blocked = 0, lines = 0, fraction = -1;
+  };
+
+  // Scales each patch's leaves that lines saw to the patch's visible fraction from all their
+  // lines together (weighed by the leaves' areas): a leaf's 4 lines give its visible fraction
+  // as a ratio, which few lines bias up where most is hidden (a block's face behind the tall
+  // block sent the back wall 40% more than its share, and its top too little). The leaves keep
+  // their own ratios' shape; leaves without lines take their patch's fraction.
+  void keep_patch_totals(const std::vector<int>& leaves, std::vector<double>& weight,
+                         const std::vector<Seen>& seen) const {
+    struct Totals {
+      double unoccluded = 0, blocked = 0, lines = 0, shaped = 0;
+    };
+    std::map<int, Totals> by_patch;
+    for (size_t i = 0; i < leaves.size(); ++i) {
+      if (seen[i].fraction < 0) continue;
+      const double a = h.elements[leaves[i]].surface.area;
+      Totals& p = by_patch[h.elements[leaves[i]].surface.patch];
+      p.unoccluded += a * seen[i].unoccluded;
+      p.blocked += a * seen[i].blocked;
+      p.lines += a * seen[i].lines;
+      p.shaped += a * seen[i].unoccluded * seen[i].fraction;
+    }
+    for (size_t i = 0; i < leaves.size(); ++i) {
+      const auto p = by_patch.find(h.elements[leaves[i]].surface.patch);
+      if (p == by_patch.end() || !(p->second.unoccluded > 0 && p->second.lines > 0)) continue;
+      const double visible = p->second.unoccluded * (1 - p->second.blocked / p->second.lines);
+      if (seen[i].fraction < 0)
+        weight[i] *= visible / p->second.unoccluded;
+      else if (p->second.shaped > 0)
+        weight[i] *= seen[i].fraction * visible / p->second.shaped;
+      else
+        weight[i] *= visible / p->second.unoccluded;
+    }
+  }
+
   void operator()(const Link& l, bool receiving, const std::vector<PatchShare>& shares,
                   std::vector<std::pair<int, float>>& out, int& rays) const {
     const int end = receiving ? l.receiver : l.source, other = receiving ? l.source : l.receiver;
-    std::vector<const Surface*> polygons;
+    std::vector<int> polygons;  // elements
     if (!is_cluster(other)) {
-      polygons.push_back(&h.elements[other].surface);
+      polygons.push_back(other);
     } else if (const Cluster& c = t.clusters[cluster_index(other)]; c.count <= max_patches) {
-      for (int i = c.first; i < c.first + c.count; ++i) polygons.push_back(&h.elements[t.order[i]].surface);
+      polygons.assign(t.order.begin() + c.first, t.order.begin() + c.first + c.count);
     }
     // Units that keep their part: the end as a whole where the leaves can be weighed by the
     // other end's polygons; else each patch of a cluster end with its share, by area within.
@@ -407,35 +477,62 @@ struct LeafWeighing {
       for (const PatchShare& s : shares)
         units.push_back({{s.patch}, receiving ? c.area * s.share / h.elements[s.patch].surface.area : s.share});
     }
-    const NodeSampler on_other(t, h, other);
     const bool partly_visible = l.visibility > 0 && l.visibility < 1 && lines > 0;
     std::vector<int> leaves;
-    std::vector<double> weight;
+    std::vector<double> weight, to_polygon, blocked, all_lines;
+    std::vector<Seen> seen;
+    std::vector<std::vector<Vec3>> points_to(polygons.size());
+    BlockedLines lines_to;
     for (const auto& [unit, factor] : units) {
       leaves.clear();
       for (int e : unit) leaves_below(h, e, leaves);
       weight.assign(leaves.size(), 1);
+      seen.assign(leaves.size(), {});
       for (size_t i = 0; i < leaves.size() && !polygons.empty() && leaves.size() > 1; ++i) {
         const Surface& y = h.elements[leaves[i]].surface;
+        to_polygon.assign(polygons.size(), 0);
         double w = 0;
-        for (const Surface* q : polygons)
-          if (dot(y.centroid - q->centroid, q->normal) > 0) w += inner_integral(y.centroid, y.normal, *q, tolerance);
+        for (size_t q = 0; q < polygons.size(); ++q) {
+          const Surface& polygon = h.elements[polygons[q]].surface;
+          if (dot(y.centroid - polygon.centroid, polygon.normal) > 0)
+            w += to_polygon[q] = inner_integral(y.centroid, y.normal, polygon, tolerance);
+        }
         weight[i] = w;
         if (!(w > 0) || !partly_visible) continue;
+        // The visible part by lines in directions uniform in the solid angle of each polygon
+        // (BlockedLines), which weigh its parts by their form factor: lines to points uniform
+        // on it made a block's face behind the tall block send a third more of the light a
+        // cluster carried to the back wall than it does. The lines go to the polygons by their
+        // inner integrals, stratified.
         RandomStream rng(stream_key(seed, static_cast<std::uint64_t>(leaves[i]), node_key(other), 6));
-        const auto from = latin_hypercube(lines, rng), to = latin_hypercube(lines, rng);
-        std::vector<Segment> segments;
-        for (int j = 0; j < lines; ++j) {
-          const NodePoint z = on_other.at(to[j].first, to[j].second);
-          segments.push_back({sample_point(y.shape, from[j].first, from[j].second), z.x, y.patch, z.patch});
+        const auto from = latin_hypercube(lines, rng);
+        for (auto& p : points_to) p.clear();
+        double below = 0;
+        for (int j = 0, q = 0; j < lines; ++j) {
+          const double share = (j + 0.5) / lines * w;
+          while (q + 1 < static_cast<int>(polygons.size()) && below + to_polygon[q] < share) below += to_polygon[q++];
+          points_to[q].push_back(sample_point(y.shape, from[j].first, from[j].second));
         }
-        std::vector<std::uint8_t> blocked(segments.size());
-        caster.occluded(segments, blocked);
-        rays += lines;
-        int seen = 0;
-        for (std::uint8_t b : blocked) seen += !b;
-        weight[i] *= static_cast<double>(seen) / lines;
+        for (size_t q = 0; q < polygons.size(); ++q)
+          if (!points_to[q].empty())
+            lines_to.add(y, leaves[i], points_to[q], h.elements[polygons[q]].surface, polygons[q],
+                         stream_key(seed, node_key(other), 6), static_cast<int>(q));
+        blocked.assign(polygons.size(), 0);
+        all_lines.assign(polygons.size(), 0);
+        rays += static_cast<int>(lines_to.cast(caster, blocked, all_lines));
+        // The leaf's visible fraction: each polygon's as the ratio of its lines' weights.
+        Seen& mine = seen[i];
+        double visible = 0;
+        for (size_t q = 0; q < polygons.size(); ++q)
+          if (all_lines[q] > 0) {
+            mine.unoccluded += to_polygon[q];
+            mine.blocked += blocked[q];
+            mine.lines += all_lines[q];
+            visible += to_polygon[q] * (1 - blocked[q] / all_lines[q]);
+          }
+        if (mine.unoccluded > 0) mine.fraction = visible / mine.unoccluded;
       }
+      if (partly_visible) keep_patch_totals(leaves, weight, seen);
       double area = 0, weighted = 0;
       for (size_t i = 0; i < leaves.size(); ++i) {
         area += h.elements[leaves[i]].surface.area;

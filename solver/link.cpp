@@ -132,8 +132,10 @@ double solid_angle_visibility(const Surface& receiver, const Surface& source, co
 }
 }  // namespace
 
-LinkSamples sample_link(const Surface& receiver, int receiver_id, const Surface& source, int source_id, int points,
-                        int lines_per_point, std::uint64_t seed, const RayCaster& caster) {
+namespace {
+// sample_link's lines, once; `visible_lines` counts the lines that no surface blocks.
+LinkSamples sample_lines(const Surface& receiver, int receiver_id, const Surface& source, int source_id, int points,
+                         int lines_per_point, std::uint64_t seed, const RayCaster& caster, int& visible_lines) {
   LinkSamples s;
   s.points = points;
   s.lines_per_point = lines_per_point;
@@ -171,6 +173,7 @@ LinkSamples sample_link(const Surface& receiver, int receiver_id, const Surface&
   std::vector<std::uint8_t> blocked(segments.size());
   caster.occluded(segments, blocked);
   s.rays = static_cast<int>(segments.size());
+  visible_lines = static_cast<int>(std::count(blocked.begin(), blocked.end(), 0));
   double kernel_sum = 0, visible_kernel = 0;
   for (double f : s.kernel) kernel_sum += f;
   for (size_t k = 0; k < segments.size(); ++k)
@@ -201,6 +204,35 @@ LinkSamples sample_link(const Surface& receiver, int receiver_id, const Surface&
     s.visibility = solid_angle_visibility(receiver, source, x, lines_per_point, source_rng, caster, s.rays);
   return s;
 }
+}  // namespace
+
+LinkSamples sample_link(const Surface& receiver, int receiver_id, const Surface& source, int source_id, int points,
+                        int lines_per_point, std::uint64_t seed, const RayCaster& caster) {
+  int visible = 0;
+  return sample_lines(receiver, receiver_id, source, source_id, points, lines_per_point, seed, caster, visible);
+}
+
+LinkSamples sample_link_looking_again(const Surface& receiver, int receiver_id, const Surface& source, int source_id,
+                                      int points, int lines_per_point, std::uint64_t seed, const RayCaster& caster) {
+  int visible = 0;
+  LinkSamples s =
+      sample_lines(receiver, receiver_id, source, source_id, points, lines_per_point, seed, caster, visible);
+  // Every line of either kind blocked (the area-uniform lines that the oracles read, or the
+  // solid-angle lines of a near pair's visibility): a link that its few lines call hidden gets
+  // F = 0 or no oracle value (the blocked lines read as a smooth zero), so it is never refined
+  // and carries nothing, though a gap may show much of the source (a floor element beside a
+  // block, under the light, read a third of its radiosity). More lines, keyed apart, decide.
+  if (s.rays == 0 || (visible > 0 && s.visibility > 0) || points * lines_per_point >= look_again_lines) return s;
+  const int more_points = (look_again_lines + lines_per_point - 1) / lines_per_point;
+  LinkSamples again = sample_lines(receiver, receiver_id, source, source_id, more_points, lines_per_point,
+                                   seed ^ 0x9e3779b97f4a7c15ULL, caster, visible);
+  again.rays += s.rays;
+  if (visible == 0 && again.visibility == 0) {
+    s.rays = again.rays;
+    return s;
+  }
+  return again;
+}
 
 // Keys of their own, apart from sample_link's, which may join the same two elements.
 std::vector<Vec3> blocked_points(const Surface& receiver, int receiver_id, int points, std::uint64_t seed) {
@@ -217,11 +249,13 @@ void BlockedLines::add(const Surface& receiver, int receiver_id, std::span<const
   pair_.resize(segments_.size(), pair);
 }
 
-std::uint64_t BlockedLines::cast(const RayCaster& caster, std::span<double> blocked) {
+std::uint64_t BlockedLines::cast(const RayCaster& caster, std::span<double> blocked, std::span<double> all) {
   blocked_.assign(segments_.size(), 0);
   caster.occluded(segments_, blocked_);
-  for (std::size_t k = 0; k < segments_.size(); ++k)
+  for (std::size_t k = 0; k < segments_.size(); ++k) {
     if (blocked_[k]) blocked[pair_[k]] += weight_[k];
+    if (!all.empty()) all[pair_[k]] += weight_[k];
+  }
   const std::uint64_t rays = segments_.size();
   segments_.clear(), weight_.clear(), pair_.clear();
   return rays;

@@ -51,6 +51,17 @@ bool can_interact(const Surface& receiver, const Surface& source);
 LinkSamples sample_link(const Surface& receiver, int receiver_id, const Surface& source, int source_id, int points,
                         int lines_per_point, std::uint64_t seed, const RayCaster& caster);
 
+// sample_link for the oracles that read the lines (KS, IS, MI): where its lines call a link
+// hidden (all blocked, or a near pair's solid-angle lines all blocked) and there were fewer
+// than look_again_lines, that many are drawn again, keyed apart (4 times the oracles' 10), and
+// unless they too see nothing they sample the link instead. The row corrections estimate a
+// partly visible link's visibility anew, so the second look moves what the oracles see and
+// which links the corrections take. Not for the transport lines of oracles that cast none (TP,
+// TI): in RenderPark's office it cast 55 M more rays and changed no error.
+inline constexpr int look_again_lines = 40;
+LinkSamples sample_link_looking_again(const Surface& receiver, int receiver_id, const Surface& source, int source_id,
+                                      int points, int lines_per_point, std::uint64_t seed, const RayCaster& caster);
+
 // The part of F_ij that other surfaces block, estimated without bias: from stratified points
 // on the receiver (blocked_points), one line each, in a direction uniform in the solid angle
 // the source subtends there (or, far from it, to a point uniform on its area), each blocked line
@@ -68,8 +79,9 @@ class BlockedLines {
   void add(const Surface& receiver, int receiver_id, std::span<const Vec3> points, const Surface& source, int source_id,
            std::uint64_t seed, int pair);
   // Casts the lines added since the last cast, adds each pair's blocked form factor to
-  // blocked[pair], and returns the rays cast.
-  std::uint64_t cast(const RayCaster& caster, std::span<double> blocked);
+  // blocked[pair] (and, where given, what all its lines stand for, blocked or not, to
+  // all[pair]), and returns the rays cast.
+  std::uint64_t cast(const RayCaster& caster, std::span<double> blocked, std::span<double> all = {});
 
  private:
   std::vector<Segment> segments_;

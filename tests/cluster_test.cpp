@@ -123,6 +123,45 @@ TEST(Clusters, ALinksFormFactorIsThatOfThePatchesItStandsFor) {
   }
 }
 
+TEST(Clusters, ABlocksLinkToAWallCountsOnlyLinesThatLightCouldTake) {
+  // A block's top and two sides as a cluster, and a wall facing it whose lower half lies below
+  // the top. The block hides nothing from its own faces, so F_RS is the unoccluded one. A line
+  // from the top to a point of the wall below the top's plane runs into the side facing the
+  // wall: lines to points uniform on the wall had read the link 0.965 visible, F_RS 3.6% low.
+  const Rgb grey{0.5, 0.5, 0.5};
+  std::vector<test::TestFace> faces = {{rectangle(1, 1, 0, 1, 0, 1), grey, {}},  // the top
+                                       {rectangle(0, 1, 0, 1, 0, 1), grey, {}},  // facing the wall
+                                       {rectangle(0, 0, 0, 1, 0, 1, true), grey, {}},
+                                       {rectangle(0, 3, 0, 2, 0, 1, true), grey, {}},    // the wall
+                                       {rectangle(0, 3.5, 0, 1, 0, 1, true), grey, {}},  // behind it
+                                       {rectangle(0, 3.5, 1, 2, 0, 1, true), grey, {}}};
+  const Scene scene = test::make_scene(faces, false, {.cut = false});
+  RayCaster caster(scene);
+  const ClusterTree t = build_cluster_tree(scene);
+  const Hierarchy h = make_hierarchy(scene);
+  int wall = -1, block = 0;
+  for (int p = 0; p < h.patch_count; ++p)
+    if (std::fabs(scene.patches[p].centroid.x - 3) < 1e-9) wall = p;
+  for (int child : t.clusters[0].children)
+    if (is_cluster(child) && node_bounds(t, h, child).upper.x < 2) block = child;
+  ASSERT_GE(wall, 0);
+  ASSERT_LT(block, 0) << "the root's children are not the block and the wall's side";
+  const Cluster& B = t.clusters[cluster_index(block)];
+  for (int i = B.first; i < B.first + B.count; ++i) ASSERT_NE(t.order[i], wall);
+  double exact = 0;
+  for (int i = B.first; i < B.first + B.count; ++i) {
+    const Patch& p = scene.patches[t.order[i]];
+    exact += p.area * unoccluded_form_factor(p, scene.patches[wall], 1e-6, 9).value / B.area;
+  }
+  const ClusterTransport to_wall = cluster_transport(t, h, block, wall, 4096, 5, caster);
+  const ClusterTransport from_wall = cluster_transport(t, h, wall, block, 4096, 5, caster);
+  std::printf("measured: F_RS %.5f and, by reciprocity, %.5f against %.5f; visibility %.4f\n", to_wall.form_factor,
+              from_wall.form_factor * scene.patches[wall].area / B.area, exact, to_wall.visibility);
+  EXPECT_GT(to_wall.visibility, 0.999);
+  EXPECT_NEAR(to_wall.form_factor, exact, 0.02 * exact);
+  EXPECT_NEAR(from_wall.form_factor * scene.patches[wall].area / B.area, exact, 0.02 * exact);
+}
+
 TEST(Clusters, LinkHrThroughClustersMatchesLinkHrFromAllPairs) {
   // The Cornell box, TP at 2,000 leaves: the same mesh size, and patch by patch the same power
   // to within what links with a cluster end lose by not being corrected per leaf (rows.h):
@@ -167,6 +206,43 @@ TEST(Clusters, TheClosedCornellBoxThroughClustersAbsorbsWhatItEmits) {
   std::printf("measured: %d links with a cluster end; %.2f%% of the power lost\n", s.stats.cluster_links, 100 * lost);
   EXPECT_GT(s.stats.cluster_links, 0);
   EXPECT_LT(std::fabs(lost), 0.01);
+}
+
+TEST(Clusters, AFurnaceThroughClustersIsLitEvenly) {
+  // The closed Cornell box with every patch emitting 1 and reflecting 0.5: B = 2 everywhere. RS
+  // keeps more links with a cluster end than TP (60 at 5,000 leaves). Measured: every patch
+  // within 0.97%, the mean -0.16% (-0.18% without clustering); when a cluster link's lines went
+  // to points behind the plane of the faces they left, the tall block's top read -3.8%, the
+  // short block's -2.6%, and the closed box lost 1.2% of its power, against 0.2% without.
+  Scene scene = read_scene("cornell_box_closed");
+  for (Material& m : scene.materials) m.reflectance = {0.5, 0.5, 0.5}, m.emission = {1, 1, 1};
+  scene.emitted_power = {};
+  for (const Patch& p : scene.patches) scene.emitted_power += Rgb{1, 1, 1} * p.area;
+  scene.emitter_count = static_cast<int>(scene.patches.size());
+  RayCaster caster(scene);
+  SolveOptions o;
+  o.oracle = "rs";
+  o.target_elements = 5000;
+  o.clustering = true;
+  const Solution s = solve(scene, caster, o);
+  const Hierarchy& h = s.hierarchy;
+  std::vector<double> area(h.patch_count, 0), deviation(h.patch_count, 0);
+  for (const Element& e : h.elements)
+    if (e.is_leaf()) {
+      area[e.surface.patch] += e.surface.area;
+      deviation[e.surface.patch] += e.surface.area * (e.radiosity.g / 2 - 1);
+    }
+  const double total_area = std::accumulate(area.begin(), area.end(), 0.0);
+  const double mean = std::accumulate(deviation.begin(), deviation.end(), 0.0) / total_area;
+  double worst = 0;
+  for (int p = 0; p < h.patch_count; ++p)
+    // Not the front wall's sliver, 3 mm wide, outside the right wall: no light reaches it.
+    if (area[p] > 0.005 * total_area) worst = std::max(worst, std::fabs(deviation[p] / area[p]));
+  std::printf("measured: %d links with a cluster end; B/2 - 1 %.3f%% on average, %.3f%% at worst\n",
+              s.stats.cluster_links, 100 * mean, 100 * worst);
+  EXPECT_GT(s.stats.cluster_links, 20);
+  EXPECT_LT(std::fabs(mean), 0.005);
+  EXPECT_LT(worst, 0.015);
 }
 
 // A closed room with a 6 x 6 grid of small boxes on its floor: 186 patches, of which the

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -409,6 +410,37 @@ TEST(LinkVisibility, NextToASharedEdgeItWeighsWhereTheFormFactorIs) {
     mean += sample_link(strip, 1, floor, 0, 10, 1, seed, caster).visibility / seeds;
   EXPECT_LT(exact, 0.95);  // the block hides a good part
   EXPECT_NEAR(mean, exact, 0.01);
+}
+
+TEST(LinkVisibility, LinesThatAllMissAGapLookAgain) {
+  // A floor under a light, seen only through a hole in a plate between them: about a sixth of
+  // the pairs of points see each other. Ten lines then all miss the hole for 15% of the seeds,
+  // and the link had F = 0 and no oracle value. The light's link into a floor element beside a
+  // block, in the Cornell box, was such a link.
+  std::vector<test::TestFace> faces = {{test::rectangle(1, 0, 0, 1, 0, 1), {0.5, 0.5, 0.5}, {}},
+                                       {test::rectangle(1, 1, 0.4, 0.6, 0.4, 0.6, true), {0, 0, 0}, {1, 1, 1}}};
+  const double lo = 0.4, hi = 0.6;  // the hole
+  for (auto [u0, u1, v0, v1] :
+       {std::array{-1.0, 2.0, -1.0, lo}, {-1.0, 2.0, hi, 2.0}, {-1.0, lo, lo, hi}, {hi, 2.0, lo, hi}})
+    faces.push_back({test::rectangle(1, 0.5, u0, u1, v0, v1, true), {0.5, 0.5, 0.5}, {}});
+  const Scene scene = test::make_scene(faces, false, {.cut = false});
+  const RayCaster caster(scene);
+  const Surface& floor = scene.patches[0];
+  const Surface& light = scene.patches[1];
+  ASSERT_NEAR(light.area, 0.04, 1e-12);
+  const int seeds = 400;
+  int hidden = 0, hidden_once = 0;
+  double mean = 0;
+  for (int seed = 0; seed < seeds; ++seed) {
+    const LinkSamples s = sample_link_looking_again(floor, 0, light, 1, 10, 1, seed, caster);
+    hidden += s.visibility == 0;
+    hidden_once += sample_link(floor, 0, light, 1, 10, 1, seed, caster).visibility == 0;
+    mean += s.visibility / seeds;
+  }
+  EXPECT_GT(hidden_once, 40);  // measured 60: the scene is one that ten lines often miss
+  EXPECT_LE(hidden, 1);
+  EXPECT_GT(mean, 0.1);
+  EXPECT_LT(mean, 0.3);
 }
 
 }  // namespace

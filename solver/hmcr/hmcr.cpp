@@ -171,8 +171,8 @@ class HierarchicalMonteCarlo {
       const OracleSampling sampling = oracle_->sampling();
       LinkSamples samples;
       if (sampling.points > 0)
-        samples =
-            sample_link(r, receiver, s, source, sampling.points, sampling.lines_per_point, options_.seed, caster_);
+        samples = sample_link_looking_again(r, receiver, s, source, sampling.points, sampling.lines_per_point,
+                                            options_.seed, caster_);
       g = oracle_->geometric_factor(element_oracle_input(r, s, scene_.total_area, samples));
       cache_.insert(receiver, source, g);
       oracle_lines_ += static_cast<std::uint64_t>(samples.rays);

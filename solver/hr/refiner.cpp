@@ -54,7 +54,8 @@ Link Refiner::make_link(const Hierarchy& h, int receiver, int source) const {
   const OracleSampling sampling = oracle_->sampling();
   LinkSamples samples;
   if (sampling.points > 0)
-    samples = sample_link(r, receiver, s, source, sampling.points, sampling.lines_per_point, options_.seed, caster_);
+    samples = sample_link_looking_again(r, receiver, s, source, sampling.points, sampling.lines_per_point,
+                                        options_.seed, caster_);
   link.oracle_factor = oracle_->geometric_factor(element_oracle_input(r, s, total_area_, samples));
   if (sampling.points > 0)
     set_transport(link, samples, r, s, total_area_, options_.form_factor, options_.quadrature_tolerance);

@@ -180,7 +180,8 @@ RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, const L
       const double unoccluded = unoccluded_form_factor(from, to, how.tolerance).value;
       if (!how.caster || how.lines <= 0 || l.visibility >= 1) return l.visibility * unoccluded;
       const double wanted = std::ceil(lines_per_unit * unoccluded);
-      const int lines = static_cast<int>(std::clamp(wanted, 1.0, static_cast<double>(how.lines)));
+      // Not std::clamp: a diverging solve's NaN would pass it into the cast.
+      const int lines = wanted < how.lines ? std::max(1, static_cast<int>(wanted)) : how.lines;
       pair.lines.add(from, x, points.of(lines), to, other, how.seed, pair.index);
       return unoccluded;
     };
