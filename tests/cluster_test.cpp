@@ -165,7 +165,8 @@ TEST(Clusters, ABlocksLinkToAWallCountsOnlyLinesThatLightCouldTake) {
 TEST(Clusters, LinkHrThroughClustersMatchesLinkHrFromAllPairs) {
   // The Cornell box, TP at 2,000 leaves: the same mesh size, and patch by patch the same power
   // to within what links with a cluster end lose by not being corrected per leaf (rows.h):
-  // measured 1.7% at most (a block's face).
+  // measured 0.80% at most (1.7% before the lines of links with a cluster end went only where
+  // light could pass).
   const Scene scene = test::cornell_box();
   RayCaster caster(scene);
   SolveOptions o;
@@ -194,7 +195,8 @@ TEST(Clusters, LinkHrThroughClustersMatchesLinkHrFromAllPairs) {
 
 TEST(Clusters, TheClosedCornellBoxThroughClustersAbsorbsWhatItEmits) {
   // Links with a cluster end are not corrected, so their noise may create power as well as lose
-  // it: within 1% either way (the target). Measured 0.64% lost.
+  // it: within 1% either way (the target). Measured 0.20% lost (0.47% before the lines
+  // of links with a cluster end went only where light could pass).
   Scene scene = read_scene("cornell_box_closed");
   RayCaster caster(scene);
   SolveOptions o;
@@ -211,7 +213,7 @@ TEST(Clusters, TheClosedCornellBoxThroughClustersAbsorbsWhatItEmits) {
 TEST(Clusters, AFurnaceThroughClustersIsLitEvenly) {
   // The closed Cornell box with every patch emitting 1 and reflecting 0.5: B = 2 everywhere. RS
   // keeps more links with a cluster end than TP (60 at 5,000 leaves). Measured: every patch
-  // within 0.97%, the mean -0.16% (-0.18% without clustering); when a cluster link's lines went
+  // within 0.86%, the mean -0.16% (-0.18% without clustering); when a cluster link's lines went
   // to points behind the plane of the faces they left, the tall block's top read -3.8%, the
   // short block's -2.6%, and the closed box lost 1.2% of its power, against 0.2% without.
   Scene scene = read_scene("cornell_box_closed");
