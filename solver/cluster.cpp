@@ -340,7 +340,10 @@ ClusterTransport cluster_transport(const ClusterTree& t, const Hierarchy& h, int
     const NodeSampler on_cluster(t, h, cluster), on_element(t, h, element);
     const auto cluster_uv = latin_hypercube(points, rng), element_uv = latin_hypercube(points, rng);
     std::map<int, std::vector<Vec3>> by_patch;  // the points that face the element, by patch
-    std::vector<Segment> segments;              // one per point, for the kernel samples of the information measures
+    // The kernel samples of the information measures: F(x, y) V to a point uniform on the
+    // element, whose kernel is 0 where light cannot pass, with a line only where it is not.
+    std::vector<Segment> segments;
+    std::vector<std::size_t> sample_of_segment;
     double unoccluded = 0;
     for (int p = 0; p < points; ++p) {
       const NodePoint x = on_cluster.at(cluster_uv[p].first, cluster_uv[p].second);
@@ -351,27 +354,31 @@ ClusterTransport cluster_transport(const ClusterTree& t, const Hierarchy& h, int
       if (!(f > 0)) continue;
       unoccluded += f;
       by_patch[x.patch].push_back(x.x);
-      if (const auto y = facing_point(on_element, x.x, x.normal, element_uv[p], rng)) {
-        segments.push_back({x.x, y->x, x.patch, y->patch});
-        result.kernel.push_back(point_kernel(x.x, x.normal, y->x, y->normal));
+      const NodePoint y = on_element.at(element_uv[p].first, element_uv[p].second);
+      result.kernel.push_back(point_kernel(x.x, x.normal, y.x, y.normal));
+      if (result.kernel.back() > 0) {
+        segments.push_back({x.x, y.x, x.patch, y.patch});
+        sample_of_segment.push_back(result.kernel.size() - 1);
       }
     }
+    // Per patch, BlockedLines gives the mean blocked part over its points.
     BlockedLines lines;
-    int group = 0;
-    for (const auto& [patch, x] : by_patch)
-      lines.add(h.elements[patch].surface, patch, x, e, element, stream_key(seed, node_key(cluster), 7), group++);
-    std::vector<double> blocked_per_point(by_patch.size(), 0);
-    result.rays = static_cast<int>(lines.cast(caster, blocked_per_point));
-    double blocked = 0;
-    group = 0;
-    for (const auto& [patch, x] : by_patch) blocked += blocked_per_point[group++] * static_cast<double>(x.size());
+    std::vector<double> points_of_patch;
+    for (const auto& [patch, x] : by_patch) {
+      lines.add(h.elements[patch].surface, patch, x, e, element, stream_key(seed, node_key(cluster), 7),
+                static_cast<int>(points_of_patch.size()));
+      points_of_patch.push_back(static_cast<double>(x.size()));
+    }
+    std::vector<double> mean_blocked(by_patch.size(), 0);
+    result.rays = static_cast<int>(lines.cast(caster, mean_blocked));
+    const double blocked = std::inner_product(mean_blocked.begin(), mean_blocked.end(), points_of_patch.begin(), 0.0);
     const double visible = std::clamp(unoccluded - blocked, 0.0, unoccluded);
     result.visibility = unoccluded > 0 ? visible / unoccluded : 1;
     std::vector<std::uint8_t> hidden(segments.size());
     caster.occluded(segments, hidden);
     result.rays += static_cast<int>(segments.size());
     for (size_t k = 0; k < segments.size(); ++k)
-      if (hidden[k]) result.kernel[k] = 0;
+      if (hidden[k]) result.kernel[sample_of_segment[k]] = 0;
     result.kernel.resize(points, 0);  // the points that see none of the element count as 0
     const double from_cluster = points > 0 ? visible / points : 0;  // F(cluster, element)
     result.form_factor = element_receives ? from_cluster * node_area(t, h, cluster) / e.area : from_cluster;
@@ -431,29 +438,22 @@ struct LeafWeighing {
   // their own ratios' shape; leaves without lines take their patch's fraction.
   void keep_patch_totals(const std::vector<int>& leaves, std::vector<double>& weight,
                          const std::vector<Seen>& seen) const {
-    struct Totals {
+    // A patch's leaves are consecutive: leaves_below gathers each element's in turn.
+    auto patch_of = [&](size_t i) { return h.elements[leaves[i]].surface.patch; };
+    for (size_t first = 0, last = 0; first < leaves.size(); first = last) {
       double unoccluded = 0, blocked = 0, lines = 0, shaped = 0;
-    };
-    std::map<int, Totals> by_patch;
-    for (size_t i = 0; i < leaves.size(); ++i) {
-      if (seen[i].fraction < 0) continue;
-      const double a = h.elements[leaves[i]].surface.area;
-      Totals& p = by_patch[h.elements[leaves[i]].surface.patch];
-      p.unoccluded += a * seen[i].unoccluded;
-      p.blocked += a * seen[i].blocked;
-      p.lines += a * seen[i].lines;
-      p.shaped += a * seen[i].unoccluded * seen[i].fraction;
-    }
-    for (size_t i = 0; i < leaves.size(); ++i) {
-      const auto p = by_patch.find(h.elements[leaves[i]].surface.patch);
-      if (p == by_patch.end() || !(p->second.unoccluded > 0 && p->second.lines > 0)) continue;
-      const double visible = p->second.unoccluded * (1 - p->second.blocked / p->second.lines);
-      if (seen[i].fraction < 0)
-        weight[i] *= visible / p->second.unoccluded;
-      else if (p->second.shaped > 0)
-        weight[i] *= seen[i].fraction * visible / p->second.shaped;
-      else
-        weight[i] *= visible / p->second.unoccluded;
+      for (last = first; last < leaves.size() && patch_of(last) == patch_of(first); ++last) {
+        if (seen[last].fraction < 0) continue;
+        const double a = h.elements[leaves[last]].surface.area;
+        unoccluded += a * seen[last].unoccluded;
+        blocked += a * seen[last].blocked;
+        lines += a * seen[last].lines;
+        shaped += a * seen[last].unoccluded * seen[last].fraction;
+      }
+      if (!(unoccluded > 0 && lines > 0)) continue;
+      const double visible = unoccluded * (1 - blocked / lines);
+      for (size_t i = first; i < last; ++i)
+        weight[i] *= seen[i].fraction >= 0 && shaped > 0 ? seen[i].fraction * visible / shaped : visible / unoccluded;
     }
   }
 
