@@ -7,6 +7,7 @@
 #include <map>
 #include <numeric>
 #include <optional>
+#include <unordered_map>
 
 #include "solver/form_factor.h"
 #include "solver/random.h"
@@ -549,35 +550,101 @@ struct LeafWeighing {
   }
 };
 
-void flatten(const std::vector<std::vector<std::pair<int, float>>>& per_link, std::vector<std::size_t>& first,
-             std::vector<int>& leaf, std::vector<float>& factor) {
-  first.assign(per_link.size() + 1, 0);
-  for (size_t k = 0; k < per_link.size(); ++k) first[k + 1] = first[k] + per_link[k].size();
-  leaf.reserve(first.back());
-  factor.reserve(first.back());
-  for (const auto& entries : per_link)
-    for (const auto& [l, f] : entries) leaf.push_back(l), factor.push_back(f);
-}
-
 }  // namespace
 
 ClusterLeafLight cluster_leaf_light(const ClusterTree& t, const Hierarchy& h, const std::vector<ClusterLink>& links,
                                     const RayCaster& caster, double tolerance, int lines, std::uint64_t seed,
-                                    int max_source_patches, const StopToken& stop) {
+                                    int max_source_patches, const StopToken& stop, const ClusterLeafLight* previous) {
   const int n = static_cast<int>(links.size());
-  std::vector<std::vector<std::pair<int, float>>> received(n), sent(n);
-  std::vector<int> rays(n, 0);
-  const LeafWeighing weigh{t, h, caster, tolerance, lines, seed, max_source_patches};
-  tbb::parallel_for(0, n, [&](int k) {
-    stop.check();
-    const auto& [l, receiving, sending] = links[k];
-    weigh(l, true, receiving, received[k], rays[k]);
-    weigh(l, false, sending, sent[k], rays[k]);
-  });
+  // The leaves below each element (children are made after their parents) and each cluster.
+  std::vector<int> below(h.elements.size(), 0);
+  for (size_t e = h.elements.size(); e-- > 0;) {
+    if (h.elements[e].is_leaf()) below[e] = 1;
+    if (h.elements[e].parent >= 0) below[static_cast<size_t>(h.elements[e].parent)] += below[e];
+  }
+  std::vector<int> before(t.order.size() + 1, 0);  // the leaves below order[0 .. k)
+  for (size_t k = 0; k < t.order.size(); ++k) before[k + 1] = before[k] + below[static_cast<size_t>(t.order[k])];
+  auto leaves_below_node = [&](int node) {
+    if (!is_cluster(node)) return below[static_cast<size_t>(node)];
+    const Cluster& c = t.clusters[static_cast<size_t>(cluster_index(node))];
+    return before[static_cast<size_t>(c.first + c.count)] - before[static_cast<size_t>(c.first)];
+  };
+  auto key = [](int receiver, int source) {
+    return static_cast<std::uint64_t>(static_cast<std::uint32_t>(receiver)) << 32 | static_cast<std::uint32_t>(source);
+  };
+  std::unordered_map<std::uint64_t, int> before_index;
+  if (previous && previous->lines == lines) {
+    before_index.reserve(previous->receiver.size());
+    for (size_t j = 0; j < previous->receiver.size(); ++j)
+      before_index.emplace(key(previous->receiver[j], previous->source[j]), static_cast<int>(j));
+  }
+
+  // A link whose ends have as many leaves below them as at the previous solve, and whose
+  // visibility is the same, keeps its entries; the others are weighed anew.
   ClusterLeafLight light;
-  flatten(received, light.first, light.leaf, light.factor);
-  flatten(sent, light.sent_first, light.sent_leaf, light.sent_factor);
+  light.lines = lines;
+  light.receiver.resize(n), light.source.resize(n), light.visibility.resize(n);
+  light.receiver_leaves.resize(n), light.source_leaves.resize(n);
+  std::vector<int> kept_from(n, -1);
+  tbb::parallel_for(0, n, [&](int k) {
+    const Link& l = links[k].link;
+    light.receiver[k] = l.receiver, light.source[k] = l.source, light.visibility[k] = l.visibility;
+    light.receiver_leaves[k] = leaves_below_node(l.receiver), light.source_leaves[k] = leaves_below_node(l.source);
+    const auto found = before_index.find(key(l.receiver, l.source));
+    if (found == before_index.end()) return;
+    const int j = found->second;
+    if (previous->receiver_leaves[j] == light.receiver_leaves[k] &&
+        previous->source_leaves[j] == light.source_leaves[k] && previous->visibility[j] == l.visibility)
+      kept_from[k] = j;
+  });
+  std::vector<int> anew;
+  for (int k = 0; k < n; ++k)
+    if (kept_from[k] < 0) anew.push_back(k);
+  const int m = static_cast<int>(anew.size());
+  std::vector<std::vector<std::pair<int, float>>> received(m), sent(m);
+  std::vector<int> rays(m, 0);
+  const LeafWeighing weigh{t, h, caster, tolerance, lines, seed, max_source_patches};
+  tbb::parallel_for(0, m, [&](int i) {
+    stop.check();
+    const auto& [l, receiving, sending] = links[anew[i]];
+    weigh(l, true, receiving, received[i], rays[i]);
+    weigh(l, false, sending, sent[i], rays[i]);
+  });
+
+  light.first.assign(n + 1, 0), light.sent_first.assign(n + 1, 0);
+  for (int k = 0, i = 0; k < n; ++k) {
+    const int j = kept_from[k];
+    const bool fresh = j < 0;
+    light.first[k + 1] = light.first[k] + (fresh ? received[i].size() : previous->first[j + 1] - previous->first[j]);
+    light.sent_first[k + 1] =
+        light.sent_first[k] + (fresh ? sent[i].size() : previous->sent_first[j + 1] - previous->sent_first[j]);
+    i += fresh;
+  }
+  light.leaf.resize(light.first.back()), light.factor.resize(light.first.back());
+  light.sent_leaf.resize(light.sent_first.back()), light.sent_factor.resize(light.sent_first.back());
+  auto copy = [](const std::vector<int>& from_leaf, const std::vector<float>& from_factor, std::size_t begin,
+                 std::size_t end, std::vector<int>& to_leaf, std::vector<float>& to_factor, std::size_t at) {
+    std::copy(from_leaf.begin() + begin, from_leaf.begin() + end, to_leaf.begin() + at);
+    std::copy(from_factor.begin() + begin, from_factor.begin() + end, to_factor.begin() + at);
+  };
+  tbb::parallel_for(0, n, [&](int k) {
+    if (const int j = kept_from[k]; j >= 0) {
+      copy(previous->leaf, previous->factor, previous->first[j], previous->first[j + 1], light.leaf, light.factor,
+           light.first[k]);
+      copy(previous->sent_leaf, previous->sent_factor, previous->sent_first[j], previous->sent_first[j + 1],
+           light.sent_leaf, light.sent_factor, light.sent_first[k]);
+    }
+  });
+  tbb::parallel_for(0, m, [&](int i) {
+    const int k = anew[i];
+    for (size_t e = 0; e < received[i].size(); ++e)
+      light.leaf[light.first[k] + e] = received[i][e].first, light.factor[light.first[k] + e] = received[i][e].second;
+    for (size_t e = 0; e < sent[i].size(); ++e)
+      light.sent_leaf[light.sent_first[k] + e] = sent[i][e].first,
+                                            light.sent_factor[light.sent_first[k] + e] = sent[i][e].second;
+  });
   for (int r : rays) light.rays += static_cast<std::uint64_t>(r);
+  light.kept = n - m;
   return light;
 }
 

@@ -132,6 +132,11 @@ ClusterTransport cluster_transport(const ClusterTree& t, const Hierarchy& h, int
 // (each leaf costs one per patch); beyond, patch shares (PatchShare) stand in.
 constexpr int weighed_patches = 16;
 
+// A link's entries depend on its ends, the leaves below them, its visibility and the lines
+// alone, so each solve of a refinement keeps those of the links that refinement left as they
+// were: given the previous solve's, a link whose ends still have as many leaves below them (a
+// subdivision adds three) and the same visibility takes its entries, in RenderPark's office
+// most of them.
 struct ClusterLeafLight {
   std::vector<std::size_t> first;  // per link, into leaf and factor; one past the last at the end
   std::vector<int> leaf;
@@ -139,11 +144,17 @@ struct ClusterLeafLight {
   std::vector<std::size_t> sent_first;  // likewise, for the sending leaves
   std::vector<int> sent_leaf;
   std::vector<float> sent_factor;
-  std::uint64_t rays = 0;
+  // Per link, what its entries were weighed for: its ends, the leaves below each, its visibility.
+  std::vector<int> receiver, source, receiver_leaves, source_leaves;
+  std::vector<double> visibility;
+  int lines = 0;
+  std::uint64_t rays = 0;  // cast for the links weighed anew
+  int kept = 0;            // links whose entries came from the previous solve's
 };
 ClusterLeafLight cluster_leaf_light(const ClusterTree& t, const Hierarchy& h, const std::vector<ClusterLink>& links,
                                     const RayCaster& caster, double tolerance, int lines = 4, std::uint64_t seed = 1,
-                                    int max_patches = weighed_patches, const StopToken& stop = {});
+                                    int max_patches = weighed_patches, const StopToken& stop = {},
+                                    const ClusterLeafLight* previous = nullptr);
 
 // Pulls radiosity up from the patches: each cluster's is the area-weighted mean of its patches'.
 void pull_cluster_radiosity(ClusterTree& t, const Hierarchy& h);

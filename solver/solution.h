@@ -112,6 +112,7 @@ struct Solution {
                             // last iteration
   ClusterTree clusters;     // hr with clustering
   std::vector<ClusterLink> cluster_links;  // hr: links with a cluster end (cluster.h)
+  ClusterLeafLight leaf_light;             // hr: how those lit the leaves at the last solve
   std::vector<ElementFields> fields;       // per element
   std::vector<Rgb> radiosity_stderr;       // hmcr: per element, the standard error of its radiosity; empty for hr
   SolveStats stats;

@@ -10,12 +10,14 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <numeric>
 
 #include "io/scene_reader.h"
 #include "io/solution_writer.h"
 #include "solver/fields.h"
 #include "solver/form_factor.h"
+#include "solver/hr/link_hr.h"
 #include "solver/ray_caster.h"
 #include "solver/solver.h"
 #include "tests/support.h"
@@ -286,6 +288,42 @@ const RoomSolutions& room_both_ways() {
     return r;
   }();
   return solved;
+}
+
+// A solve keeps the leaves' light of the links that refinement left unchanged: after a further
+// refinement, what it keeps and weighs anew is what weighing every link anew gives, entry for
+// entry, and only links whose ends gained leaves are weighed again.
+TEST(Clusters, LeafLightKeptFromTheLastSolveIsWhatWeighingAnewGives) {
+  const Scene scene = furnished_room();
+  RayCaster caster(scene);
+  SolveOptions o;
+  o.oracle = "tp";
+  o.clustering = true;
+  Solution s = start_link_hr(scene, caster, o);
+  refine_link_hr(scene, caster, o, std::numeric_limits<double>::infinity(), s, {}, {});
+  const double start = largest_oracle(s);
+  refine_link_hr(scene, caster, o, start / 100, s, {}, {});
+  const ClusterTree& t = s.clusters;
+  const ClusterLeafLight before = cluster_leaf_light(t, s.hierarchy, s.cluster_links, caster, 1e-2, 0);
+  refine_link_hr(scene, caster, o, start / 200, s, {}, {});
+  const ClusterLeafLight kept =
+      cluster_leaf_light(t, s.hierarchy, s.cluster_links, caster, 1e-2, 0, 1, weighed_patches, {}, &before);
+  const ClusterLeafLight anew = cluster_leaf_light(t, s.hierarchy, s.cluster_links, caster, 1e-2, 0);
+  std::printf("measured: %d leaves, %zu links with a cluster end, %d kept\n", count_leaves(s.hierarchy),
+              s.cluster_links.size(), kept.kept);
+  EXPECT_GT(kept.kept, 0);
+  EXPECT_LT(kept.kept, static_cast<int>(s.cluster_links.size()));
+  EXPECT_EQ(anew.kept, 0);
+  EXPECT_EQ(kept.first, anew.first);
+  EXPECT_EQ(kept.leaf, anew.leaf);
+  EXPECT_EQ(kept.factor, anew.factor);
+  EXPECT_EQ(kept.sent_first, anew.sent_first);
+  EXPECT_EQ(kept.sent_leaf, anew.sent_leaf);
+  EXPECT_EQ(kept.sent_factor, anew.sent_factor);
+  // Weighed with lines, nothing is kept from a solve without.
+  const ClusterLeafLight with_lines =
+      cluster_leaf_light(t, s.hierarchy, s.cluster_links, caster, 1e-2, 4, 1, weighed_patches, {}, &anew);
+  EXPECT_EQ(with_lines.kept, 0);
 }
 
 TEST(Clusters, AFurnishedRoomNeedsFarFewerLinksThanAllPairs) {

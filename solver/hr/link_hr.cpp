@@ -32,10 +32,13 @@ void solve_links(const Scene& scene, const RayCaster& caster, Solution& s, const
                     .lines = options.correction_lines,
                     .seed = options.seed,
                     .limits = options.limits};
-  // Per leaf visibility only in the final, corrected solve: the passes before guide refinement.
-  const ClusterLeafLight leaf_light =
-      cluster_leaf_light(s.clusters, s.hierarchy, s.cluster_links, caster, options.quadrature_tolerance,
-                         correction == Correction::full ? 4 : 0, options.seed, weighed_patches, options.limits.stop);
+  // The cluster links' light on the leaves, kept from the last solve where nothing changed.
+  // Only the final solve's leaves weigh their visibility by lines; before, they guide refinement.
+  const int leaf_lines = correction == Correction::full ? 4 : 0;
+  if (s.leaf_light.lines != leaf_lines) s.leaf_light = {};  // nothing to keep: freed first
+  s.leaf_light = cluster_leaf_light(s.clusters, s.hierarchy, s.cluster_links, caster, options.quadrature_tolerance,
+                                    leaf_lines, options.seed, weighed_patches, options.limits.stop, &s.leaf_light);
+  const ClusterLeafLight& leaf_light = s.leaf_light;
   if (how.correct && !s.cluster_links.empty())
     how.cluster_column = cluster_columns(s.hierarchy, s.clusters, s.cluster_links, leaf_light);
   CorrectionCost cost;
