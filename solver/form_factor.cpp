@@ -114,7 +114,7 @@ double inner_integral(const Vec3& x, const Vec3& nx, const Surface& source, doub
 }
 
 UnoccludedFormFactor unoccluded_form_factor(const Surface& receiver, const Surface& source, double tolerance,
-                                            int max_depth) {
+                                            int max_depth, int max_evaluations) {
   UnoccludedFormFactor result;
   const double source_radius = source.radius, receiver_radius = receiver.radius;
   const double on_plane = 1e-9 * source_radius;  // rounding: vertices this close lie on the plane
@@ -272,7 +272,7 @@ UnoccludedFormFactor unoccluded_form_factor(const Surface& receiver, const Surfa
     }
   };
   split_unsplit();
-  while (!open.empty() && error > tolerance * std::fabs(estimate)) {
+  while (!open.empty() && error > tolerance * std::fabs(estimate) && result.evaluations < max_evaluations) {
     std::pop_heap(open.begin(), open.end());
     const Region& worst = regions[open.back().second];
     open.pop_back();

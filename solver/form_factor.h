@@ -38,10 +38,18 @@ struct UnoccludedFormFactor {
 // F_ij without visibility: the exact inner integral F(x, S_j) integrated over the receiver by
 // adaptive midpoint cubature on its quadtree: while the cells' differences from their four
 // children's estimates sum to more than `tolerance` of the whole, the cell that differs most is
-// split, down to max_depth. Deterministic. F(x, S_j) is smooth except next to a shared edge, where its
-// derivative has a log singularity and the cells crowd towards the edge.
+// split, down to max_depth or until max_evaluations are spent. Deterministic. F(x, S_j) is
+// smooth except next to a shared edge, where its derivative has a log singularity and the cells
+// crowd towards the edge.
 UnoccludedFormFactor unoccluded_form_factor(const Surface& receiver, const Surface& source, double tolerance = 1e-3,
-                                            int max_depth = 6);
+                                            int max_depth = 6, int max_evaluations = 1 << 30);
+
+// The solvers' budget of evaluations per form factor. Pairs that need more are few and small:
+// facets of tessellated surfaces folded against each other, cut by each other's planes
+// within a fraction of their size. In RenderPark's office (TP, 19,000 leaves) 17% of its
+// links took more than 256 evaluations, 62% of all, and their estimates at 256 are within 3.2% of
+// the converged ones on average, 0.06% of the power they carry in all.
+constexpr int solver_evaluations = 256;
 
 enum class FormFactorMethod {
   point_pairs,       // F_ij = A_j/N sum F(x_k, y_k) V(x_k, y_k)

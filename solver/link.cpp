@@ -274,7 +274,8 @@ void set_transport(Link& link, const LinkSamples& samples, const Surface& receiv
     for (double v : samples.kernel) f += v;
     f *= source.area / static_cast<double>(samples.kernel.size());
   } else {
-    f = unoccluded_form_factor(receiver, source, quadrature_tolerance).value * samples.visibility;
+    f = unoccluded_form_factor(receiver, source, quadrature_tolerance, 6, solver_evaluations).value *
+        samples.visibility;
   }
   link.form_factor = f;
   link.visibility = samples.visibility;

@@ -218,6 +218,25 @@ TEST(UnoccludedFormFactor, AContactTakesAFewHundredEvaluations) {
   EXPECT_NEAR(f.value, exact, 1e-2 * exact);
 }
 
+// Two facets of a chair in RenderPark's office folded against each other, half a millimetre
+// apart, the receiver cut by the source's plane: the cubature converges after 650 evaluations
+// (0.4% off). Within the solvers' budget it stops where the cells that differ most have been
+// split: 266 evaluations, measured 0.8% off.
+TEST(UnoccludedFormFactor, AFoldWithinTheSolversBudget) {
+  const Surface receiver = make_surface(make_quad({-1.5616, 1.6154, -0.6200}, {-1.5559, 1.6154, -0.6215},
+                                                  {-1.5526, 1.6242, -0.6206}, {-1.5611, 1.6242, -0.6183}));
+  const Surface source =
+      make_surface(make_triangle({-1.5556, 1.6154, -0.6207}, {-1.5644, 1.6154, -0.6190}, {-1.5637, 1.6188, -0.6190}));
+  const double exact = unoccluded_form_factor(receiver, source, 1e-5, 9).value;
+  const auto f = unoccluded_form_factor(receiver, source, 3e-2);
+  const auto budgeted = unoccluded_form_factor(receiver, source, 3e-2, 6, solver_evaluations);
+  std::printf("measured: F %.4f; %d evaluations, %.2f%% off; within the budget %d, %.2f%% off\n", exact, f.evaluations,
+              100 * (f.value / exact - 1), budgeted.evaluations, 100 * (budgeted.value / exact - 1));
+  EXPECT_GT(f.evaluations, 2 * solver_evaluations);
+  EXPECT_LE(budgeted.evaluations, solver_evaluations + 64);
+  EXPECT_NEAR(budgeted.value, exact, 3e-2 * exact);
+}
+
 // A floor reaching under the wall: only x in [0, w] sees it, and the first three levels of
 // cells all have their centres behind the wall's plane (x < 0), which must not read as 0.
 TEST(UnoccludedFormFactor, ReceiverCutByTheSourcesPlane) {

@@ -177,7 +177,7 @@ RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, const L
                                      Pair pair) {
       if (l.visibility <= 0) return 0.0;
       const Surface &from = h.elements[x].surface, &to = h.elements[other].surface;
-      const double unoccluded = unoccluded_form_factor(from, to, how.tolerance).value;
+      const double unoccluded = unoccluded_form_factor(from, to, how.tolerance, 6, solver_evaluations).value;
       if (!how.caster || how.lines <= 0 || l.visibility >= 1) return l.visibility * unoccluded;
       const double wanted = std::ceil(lines_per_unit * unoccluded);
       // Not std::clamp: a diverging solve's NaN would pass it into the cast.
