@@ -556,12 +556,8 @@ ClusterLeafLight cluster_leaf_light(const ClusterTree& t, const Hierarchy& h, co
                                     const RayCaster& caster, double tolerance, int lines, std::uint64_t seed,
                                     int max_source_patches, const StopToken& stop, const ClusterLeafLight* previous) {
   const int n = static_cast<int>(links.size());
-  // The leaves below each element (children are made after their parents) and each cluster.
-  std::vector<int> below(h.elements.size(), 0);
-  for (size_t e = h.elements.size(); e-- > 0;) {
-    if (h.elements[e].is_leaf()) below[e] = 1;
-    if (h.elements[e].parent >= 0) below[static_cast<size_t>(h.elements[e].parent)] += below[e];
-  }
+  // The leaves below each element and each cluster.
+  const std::vector<int> below = leaf_counts(h);
   std::vector<int> before(t.order.size() + 1, 0);  // the leaves below order[0 .. k)
   for (size_t k = 0; k < t.order.size(); ++k) before[k + 1] = before[k] + below[static_cast<size_t>(t.order[k])];
   auto leaves_below_node = [&](int node) {
@@ -585,7 +581,7 @@ ClusterLeafLight cluster_leaf_light(const ClusterTree& t, const Hierarchy& h, co
   light.lines = lines;
   light.receiver.resize(n), light.source.resize(n), light.visibility.resize(n);
   light.receiver_leaves.resize(n), light.source_leaves.resize(n);
-  std::vector<int> kept_from(n, -1);
+  std::vector<int> from(n, -1);  // per link: j >= 0, kept from previous link j; else ~i, weighed anew as i
   tbb::parallel_for(0, n, [&](int k) {
     const Link& l = links[k].link;
     light.receiver[k] = l.receiver, light.source[k] = l.source, light.visibility[k] = l.visibility;
@@ -595,11 +591,11 @@ ClusterLeafLight cluster_leaf_light(const ClusterTree& t, const Hierarchy& h, co
     const int j = found->second;
     if (previous->receiver_leaves[j] == light.receiver_leaves[k] &&
         previous->source_leaves[j] == light.source_leaves[k] && previous->visibility[j] == l.visibility)
-      kept_from[k] = j;
+      from[k] = j;
   });
   std::vector<int> anew;
   for (int k = 0; k < n; ++k)
-    if (kept_from[k] < 0) anew.push_back(k);
+    if (from[k] < 0) from[k] = ~static_cast<int>(anew.size()), anew.push_back(k);
   const int m = static_cast<int>(anew.size());
   std::vector<std::vector<std::pair<int, float>>> received(m), sent(m);
   std::vector<int> rays(m, 0);
@@ -611,37 +607,38 @@ ClusterLeafLight cluster_leaf_light(const ClusterTree& t, const Hierarchy& h, co
     weigh(l, false, sending, sent[i], rays[i]);
   });
 
+  // Each link's entries, from the previous solve's or from those weighed anew.
+  auto kept = [&](int k, bool sending) {
+    const auto& first = sending ? previous->sent_first : previous->first;
+    return std::pair{first[from[k]], first[from[k] + 1]};
+  };
+  auto fresh = [&](int k, bool sending) -> const std::vector<std::pair<int, float>>& {
+    return (sending ? sent : received)[~from[k]];
+  };
   light.first.assign(n + 1, 0), light.sent_first.assign(n + 1, 0);
-  for (int k = 0, i = 0; k < n; ++k) {
-    const int j = kept_from[k];
-    const bool fresh = j < 0;
-    light.first[k + 1] = light.first[k] + (fresh ? received[i].size() : previous->first[j + 1] - previous->first[j]);
-    light.sent_first[k + 1] =
-        light.sent_first[k] + (fresh ? sent[i].size() : previous->sent_first[j + 1] - previous->sent_first[j]);
-    i += fresh;
-  }
+  for (int k = 0; k < n; ++k)
+    for (bool sending : {false, true}) {
+      auto& first = sending ? light.sent_first : light.first;
+      const auto [begin, end] = from[k] >= 0 ? kept(k, sending) : std::pair<std::size_t, std::size_t>{};
+      first[k + 1] = first[k] + (from[k] >= 0 ? end - begin : fresh(k, sending).size());
+    }
   light.leaf.resize(light.first.back()), light.factor.resize(light.first.back());
   light.sent_leaf.resize(light.sent_first.back()), light.sent_factor.resize(light.sent_first.back());
-  auto copy = [](const std::vector<int>& from_leaf, const std::vector<float>& from_factor, std::size_t begin,
-                 std::size_t end, std::vector<int>& to_leaf, std::vector<float>& to_factor, std::size_t at) {
-    std::copy(from_leaf.begin() + begin, from_leaf.begin() + end, to_leaf.begin() + at);
-    std::copy(from_factor.begin() + begin, from_factor.begin() + end, to_factor.begin() + at);
-  };
   tbb::parallel_for(0, n, [&](int k) {
-    if (const int j = kept_from[k]; j >= 0) {
-      copy(previous->leaf, previous->factor, previous->first[j], previous->first[j + 1], light.leaf, light.factor,
-           light.first[k]);
-      copy(previous->sent_leaf, previous->sent_factor, previous->sent_first[j], previous->sent_first[j + 1],
-           light.sent_leaf, light.sent_factor, light.sent_first[k]);
+    for (bool sending : {false, true}) {
+      std::size_t at = (sending ? light.sent_first : light.first)[k];
+      auto& leaf = sending ? light.sent_leaf : light.leaf;
+      auto& factor = sending ? light.sent_factor : light.factor;
+      if (from[k] >= 0) {
+        const auto [begin, end] = kept(k, sending);
+        const auto& old_leaf = sending ? previous->sent_leaf : previous->leaf;
+        const auto& old_factor = sending ? previous->sent_factor : previous->factor;
+        std::copy(old_leaf.begin() + begin, old_leaf.begin() + end, leaf.begin() + at);
+        std::copy(old_factor.begin() + begin, old_factor.begin() + end, factor.begin() + at);
+      } else {
+        for (const auto& [l, f] : fresh(k, sending)) leaf[at] = l, factor[at++] = f;
+      }
     }
-  });
-  tbb::parallel_for(0, m, [&](int i) {
-    const int k = anew[i];
-    for (size_t e = 0; e < received[i].size(); ++e)
-      light.leaf[light.first[k] + e] = received[i][e].first, light.factor[light.first[k] + e] = received[i][e].second;
-    for (size_t e = 0; e < sent[i].size(); ++e)
-      light.sent_leaf[light.sent_first[k] + e] = sent[i][e].first,
-                                            light.sent_factor[light.sent_first[k] + e] = sent[i][e].second;
   });
   for (int r : rays) light.rays += static_cast<std::uint64_t>(r);
   light.kept = n - m;

@@ -41,6 +41,16 @@ int count_leaves(const Hierarchy& h) {
       std::count_if(h.elements.begin(), h.elements.end(), [](const Element& e) { return e.is_leaf(); }));
 }
 
+std::vector<int> leaf_counts(const Hierarchy& h) {
+  std::vector<int> count(h.elements.size(), 0);
+  // Children are made after their parents, so they come later.
+  for (size_t e = h.elements.size(); e-- > 0;) {
+    if (h.elements[e].is_leaf()) count[e] = 1;
+    if (h.elements[e].parent >= 0) count[static_cast<size_t>(h.elements[e].parent)] += count[e];
+  }
+  return count;
+}
+
 void split_uniformly(Hierarchy& h, int leaves, double min_split_area, int max_depth) {
   auto depth_for = [&](double area, double largest) {
     int depth = 0;

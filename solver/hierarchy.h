@@ -33,6 +33,8 @@ Hierarchy make_hierarchy(const Scene& scene);
 int split(Hierarchy& h, int e);
 
 int count_leaves(const Hierarchy& h);
+// Per element, the leaves below it (1 for a leaf).
+std::vector<int> leaf_counts(const Hierarchy& h);
 
 // Splits every patch regularly to the element area that brings the leaf count closest to
 // `leaves` (a patch's count moves in steps of 4), above min_split_area and to max_depth: the

@@ -25,7 +25,6 @@ void parallel_over(std::size_t count, Body body) {
 void order_leaves(const Hierarchy& h, std::vector<int>& leaves, std::vector<int>& first, std::vector<int>& count) {
   const int n = static_cast<int>(h.elements.size());
   first.assign(n, 0);
-  count.assign(n, 0);
   std::vector<int> open;
   for (int root = 0; root < h.patch_count; ++root) {
     open.push_back(root);
@@ -41,11 +40,7 @@ void order_leaves(const Hierarchy& h, std::vector<int>& leaves, std::vector<int>
       for (int c = el.first_child + 3; c >= el.first_child; --c) open.push_back(c);
     }
   }
-  // Children are made after their parents, so they come later.
-  for (int e = n - 1; e >= 0; --e) {
-    if (h.elements[e].is_leaf()) count[e] = 1;
-    if (h.elements[e].parent >= 0) count[h.elements[e].parent] += count[e];
-  }
+  count = leaf_counts(h);
 }
 
 // Whether a link's lines found its source seen from its receiver.
