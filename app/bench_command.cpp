@@ -299,17 +299,18 @@ std::string hmcr_targets(const std::vector<Row>& rows, const Scene& scene, const
   return md.str();
 }
 
-// Clustering's scaling target: link HR with clustering on the scene as given and with every quad
-// cut 16 x 16 (the same answer from many more patches), same oracle, at 20,000 leaves; the whole
-// solve's time, search included, and its peak memory, measured here in one run.
+// Clustering's scaling targets: link HR with clustering on the scene as given, with every quad
+// cut 16 x 16 (the same answer from many more patches) and furnished with 300 small boxes on its
+// floor, same oracle, at 20,000 leaves; the whole solve's time, search included, and its peak
+// memory, measured here in one run.
 std::string clustering_targets(const Scene& scene, const BenchOptions& o) {
-  constexpr int leaves = 20000;
+  constexpr int leaves = 20000, boxes = 300;
   std::ostringstream md;
   md << std::fixed << "\n## Clustering\n\n";
   if (std::find(o.methods.begin(), o.methods.end(), "hr") == o.methods.end()) return {};
   if (std::find(o.elements.begin(), o.elements.end(), leaves) == o.elements.end()) {
-    md << "The scene with every quad cut 16 x 16 against the scene as given: not measured (it needs the " << leaves
-       << "-leaf budget)\n";
+    md << "The scene with every quad cut 16 x 16, and furnished with " << boxes
+       << " boxes, against the scene as given: not measured (it needs the " << leaves << "-leaf budget)\n";
     return md.str();
   }
   const std::string oracle =
@@ -328,22 +329,29 @@ std::string clustering_targets(const Scene& scene, const BenchOptions& o) {
     return m;
   };
   const MeasuredSolve whole = run(scene);
-  const Scene cut = cut_quads(scene, 16);
-  const MeasuredSolve parts = run(cut);
-  const double time_ratio = parts.seconds / whole.seconds, memory_ratio = parts.peak_bytes / whole.peak_bytes;
-  const double budget = estimated_bytes(parts.solution.stats.leaves, parts.solution.stats.links);
-  md << "Link HR with clustering, " << oracle << " at " << leaves << " leaves, the whole solve (search included), "
-     << "the scene with every quad cut 16 x 16 (" << cut.patches.size() << " patches) against the scene as given ("
-     << scene.patches.size() << "):\n"
-     << "- " << parts.solution.stats.leaves << " leaves and " << parts.solution.stats.links << " links in "
-     << std::setprecision(1) << parts.seconds << " s and " << parts.peak_bytes / 1048576 << " MiB, against "
-     << whole.solution.stats.leaves << " leaves and " << whole.solution.stats.links << " links in " << whole.seconds
-     << " s and " << whole.peak_bytes / 1048576 << " MiB\n"
-     << "- time " << std::setprecision(2) << time_ratio
-     << "x (target at most 2x): " << (time_ratio <= 2 ? "met" : "not met") << "\n- memory " << memory_ratio
-     << "x (target at most 2x): " << (memory_ratio <= 2 ? "met" : "not met")
-     << "\n- the cut scene's peak within 1 KiB per leaf + 256 B per link (" << std::setprecision(1) << budget / 1048576
-     << " MiB): " << (parts.peak_bytes <= budget ? "met" : "not met") << "\n";
+  md << "Link HR with clustering, " << oracle << " at " << leaves
+     << " leaves, the whole solve (search included), against the scene as given (" << scene.patches.size()
+     << " patches: " << whole.solution.stats.leaves << " leaves and " << whole.solution.stats.links << " links in "
+     << std::setprecision(1) << whole.seconds << " s and " << whole.peak_bytes / 1048576 << " MiB):\n";
+  auto against_whole = [&](const std::string& what, const Scene& larger) {
+    const MeasuredSolve m = run(larger);
+    const double time_ratio = m.seconds / whole.seconds, memory_ratio = m.peak_bytes / whole.peak_bytes;
+    const double budget = estimated_bytes(m.solution.stats.leaves, m.solution.stats.links);
+    md << "- " << what << " (" << larger.patches.size() << " patches): " << m.solution.stats.leaves << " leaves and "
+       << m.solution.stats.links << " links in " << std::setprecision(1) << m.seconds << " s and "
+       << m.peak_bytes / 1048576 << " MiB; time " << std::setprecision(2) << time_ratio
+       << "x (target at most 2x): " << (time_ratio <= 2 ? "met" : "not met") << "; memory " << memory_ratio
+       << "x (target at most 2x): " << (memory_ratio <= 2 ? "met" : "not met")
+       << "; its peak within 1 KiB per leaf + 256 B per link (" << std::setprecision(1) << budget / 1048576
+       << " MiB): " << (m.peak_bytes <= budget ? "met" : "not met") << "\n";
+  };
+  against_whole("every quad cut 16 x 16", cut_quads(scene, 16));
+  const std::string furnished = "furnished with " + std::to_string(boxes) + " boxes on its floor";
+  try {
+    against_whole(furnished, with_boxes_on_floor(scene, boxes));
+  } catch (const SceneError& e) {
+    md << "- " << furnished << ": not measured (" << e.what() << ")\n";
+  }
   return md.str();
 }
 

@@ -139,7 +139,8 @@ void add_solve_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("--clustering,!--no-clustering", o->solve.clustering,
                 "hr: start from the root cluster linked to itself and refine through a cluster tree over the "
-                "patches, not from a link between every pair of patches that face each other");
+                "patches, not from a link between every pair of patches that face each other; hmcr: descend each "
+                "ray's pair from the root cluster's with itself, not from the patches it joins");
   cmd->add_option(
          "--max-initial-links", o->solve.max_initial_links,
          "hr with --no-clustering: refuse scenes whose initial links (patch pairs facing each other) pass this")

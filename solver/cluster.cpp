@@ -10,6 +10,8 @@
 #include <unordered_map>
 
 #include "solver/form_factor.h"
+#include "solver/information.h"
+#include "solver/oracle.h"
 #include "solver/random.h"
 #include "solver/ray_caster.h"
 
@@ -31,8 +33,6 @@ void extend(Box& b, const Box& other) {
   b.extend(other.lower);
   b.extend(other.upper);
 }
-
-double axis(const Vec3& v, int k) { return k == 0 ? v.x : k == 1 ? v.y : v.z; }
 
 // Builds the cluster over order[first .. first + count) (count >= 2) and returns its index.
 int build(const Scene& scene, ClusterTree& t, int first, int count, int parent, int level) {
@@ -298,6 +298,27 @@ LinkSamples sample_nodes(const ClusterTree& t, const Hierarchy& h, int receiver,
   return s;
 }
 
+double cluster_oracle_factor(const Oracle& oracle, const ClusterTree& t, const Hierarchy& h, int receiver, int source,
+                             double total_area, int transport_samples, std::uint64_t seed, const RayCaster& caster,
+                             int* rays) {
+  const OracleSampling asked = oracle.sampling();
+  const OracleSampling sampling = asked.points > 0 ? asked : OracleSampling{transport_samples, 1};
+  const LinkSamples samples =
+      sample_nodes(t, h, receiver, source, sampling.points, sampling.lines_per_point, seed, caster);
+  if (rays) *rays += samples.rays;
+  return oracle.geometric_factor({.receiver_area = node_area(t, h, receiver),
+                                  .source_area = node_area(t, h, source),
+                                  .total_area = total_area,
+                                  .cheap_form_factor = samples.unoccluded,
+                                  .samples = samples});
+}
+
+int child_holding(const ClusterTree& t, int node, int patch) {
+  int child = patch;
+  for (int c = t.parent[patch]; cluster_node(c) != node; c = t.clusters[c].parent) child = cluster_node(c);
+  return child;
+}
+
 ClusterTransport cluster_transport(const ClusterTree& t, const Hierarchy& h, int receiver, int source, int points,
                                    std::uint64_t seed, const RayCaster& caster) {
   ClusterTransport result;
@@ -552,6 +573,23 @@ struct LeafWeighing {
 
 }  // namespace
 
+void set_cluster_transport(ClusterLink& link, const ClusterTree& t, const Hierarchy& h, int samples, std::uint64_t seed,
+                           const RayCaster& caster, double total_area) {
+  Link& l = link.link;
+  const ClusterTransport transport = cluster_transport(t, h, l.receiver, l.source, samples, seed, caster);
+  l.form_factor = transport.form_factor;
+  l.visibility = transport.visibility;
+  const LinkInformation info = link_information(l.form_factor, transport.kernel, node_area(t, h, l.receiver),
+                                                node_area(t, h, l.source), total_area);
+  l.entropy = info.entropy;
+  l.mutual_information = info.mutual_information;
+  l.continuous_mi = info.continuous_mi;
+  l.delta = info.delta;
+  l.has_transport = true;
+  link.receiving = is_cluster(l.receiver) ? transport.receiving : std::vector<PatchShare>{};
+  link.sending = is_cluster(l.source) ? transport.sending : std::vector<PatchShare>{};
+}
+
 ClusterLeafLight cluster_leaf_light(const ClusterTree& t, const Hierarchy& h, const std::vector<ClusterLink>& links,
                                     const RayCaster& caster, double tolerance, int lines, std::uint64_t seed,
                                     int max_source_patches, const StopToken& stop, const ClusterLeafLight* previous) {
@@ -581,7 +619,7 @@ ClusterLeafLight cluster_leaf_light(const ClusterTree& t, const Hierarchy& h, co
   light.lines = lines;
   light.receiver.resize(n), light.source.resize(n), light.visibility.resize(n);
   light.receiver_leaves.resize(n), light.source_leaves.resize(n);
-  std::vector<int> from(n, -1);  // per link: j >= 0, kept from previous link j; else ~i, weighed anew as i
+  std::vector<int> from(n, -1);  // per link: j >= 0, kept from previous link j; -1, weighed anew
   tbb::parallel_for(0, n, [&](int k) {
     const Link& l = links[k].link;
     light.receiver[k] = l.receiver, light.source[k] = l.source, light.visibility[k] = l.visibility;
@@ -593,55 +631,67 @@ ClusterLeafLight cluster_leaf_light(const ClusterTree& t, const Hierarchy& h, co
         previous->source_leaves[j] == light.source_leaves[k] && previous->visibility[j] == l.visibility)
       from[k] = j;
   });
-  std::vector<int> anew;
-  for (int k = 0; k < n; ++k)
-    if (from[k] < 0) from[k] = ~static_cast<int>(anew.size()), anew.push_back(k);
-  const int m = static_cast<int>(anew.size());
-  std::vector<std::vector<std::pair<int, float>>> received(m), sent(m);
-  std::vector<int> rays(m, 0);
-  const LeafWeighing weigh{t, h, caster, tolerance, lines, seed, max_source_patches};
-  tbb::parallel_for(0, m, [&](int i) {
-    stop.check();
-    const auto& [l, receiving, sending] = links[anew[i]];
-    weigh(l, true, receiving, received[i], rays[i]);
-    weigh(l, false, sending, sent[i], rays[i]);
-  });
-
-  // Each link's entries, from the previous solve's or from those weighed anew.
-  auto kept = [&](int k, bool sending) {
-    const auto& first = sending ? previous->sent_first : previous->first;
-    return std::pair{first[from[k]], first[from[k] + 1]};
-  };
-  auto fresh = [&](int k, bool sending) -> const std::vector<std::pair<int, float>>& {
-    return (sending ? sent : received)[~from[k]];
-  };
+  // Each link's entries go straight to their place in arrays sized for at most one a leaf below
+  // each end, and are closed up after: the millions of small vectors that held the links weighed
+  // anew until they were copied left a furnished box's solve 80 MB of freed memory that the
+  // allocator kept.
+  std::vector<std::size_t> received_count(n, 0), sent_count(n, 0);
   light.first.assign(n + 1, 0), light.sent_first.assign(n + 1, 0);
-  for (int k = 0; k < n; ++k)
-    for (bool sending : {false, true}) {
-      auto& first = sending ? light.sent_first : light.first;
-      const auto [begin, end] = from[k] >= 0 ? kept(k, sending) : std::pair<std::size_t, std::size_t>{};
-      first[k + 1] = first[k] + (from[k] >= 0 ? end - begin : fresh(k, sending).size());
-    }
+  for (int k = 0; k < n; ++k) {
+    const bool keeps = from[k] >= 0;
+    light.first[k + 1] = light.first[k] + (keeps ? previous->first[from[k] + 1] - previous->first[from[k]]
+                                                 : static_cast<std::size_t>(light.receiver_leaves[k]));
+    light.sent_first[k + 1] =
+        light.sent_first[k] + (keeps ? previous->sent_first[from[k] + 1] - previous->sent_first[from[k]]
+                                     : static_cast<std::size_t>(light.source_leaves[k]));
+  }
   light.leaf.resize(light.first.back()), light.factor.resize(light.first.back());
   light.sent_leaf.resize(light.sent_first.back()), light.sent_factor.resize(light.sent_first.back());
+  std::vector<int> rays(n, 0);
+  const LeafWeighing weigh{t, h, caster, tolerance, lines, seed, max_source_patches};
   tbb::parallel_for(0, n, [&](int k) {
+    std::vector<std::pair<int, float>> weighed;
     for (bool sending : {false, true}) {
-      std::size_t at = (sending ? light.sent_first : light.first)[k];
+      const std::size_t at = (sending ? light.sent_first : light.first)[k];
       auto& leaf = sending ? light.sent_leaf : light.leaf;
       auto& factor = sending ? light.sent_factor : light.factor;
+      std::size_t& count = (sending ? sent_count : received_count)[k];
       if (from[k] >= 0) {
-        const auto [begin, end] = kept(k, sending);
+        const auto& old_first = sending ? previous->sent_first : previous->first;
+        const std::size_t begin = old_first[from[k]], end = old_first[from[k] + 1];
         const auto& old_leaf = sending ? previous->sent_leaf : previous->leaf;
         const auto& old_factor = sending ? previous->sent_factor : previous->factor;
         std::copy(old_leaf.begin() + begin, old_leaf.begin() + end, leaf.begin() + at);
         std::copy(old_factor.begin() + begin, old_factor.begin() + end, factor.begin() + at);
-      } else {
-        for (const auto& [l, f] : fresh(k, sending)) leaf[at] = l, factor[at++] = f;
+        count = end - begin;
+        continue;
       }
+      stop.check();
+      const auto& [l, receiving, sent] = links[k];
+      weighed.clear();
+      weigh(l, !sending, sending ? sent : receiving, weighed, rays[k]);
+      for (const auto& [y, f] : weighed) leaf[at + count] = y, factor[at + count++] = f;
     }
   });
+  // Closed up: each link's entries moved down to follow the last's.
+  for (bool sending : {false, true}) {
+    auto& first = sending ? light.sent_first : light.first;
+    auto& leaf = sending ? light.sent_leaf : light.leaf;
+    auto& factor = sending ? light.sent_factor : light.factor;
+    const auto& count = sending ? sent_count : received_count;
+    std::size_t end = 0;
+    for (int k = 0; k < n; ++k) {
+      const std::size_t begin = first[k];
+      std::copy(leaf.begin() + begin, leaf.begin() + begin + count[k], leaf.begin() + end);
+      std::copy(factor.begin() + begin, factor.begin() + begin + count[k], factor.begin() + end);
+      first[k] = end;
+      end += count[k];
+    }
+    first[n] = end;
+    leaf.resize(end), factor.resize(end);
+  }
   for (int r : rays) light.rays += static_cast<std::uint64_t>(r);
-  light.kept = n - m;
+  light.kept = static_cast<int>(std::count_if(from.begin(), from.end(), [](int j) { return j >= 0; }));
   return light;
 }
 

@@ -28,6 +28,7 @@
 
 namespace hrad {
 
+class Oracle;
 class RayCaster;
 
 // An end of a link with a cluster end: an element (>= 0) or a cluster (< 0).
@@ -117,6 +118,21 @@ struct ClusterTransport {
 };
 ClusterTransport cluster_transport(const ClusterTree& t, const Hierarchy& h, int receiver, int source, int points,
                                    std::uint64_t seed, const RayCaster& caster);
+
+// The oracle's g(R, S) on a link with a cluster end, from its own lines between the nodes, or
+// transport_samples lines where it casts none: no closed form stands for a cluster. Adds the
+// lines cast to *rays where given.
+double cluster_oracle_factor(const Oracle& oracle, const ClusterTree& t, const Hierarchy& h, int receiver, int source,
+                             double total_area, int transport_samples, std::uint64_t seed, const RayCaster& caster,
+                             int* rays = nullptr);
+
+// A link with a cluster end given its transport from `samples` lines (cluster_transport): F_RS,
+// visibility, information (eq. 11) and the patch shares of its cluster ends.
+void set_cluster_transport(ClusterLink& link, const ClusterTree& t, const Hierarchy& h, int samples, std::uint64_t seed,
+                           const RayCaster& caster, double total_area);
+
+// The child of a cluster node that holds a patch below it: a cluster node, or the patch itself.
+int child_holding(const ClusterTree& t, int node, int patch);
 
 // How a link with a cluster end lights the leaves below its receiver and what it carries from
 // those below its source. Receiving: per link, the leaves and the irradiance each gets per unit

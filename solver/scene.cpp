@@ -195,7 +195,10 @@ std::string describe(const Scene& scene) {
   return s.str();
 }
 
-Scene cut_quads(const Scene& scene, int n) {
+namespace {
+
+// The scene's patches as input faces again, each quad cut n x n (n a power of two).
+SceneInput patches_as_input(const Scene& scene, int n) {
   SceneInput input;
   input.materials = scene.materials;
   input.groups = scene.groups;
@@ -219,9 +222,78 @@ Scene cut_quads(const Scene& scene, int n) {
       input.faces.push_back(std::move(face));
     }
   }
+  return input;
+}
+
+Scene rebuilt(SceneInput input) {
   SceneBuildOptions options;
   options.planarity_tolerance = 1;  // the pieces of a patch are as planar as the patch
   return build_scene(std::move(input), options);
+}
+
+}  // namespace
+
+Scene cut_quads(const Scene& scene, int n) { return rebuilt(patches_as_input(scene, n)); }
+
+Scene with_boxes_on_floor(const Scene& scene, int count) {
+  const double tolerance = 1e-6 * scene.bounds.diagonal();
+  std::vector<const Patch*> floor;
+  Box extent;
+  for (const Patch& p : scene.patches)
+    if (p.normal.y > 0.999 && p.centroid.y < scene.bounds.lower.y + tolerance) {
+      floor.push_back(&p);
+      for (const Vec3& v : p.shape.vertices()) extent.extend(v);
+    }
+  if (floor.empty()) throw SceneError("no floor to stand boxes on: no patch faces up at the scene's lowest height");
+  auto on_floor = [&](const Vec3& x) {
+    for (const Patch* p : floor)
+      if (distance(x, *p) < tolerance) return true;
+    return false;
+  };
+  SceneInput input = patches_as_input(scene, 1);
+  const int material = floor.front()->material;
+  const double y = extent.lower.y;
+  // The coarsest grid with room for them; each box a third of its cell wide and as high.
+  const int fewest = static_cast<int>(std::ceil(std::sqrt(count)));
+  for (int cells = fewest; cells <= 2 * fewest; ++cells) {
+    const double dx = (extent.upper.x - extent.lower.x) / cells, dz = (extent.upper.z - extent.lower.z) / cells;
+    const double w = std::min(dx, dz) / 3;
+    std::vector<InputFace> boxes;
+    for (int i = 0; i < cells && static_cast<int>(boxes.size()) < 5 * count; ++i)
+      for (int j = 0; j < cells && static_cast<int>(boxes.size()) < 5 * count; ++j) {
+        const double x0 = extent.lower.x + (i + 0.5) * dx - w / 2, z0 = extent.lower.z + (j + 0.5) * dz - w / 2;
+        const double x1 = x0 + w, z1 = z0 + w, y1 = y + w;
+        if (!on_floor({x0, y, z0}) || !on_floor({x1, y, z0}) || !on_floor({x1, y, z1}) || !on_floor({x0, y, z1}))
+          continue;
+        Box room{{x0 - w, y + tolerance, z0 - w}, {x1 + w, y1 + w, z1 + w}};  // clear by a box width
+        bool clear = true;
+        for (const Patch& p : scene.patches) {
+          Box b;
+          for (const Vec3& v : p.shape.vertices()) b.extend(v);
+          clear &= !room.overlaps(b);
+        }
+        if (!clear) continue;
+        // Counter-clockwise seen from outside: up, +x, -x, +z, -z.
+        const std::vector<std::array<Vec3, 4>> faces{{{{x0, y1, z0}, {x0, y1, z1}, {x1, y1, z1}, {x1, y1, z0}}},
+                                                     {{{x1, y, z0}, {x1, y1, z0}, {x1, y1, z1}, {x1, y, z1}}},
+                                                     {{{x0, y, z0}, {x0, y, z1}, {x0, y1, z1}, {x0, y1, z0}}},
+                                                     {{{x0, y, z1}, {x1, y, z1}, {x1, y1, z1}, {x0, y1, z1}}},
+                                                     {{{x0, y, z0}, {x0, y1, z0}, {x1, y1, z0}, {x1, y, z0}}}};
+        for (const auto& quad : faces) {
+          InputFace face;
+          face.vertices.assign(quad.begin(), quad.end());
+          face.material = material;
+          face.group = static_cast<int>(input.groups.size());
+          face.origin = "box on the floor";
+          boxes.push_back(std::move(face));
+        }
+      }
+    if (static_cast<int>(boxes.size()) < 5 * count) continue;
+    input.groups.push_back("boxes");
+    input.faces.insert(input.faces.end(), boxes.begin(), boxes.end());
+    return rebuilt(std::move(input));
+  }
+  throw SceneError("no room on the floor for " + std::to_string(count) + " boxes");
 }
 
 }  // namespace hrad

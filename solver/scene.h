@@ -131,6 +131,12 @@ Scene build_scene(SceneInput input, const SceneBuildOptions& options = {});
 // subdivision; triangles stay whole. The answer is the same; only the input grows.
 Scene cut_quads(const Scene& scene, int n);
 
+// The same scene with `count` small boxes standing on its floor (the patches that face up at its
+// lowest height), of its floor's material: a grid over the floor, a box in the middle of each
+// cell whose footprint lies on the floor and clear of other geometry, the first `count` of them
+// in row order. Throws SceneError where the floor has no room for them.
+Scene with_boxes_on_floor(const Scene& scene, int count);
+
 // One line per fact, as `hrad info` prints it.
 std::string describe(const Scene& scene);
 std::string describe(const ContactReport& contacts);  // one line

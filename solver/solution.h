@@ -40,6 +40,7 @@ struct SolveOptions {
   int correction_lines = 64;
   // hr: start from the root cluster linked to itself and refine through a cluster tree over the
   // patches (cluster.h); false: from a link between every pair of patches that face each other.
+  // hmcr: each ray's pair descends from the root cluster's with itself, not from its patches'.
   // Off by default until links with a cluster end are as accurate as the corrected element
   // links they replace (the README's clustering section: measured).
   bool clustering = false;
@@ -110,11 +111,13 @@ struct Solution {
   Hierarchy hierarchy;
   std::vector<Link> links;  // hr, between elements; hmcr: the distinct (deposit receiver, accepted source) pairs of the
                             // last iteration
-  ClusterTree clusters;     // hr with clustering
-  std::vector<ClusterLink> cluster_links;  // hr: links with a cluster end (cluster.h)
-  ClusterLeafLight leaf_light;             // hr: how those lit the leaves at the last solve
-  std::vector<ElementFields> fields;       // per element
-  std::vector<Rgb> radiosity_stderr;       // hmcr: per element, the standard error of its radiosity; empty for hr
+  ClusterTree clusters;     // with clustering
+  // hr: links with a cluster end (cluster.h); hmcr: the pairs of the last iteration whose
+  // accepted source is a cluster
+  std::vector<ClusterLink> cluster_links;
+  ClusterLeafLight leaf_light;        // hr: how those lit the leaves at the last solve
+  std::vector<ElementFields> fields;  // per element
+  std::vector<Rgb> radiosity_stderr;  // hmcr: per element, the standard error of its radiosity; empty for hr
   SolveStats stats;
 };
 

@@ -96,7 +96,9 @@ std::string describe(const SolveStats& s) {
     << (s.leaf_budget > 0 ? " with a budget of " + std::to_string(s.leaf_budget) + " leaves" : "") << "\n"
     << "leaves          " << s.leaves << " (" << s.elements << " elements)\n";
   if (s.method == "hmcr") {
-    o << "accepted pairs  " << s.links << " (distinct, last iteration)\n"
+    o << "accepted pairs  " << s.links << " (distinct, last iteration";
+    if (s.clusters > 0) o << "; " << s.cluster_links << " with a cluster end; " << s.clusters << " clusters";
+    o << ")\n"
       << "rays            " << s.rays << " (" << s.radiosity_rays << " radiosity rays, " << s.oracle_lines
       << " oracle lines)\n"
       << "iterations      " << s.iterations << " (" << s.incremental_iterations << " incremental, "

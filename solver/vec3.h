@@ -66,6 +66,9 @@ inline double angle_of(double y, double x) {
   return x < 0 ? pi - a : a;
 }
 
+// The k-th coordinate (0: x, 1: y, 2: z).
+inline double axis(const Vec3& v, int k) { return k == 0 ? v.x : k == 1 ? v.y : v.z; }
+
 struct Box {
   Vec3 lower{INFINITY, INFINITY, INFINITY};
   Vec3 upper{-INFINITY, -INFINITY, -INFINITY};
@@ -75,6 +78,11 @@ struct Box {
     upper = {std::fmax(upper.x, p.x), std::fmax(upper.y, p.y), std::fmax(upper.z, p.z)};
   }
   double diagonal() const { return length(upper - lower); }
+  bool overlaps(const Box& b) const {
+    for (int k = 0; k < 3; ++k)
+      if (axis(upper, k) < axis(b.lower, k) || axis(b.upper, k) < axis(lower, k)) return false;
+    return true;
+  }
 };
 
 }  // namespace hrad

@@ -170,14 +170,10 @@ TEST(Clusters, LinkHrThroughClustersMatchesLinkHrFromAllPairs) {
   // measured 0.80% at most (1.7% before the lines of links with a cluster end went only where
   // light could pass).
   const Scene scene = test::cornell_box();
-  RayCaster caster(scene);
   SolveOptions o;
   o.oracle = "tp";
   o.target_elements = 2000;
-  o.clustering = true;
-  const Solution with = solve(scene, caster, o);
-  o.clustering = false;
-  const Solution without = solve(scene, caster, o);
+  const auto [with, without] = test::solve_with_and_without_clustering(scene, o);
   EXPECT_GT(with.stats.clusters, 0);
   EXPECT_EQ(without.stats.clusters, 0);
   // Power per patch: sum of the leaves' A B.
@@ -249,25 +245,6 @@ TEST(Clusters, AFurnaceThroughClustersIsLitEvenly) {
   EXPECT_LT(worst, 0.015);
 }
 
-// A closed room with a 6 x 6 grid of small boxes on its floor: 186 patches, of which the
-// boxes' faces, far from most others, are what clusters stand for.
-Scene furnished_room() {
-  std::vector<test::TestFace> faces;
-  const Rgb grey{0.5, 0.5, 0.5};
-  for (const Polygon& wall : test::cube_faces(1)) faces.push_back({wall, grey, {}});
-  faces.push_back({rectangle(1, 0.999, 0.4, 0.6, 0.4, 0.6, true), {}, {20, 20, 20}});
-  for (int i = 0; i < 6; ++i)
-    for (int j = 0; j < 6; ++j) {
-      const double x = 0.1 + 0.14 * i, z = 0.1 + 0.14 * j, w = 0.06, top = 0.08;
-      faces.push_back({rectangle(1, top, z, z + w, x, x + w), grey, {}});  // y = top, facing up
-      faces.push_back({rectangle(0, x, 0, top, z, z + w, true), grey, {}});
-      faces.push_back({rectangle(0, x + w, 0, top, z, z + w), grey, {}});
-      faces.push_back({rectangle(2, z, x, x + w, 0, top, true), grey, {}});
-      faces.push_back({rectangle(2, z + w, x, x + w, 0, top), grey, {}});
-    }
-  return test::make_scene(faces, true);
-}
-
 // The furnished room at 1,500 leaves with TP, through clusters and from all pairs of patches:
 // solved once for the tests that compare the two.
 struct RoomSolutions {
@@ -276,15 +253,12 @@ struct RoomSolutions {
 };
 const RoomSolutions& room_both_ways() {
   static const RoomSolutions solved = [] {
-    RoomSolutions r{furnished_room(), {}, {}};
-    RayCaster caster(r.scene);
+    RoomSolutions r{test::furnished_room(), {}, {}};
     SolveOptions o;
     o.oracle = "tp";
     o.target_elements = 1500;
-    o.clustering = true;
-    r.with = solve(r.scene, caster, o);
-    o.clustering = false;
-    r.without = solve(r.scene, caster, o);
+    auto [with, without] = test::solve_with_and_without_clustering(r.scene, o);
+    r.with = std::move(with), r.without = std::move(without);
     return r;
   }();
   return solved;
@@ -294,7 +268,7 @@ const RoomSolutions& room_both_ways() {
 // refinement, what it keeps and weighs anew is what weighing every link anew gives, entry for
 // entry, and only links whose ends gained leaves are weighed again.
 TEST(Clusters, LeafLightKeptFromTheLastSolveIsWhatWeighingAnewGives) {
-  const Scene scene = furnished_room();
+  const Scene scene = test::furnished_room();
   RayCaster caster(scene);
   SolveOptions o;
   o.oracle = "tp";
@@ -360,7 +334,7 @@ TEST(Clusters, TheFieldsCarryTheInformationOfClusterLinks) {
 }
 
 TEST(Clusters, TheOutputShowsClustersAndTheirLinks) {
-  const Scene scene = furnished_room();
+  const Scene scene = test::furnished_room();
   RayCaster caster(scene);
   SolveOptions o;
   o.oracle = "tp";

@@ -287,5 +287,49 @@ TEST(Hmcr, RaySchedule) {
   EXPECT_EQ(s.regular_size, 268500u / 8);
 }
 
+// Through clusters (--clustering): every ray's pair starts from the root cluster's with itself
+// and is accepted where the oracle allows, cluster ends included. The furnished room, TP at 1,500
+// leaves, its power patch by patch against the same solve from patch pairs; each deposit rule.
+class HmcrThroughClusters : public testing::TestWithParam<std::string> {};
+
+TEST_P(HmcrThroughClusters, TheFurnishedRoomKeepsItsPowerPatchByPatch) {
+  const Scene scene = test::furnished_room();
+  SolveOptions o = hmcr("tp", 400000, 1500);
+  o.deposit = GetParam();
+  const auto [with, without] = test::solve_with_and_without_clustering(scene, o);
+  EXPECT_GT(with.stats.clusters, 0);
+  EXPECT_EQ(without.stats.clusters, 0);
+  EXPECT_EQ(with.stats.links, static_cast<int>(with.links.size() + with.cluster_links.size()));
+  EXPECT_GT(with.stats.cluster_links, 50);
+  // A pair names the element that received: a ray accepted at a cluster gives its power to the
+  // patch it hit, or the leaf.
+  for (const ClusterLink& l : with.cluster_links) ASSERT_FALSE(is_cluster(l.link.receiver));
+  const double lost = 1 - with.stats.absorbed.g / with.stats.emitted.g;
+  EXPECT_LT(std::fabs(lost), 0.002);
+  // The walls one by one (input faces 0-5), and the boxes' faces (from 7) together: a box face
+  // takes a few hundred rays.
+  auto power = [&](const Solution& s) {
+    std::vector<double> p(7, 0);
+    for (const Element& el : s.hierarchy.elements) {
+      const int face = scene.patches[el.surface.patch].face;
+      if (el.is_leaf() && face != 6) p[std::min(face, 6)] += el.radiosity.g * el.surface.area;
+    }
+    return p;
+  };
+  const auto a = power(with), b = power(without);
+  double worst = 0;
+  for (size_t k = 0; k < a.size(); ++k) worst = std::max(worst, std::fabs(a[k] / b[k] - 1));
+  std::printf(
+      "measured: %d and %d leaves; %d pairs with a cluster end; %.3f%% lost; walls' and boxes' power "
+      "within %.2f%%\n",
+      with.stats.leaves, without.stats.leaves, with.stats.cluster_links, 100 * lost, 100 * worst);
+  // Measured 0.39% and 0.36% at worst (the boxes). Spread over a cluster's patches by their
+  // orientation to the ray instead (RenderPark's oriented clustering), the accepted deposit read
+  // the boxes 1.8% dark and the floor between them 1.0% bright.
+  EXPECT_LT(worst, 0.01);
+}
+
+INSTANTIATE_TEST_SUITE_P(Deposits, HmcrThroughClusters, testing::Values("leaf", "accepted"));
+
 }  // namespace
 }  // namespace hrad

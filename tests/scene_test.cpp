@@ -46,6 +46,41 @@ TEST(CornellBox, NormalsFaceIntoTheRoomOrOutOfTheBlocks) {
   }
 }
 
+TEST(CornellBox, FurnishedWithBoxesOnItsFloor) {
+  // Issue 14's furnished box: 300 small boxes of the floor's material, each standing on the
+  // floor, its faces turned out of it, clear of the blocks and the walls.
+  const Scene box = test::cornell_box();
+  const Scene furnished = with_boxes_on_floor(box, 300);
+  const int before = static_cast<int>(box.patches.size());
+  EXPECT_EQ(furnished.input_faces, before + 5 * 300);
+  EXPECT_EQ(furnished.emitted_power.g, box.emitted_power.g);
+  std::vector<Vec3> top(300);
+  int faces = 0;
+  for (const Patch& p : furnished.patches)
+    if (p.face >= before && (p.face - before) % 5 == 0) top[(p.face - before) / 5] = p.centroid;
+  for (const Patch& p : furnished.patches) {
+    if (p.face < before) continue;
+    ++faces;
+    EXPECT_EQ(p.material, box.patches[0].material);
+    const Vec3& t = top[(p.face - before) / 5];
+    const Vec3 centre{t.x, t.y / 2, t.z};
+    EXPECT_GT(dot(p.normal, p.centroid - centre), 0) << "face " << p.face;
+    Box b;
+    for (const Vec3& v : p.shape.vertices()) b.extend(v);
+    EXPECT_GE(b.lower.y, 0);
+    for (const Patch& q : box.patches) {
+      if (q.normal.y > 0.999 && q.centroid.y < 1) continue;  // the floor
+      Box other;
+      for (const Vec3& v : q.shape.vertices()) other.extend(v);
+      EXPECT_FALSE(b.overlaps(other)) << "face " << p.face << " against patch " << q.patch;
+    }
+  }
+  EXPECT_GE(faces, 5 * 300);
+  // A light facing down has no floor to stand boxes on.
+  const Scene light = test::make_scene({{test::rectangle(1, 1, 0, 1, 0, 1, true), {}, {1, 1, 1}}}, true);
+  EXPECT_THROW(with_boxes_on_floor(light, 1), SceneError);
+}
+
 TEST(SceneBuild, KeepsPlanarConvexQuadsAndSplitsTheRest) {
   SceneInput input;
   input.materials.push_back({"lamp", {0.5, 0.5, 0.5}, {1, 1, 1}, ""});

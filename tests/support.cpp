@@ -9,6 +9,8 @@
 #include <stdexcept>
 
 #include "io/scene_reader.h"
+#include "solver/ray_caster.h"
+#include "solver/solver.h"
 
 namespace hrad::test {
 
@@ -48,6 +50,33 @@ Scene cornell_box() { return read_scene("cornell_box"); }
 std::vector<Polygon> cube_faces(double s) {
   return {rectangle(0, 0, 0, s, 0, s),       rectangle(0, s, 0, s, 0, s, true), rectangle(1, 0, 0, s, 0, s),
           rectangle(1, s, 0, s, 0, s, true), rectangle(2, 0, 0, s, 0, s),       rectangle(2, s, 0, s, 0, s, true)};
+}
+
+BothWays solve_with_and_without_clustering(const Scene& scene, SolveOptions options) {
+  const RayCaster caster(scene);
+  BothWays both;
+  options.clustering = true;
+  both.with = solve(scene, caster, options);
+  options.clustering = false;
+  both.without = solve(scene, caster, options);
+  return both;
+}
+
+Scene furnished_room() {
+  std::vector<TestFace> faces;
+  const Rgb grey{0.5, 0.5, 0.5};
+  for (const Polygon& wall : cube_faces(1)) faces.push_back({wall, grey, {}});
+  faces.push_back({rectangle(1, 0.999, 0.4, 0.6, 0.4, 0.6, true), {}, {20, 20, 20}});
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 6; ++j) {
+      const double x = 0.1 + 0.14 * i, z = 0.1 + 0.14 * j, w = 0.06, top = 0.08;
+      faces.push_back({rectangle(1, top, z, z + w, x, x + w), grey, {}});  // y = top, facing up
+      faces.push_back({rectangle(0, x, 0, top, z, z + w, true), grey, {}});
+      faces.push_back({rectangle(0, x + w, 0, top, z, z + w), grey, {}});
+      faces.push_back({rectangle(2, z, x, x + w, 0, top, true), grey, {}});
+      faces.push_back({rectangle(2, z + w, x, x + w, 0, top), grey, {}});
+    }
+  return make_scene(faces, true);
 }
 
 TempDir::TempDir() {

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "solver/scene.h"
+#include "solver/solution.h"
 
 namespace hrad::test {
 
@@ -28,6 +29,17 @@ Scene cornell_box();
 
 // The six faces of the cube [0,size]^3, facing inwards.
 std::vector<Polygon> cube_faces(double size);
+
+// The same solve through clusters and without them (options.clustering is set for each).
+struct BothWays {
+  Solution with, without;
+};
+BothWays solve_with_and_without_clustering(const Scene& scene, SolveOptions options);
+
+// The unit cube closed, grey, a 0.2 x 0.2 light under its ceiling and a 6 x 6 grid of small
+// boxes on its floor: 186 patches, of which the boxes' faces, far from most others, are what
+// clusters stand for.
+Scene furnished_room();
 
 // A fresh directory under the system's temporary directory, removed with the object.
 class TempDir {

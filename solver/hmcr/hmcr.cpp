@@ -6,6 +6,7 @@
 #include <memory>
 #include <numeric>
 #include <string>
+#include <tuple>
 
 #include "solver/fields.h"
 #include "solver/hmcr/pair_cache.h"
@@ -48,7 +49,8 @@ struct RayState {
   Vec3 origin, hit;
   Rgb power;
   int source_leaf = -1;
-  int receiver = -1, source = -1;  // the current pair; receiver -1: the ray left the scene or met a back
+  int hit_patch = -1;              // -1: the ray left the scene or met a back
+  int receiver = -1, source = -1;  // the current pair: elements, or cluster nodes (cluster.h)
   int waiting = -1;                // element the descent waits to see split
   double asking = 0;               // the oracle value of the pair that asked for that split
 };
@@ -78,12 +80,18 @@ class HierarchicalMonteCarlo {
     if (options.oracle == "uniform")
       split_uniformly(s_.hierarchy, options.target_elements > 0 ? options.target_elements : 1000, min_split_area_,
                       options.max_depth);
+    // Clusters stand above the patches only where an oracle decides where pairs are accepted.
+    if (options.clustering && oracle_) {
+      s_.clusters = build_cluster_tree(scene);
+      pull_cluster_radiosity(s_.clusters, s_.hierarchy);
+    }
+    clustering_ = !s_.clusters.clusters.empty();
     leaves_ = count_leaves(s_.hierarchy);
     acc_.resize(s_.hierarchy.elements.size());
     for (std::size_t e = 0; e < acc_.size(); ++e) {
       acc_[e].total = acc_[e].unshot = acc_[e].last = s_.hierarchy.elements[e].radiosity;  // E
     }
-    cache_.reserve_for(acc_.size());
+    cache_.reserve_for(acc_.size() + s_.clusters.clusters.size());
   }
 
   std::optional<Solution> run(const Progress& progress, const PassObserver& on_pass) {
@@ -138,7 +146,9 @@ class HierarchicalMonteCarlo {
     std::vector<RayState> rays = trace(sources, 0, 0, count);
     std::vector<double> value(rays.size(), 0);
     parallel_for_index(rays.size(), [&](std::size_t k) {
-      if (rays[k].receiver >= 0) value[k] = oracle_value(rays[k].receiver, rays[k].source);
+      const RayState& ray = rays[k];
+      if (ray.hit_patch >= 0)
+        value[k] = oracle_value(ray.hit_patch, s_.hierarchy.elements[ray.source_leaf].surface.patch);
     });
     return value.empty() ? 0 : *std::max_element(value.begin(), value.end());
   }
@@ -146,6 +156,9 @@ class HierarchicalMonteCarlo {
  private:
   const Rgb& reflectance(int e) const {
     return scene_.material(scene_.patches[s_.hierarchy.elements[e].surface.patch]).reflectance;
+  }
+  const Rgb& node_reflectance(int node) const {
+    return is_cluster(node) ? s_.clusters.clusters[cluster_index(node)].reflectance : reflectance(node);
   }
   const Rgb& emission(int e) const {
     return scene_.material(scene_.patches[s_.hierarchy.elements[e].surface.patch]).emission;
@@ -160,11 +173,18 @@ class HierarchicalMonteCarlo {
     return sum;
   }
 
-  // The oracle's value on a pair: its cached geometric factor times rho_i B_j.
+  // The oracle's value on a pair of nodes: its cached geometric factor times rho_i B_j.
   double oracle_value(int receiver, int source) {
     double g;
     if (auto cached = cache_.find(receiver, source)) {
       g = *cached;
+    } else if (is_cluster(receiver) || is_cluster(source)) {
+      int lines = 0;
+      g = cluster_oracle_factor(*oracle_, s_.clusters, s_.hierarchy, receiver, source, scene_.total_area,
+                                options_.transport_samples, options_.seed, caster_, &lines);
+      cache_.insert(receiver, source, g);
+      oracle_lines_ += static_cast<std::uint64_t>(lines);
+      ++pairs_evaluated_;
     } else {
       const Surface& r = s_.hierarchy.elements[receiver].surface;
       const Surface& s = s_.hierarchy.elements[source].surface;
@@ -178,7 +198,7 @@ class HierarchicalMonteCarlo {
       oracle_lines_ += static_cast<std::uint64_t>(samples.rays);
       ++pairs_evaluated_;
     }
-    return g * max_channel(reflectance(receiver) * s_.hierarchy.elements[source].radiosity);
+    return g * max_channel(node_reflectance(receiver) * node_radiosity(s_.clusters, s_.hierarchy, source));
   }
 
   Sources choose_sources(bool incremental, std::uint64_t rays, int iteration) const {
@@ -262,8 +282,10 @@ class HierarchicalMonteCarlo {
         const std::optional<Hit> hit = caster_.closest_hit(ray.origin, direction);
         if (!hit || dot(direction, scene_.patches[hit->patch].normal) >= 0) continue;  // escaped, or met a back
         ray.hit = hit->point;
-        ray.receiver = hit->patch;
-        ray.source = surface.patch;
+        ray.hit_patch = hit->patch;
+        // With clusters every pair starts from the root's with itself.
+        ray.receiver = clustering_ ? s_.clusters.root() : hit->patch;
+        ray.source = clustering_ ? s_.clusters.root() : surface.patch;
       }
     });
     return rays;
@@ -281,8 +303,8 @@ class HierarchicalMonteCarlo {
   // pair (waiting = -1) or a leaf must first be split (waiting = that leaf).
   void descend(RayState& ray) {
     ray.waiting = -1;
-    if (ray.receiver < 0 || !oracle_) {
-      if (ray.receiver >= 0 && options_.oracle == "uniform") {
+    if (ray.hit_patch < 0 || !oracle_) {
+      if (ray.hit_patch >= 0 && options_.oracle == "uniform") {
         while (!s_.hierarchy.elements[ray.receiver].is_leaf())
           ray.receiver = child_containing(s_.hierarchy, ray.receiver, ray.hit);
         ray.source = ray.source_leaf;
@@ -291,6 +313,10 @@ class HierarchicalMonteCarlo {
     }
     const Hierarchy& h = s_.hierarchy;
     for (;;) {
+      if (is_cluster(ray.receiver) || is_cluster(ray.source)) {
+        if (!descend_through_clusters(ray)) return;
+        continue;
+      }
       const double value = oracle_value(ray.receiver, ray.source);
       if (value < eps_) return;
       const Element& r = h.elements[ray.receiver];
@@ -312,6 +338,43 @@ class HierarchicalMonteCarlo {
       else
         ray.source = child_containing(h, e, ray.origin);
     }
+  }
+
+  // One step of the descent of a pair with a cluster end, as link HR refines a link with one
+  // (Refiner::refine_clusters): ends too close for a link split their larger cluster without
+  // an oracle; otherwise, where the oracle asks, the larger end is split, element or cluster.
+  // False when the pair is accepted or must wait for an element's split.
+  bool descend_through_clusters(RayState& ray) {
+    const ClusterTree& t = s_.clusters;
+    const Hierarchy& h = s_.hierarchy;
+    const double r = node_radius(t, h, ray.receiver), s = node_radius(t, h, ray.source);
+    int end = -1;
+    double value = 0;
+    if (!well_separated(t, h, ray.receiver, ray.source)) {
+      end = !is_cluster(ray.source) || (is_cluster(ray.receiver) && r >= s) ? ray.receiver : ray.source;
+    } else {
+      value = oracle_value(ray.receiver, ray.source);
+      if (value < eps_) return false;
+      const int larger = r >= s ? ray.receiver : ray.source, smaller = r >= s ? ray.source : ray.receiver;
+      for (int candidate : {larger, smaller})
+        if (is_cluster(candidate) || splittable(h.elements[candidate])) {
+          end = candidate;
+          break;
+        }
+      if (end == -1) return false;
+    }
+    const bool receiving = end == ray.receiver;
+    int& node = receiving ? ray.receiver : ray.source;
+    if (is_cluster(end)) {
+      node = child_holding(t, end, receiving ? ray.hit_patch : h.elements[ray.source_leaf].surface.patch);
+    } else if (h.elements[end].is_leaf()) {
+      ray.waiting = end;
+      ray.asking = value;
+      return false;
+    } else {
+      node = child_containing(h, end, receiving ? ray.hit : ray.origin);
+    }
+    return true;
   }
 
   void split_element(int e) {
@@ -361,17 +424,22 @@ class HierarchicalMonteCarlo {
         std::erase_if(active, [&](std::size_t k) { return rays[k].waiting < 0; });
         std::sort(active.begin(), active.end());
       }
-      cache_.reserve_for(acc_.size());
+      cache_.reserve_for(acc_.size() + s_.clusters.clusters.size());
       s_.stats.refine_seconds += seconds_since(t);
-      if (options_.deposit == "leaf")
-        parallel_for_index(rays.size(), [&](std::size_t k) {
-          RayState& ray = rays[k];
-          if (ray.receiver >= 0)
-            while (!s_.hierarchy.elements[ray.receiver].is_leaf())
-              ray.receiver = child_containing(s_.hierarchy, ray.receiver, ray.hit);
-        });
+      // A ray accepted at a cluster gives its power to the patch it hit, the coarsest element
+      // that holds its end. Spread over the cluster's patches by their orientation to the ray
+      // (RenderPark's oriented clustering), it lit what they hide from each other: in a room
+      // furnished with boxes, the boxes read 1.8% dark (hmcr_test.cpp).
+      const bool to_leaf = options_.deposit == "leaf";
+      parallel_for_index(rays.size(), [&](std::size_t k) {
+        RayState& ray = rays[k];
+        if (ray.hit_patch < 0) return;
+        if (is_cluster(ray.receiver)) ray.receiver = ray.hit_patch;
+        while (to_leaf && !s_.hierarchy.elements[ray.receiver].is_leaf())
+          ray.receiver = child_containing(s_.hierarchy, ray.receiver, ray.hit);
+      });
       for (const RayState& ray : rays) {
-        if (ray.receiver < 0) continue;
+        if (ray.hit_patch < 0) continue;
         const double area = s_.hierarchy.elements[ray.receiver].surface.area;
         const Rgb density = ray.power * (1 / area);
         acc_[ray.receiver].received += density;
@@ -380,6 +448,7 @@ class HierarchicalMonteCarlo {
       }
     }
     push_pull(incremental, static_cast<double>(n));
+    if (clustering_) pull_cluster_radiosity(s_.clusters, s_.hierarchy);
     return true;
   }
 
@@ -483,11 +552,21 @@ class HierarchicalMonteCarlo {
 
     std::sort(pairs_.begin(), pairs_.end());
     pairs_.erase(std::unique(pairs_.begin(), pairs_.end()), pairs_.end());
-    s.links.assign(pairs_.size(), Link{});
-    parallel_for_index(pairs_.size(), [&](std::size_t k) {
+    std::vector<std::pair<int, int>> element_pairs, cluster_pairs;
+    for (const auto& pair : pairs_)
+      (is_cluster(pair.first) || is_cluster(pair.second) ? cluster_pairs : element_pairs).push_back(pair);
+    s.cluster_links.assign(cluster_pairs.size(), ClusterLink{});
+    parallel_for_index(cluster_pairs.size(), [&](std::size_t k) {
+      Link& l = s.cluster_links[k].link;
+      std::tie(l.receiver, l.source) = cluster_pairs[k];
+      set_cluster_transport(s.cluster_links[k], s.clusters, h, options_.cluster_samples, options_.seed, caster_,
+                            scene_.total_area);
+      l.oracle = oracle_value(l.receiver, l.source);
+    });
+    s.links.assign(element_pairs.size(), Link{});
+    parallel_for_index(element_pairs.size(), [&](std::size_t k) {
       Link& l = s.links[k];
-      l.receiver = pairs_[k].first;
-      l.source = pairs_[k].second;
+      std::tie(l.receiver, l.source) = element_pairs[k];
       const Surface& r = h.elements[l.receiver].surface;
       const Surface& src = h.elements[l.source].surface;
       const LinkSamples samples =
@@ -497,11 +576,19 @@ class HierarchicalMonteCarlo {
     });
     st.leaves = leaves_;
     st.elements = static_cast<int>(h.elements.size());
-    st.links = static_cast<int>(s.links.size());
+    st.clusters = static_cast<int>(s.clusters.clusters.size());
+    st.cluster_links = static_cast<int>(s.cluster_links.size());
+    st.links = static_cast<int>(s.links.size()) + st.cluster_links;
     st.oracle_lines = oracle_lines_;
     st.pairs_evaluated = pairs_evaluated_;
+    // The information of the pairs with a cluster end reaches the leaves below them as link HR's
+    // does, each leaf by its own inner integral to the other end (no lines: the fields only).
+    const ClusterLeafLight light = s.cluster_links.empty()
+                                       ? ClusterLeafLight{}
+                                       : cluster_leaf_light(s.clusters, h, s.cluster_links, caster_,
+                                                            options_.quadrature_tolerance, 0, options_.seed);
     st.rays = caster_.rays_cast() - rays_before;
-    compute_fields(scene_, s, eps_);
+    compute_fields(scene_, s, eps_, light);
   }
 
   const Scene& scene_;
@@ -515,6 +602,7 @@ class HierarchicalMonteCarlo {
   std::vector<Accumulators> acc_;  // per element
   PairCache cache_;
   int leaves_ = 0;
+  bool clustering_ = false;    // pairs start from the root cluster's with itself
   double regular_weight_ = 0;  // sum of the regular iterations' ray counts
   double ray_power_ = 0;       // this iteration's mean power per ray and channel, W
   bool record_pairs_ = false;  // in the last iteration: (deposit receiver, accepted source) become the links

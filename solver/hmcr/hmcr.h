@@ -10,6 +10,9 @@
 // for refinement of the pair, the larger element is split (lazily) and the descent goes on
 // into the child that holds that end. The ray's power is deposited on the receiver element
 // where the descent stops, and push-pull after the iteration makes every level consistent.
+// With clustering the pair starts from the root cluster's with itself and descends through
+// the cluster tree as link HR's links do (cluster.h): a pair accepted with a cluster end
+// stops the refinement there, and its power goes to the patch or leaf it hit.
 //
 // Deterministic for a seed, whatever the threads: rays are keyed by (seed, iteration, ray),
 // the descent reads a hierarchy that only changes between its rounds, splits and deposits are

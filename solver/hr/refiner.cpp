@@ -105,17 +105,8 @@ ClusterLink Refiner::make_cluster_link(const Hierarchy& h, const ClusterTree& t,
   // Ends too close for a link are split before any oracle is asked: their lines would be wasted
   // (most of the links that the root's link with itself is split into, in a furnished scene).
   if (!oracle_ || !well_separated(t, h, receiver, source)) return made;
-  // Every oracle needs lines here, as no closed form stands for a cluster: its own sampling, or
-  // the transport lines where it casts none.
-  const OracleSampling asked = oracle_->sampling();
-  const OracleSampling sampling = asked.points > 0 ? asked : OracleSampling{options_.transport_samples, 1};
-  const LinkSamples samples =
-      sample_nodes(t, h, receiver, source, sampling.points, sampling.lines_per_point, options_.seed, caster_);
-  link.oracle_factor = oracle_->geometric_factor({.receiver_area = node_area(t, h, receiver),
-                                                  .source_area = node_area(t, h, source),
-                                                  .total_area = total_area_,
-                                                  .cheap_form_factor = samples.unoccluded,
-                                                  .samples = samples});
+  link.oracle_factor = cluster_oracle_factor(*oracle_, t, h, receiver, source, total_area_, options_.transport_samples,
+                                             options_.seed, caster_);
   return made;
 }
 
@@ -127,20 +118,7 @@ void Refiner::complete_cluster_transport(const Hierarchy& h, const ClusterTree& 
     options_.limits.stop.check();
     // More lines than the oracles take: no per-leaf correction follows, so a link's noise
     // moves the power it carries.
-    const ClusterTransport transport =
-        cluster_transport(t, h, l.receiver, l.source, options_.cluster_samples, options_.seed, caster_);
-    const double receiver_area = node_area(t, h, l.receiver), source_area = node_area(t, h, l.source);
-    l.form_factor = transport.form_factor;
-    l.visibility = transport.visibility;
-    const LinkInformation info =
-        link_information(l.form_factor, transport.kernel, receiver_area, source_area, total_area_);
-    l.entropy = info.entropy;
-    l.mutual_information = info.mutual_information;
-    l.continuous_mi = info.continuous_mi;
-    l.delta = info.delta;
-    l.has_transport = true;
-    links[k].receiving = is_cluster(l.receiver) ? transport.receiving : std::vector<PatchShare>{};
-    links[k].sending = is_cluster(l.source) ? transport.sending : std::vector<PatchShare>{};
+    set_cluster_transport(links[k], t, h, options_.cluster_samples, options_.seed, caster_, total_area_);
   });
 }
 
