@@ -631,10 +631,9 @@ ClusterLeafLight cluster_leaf_light(const ClusterTree& t, const Hierarchy& h, co
         previous->source_leaves[j] == light.source_leaves[k] && previous->visibility[j] == l.visibility)
       from[k] = j;
   });
-  // Each link's entries go straight to their place in arrays sized for at most one a leaf below
-  // each end, and are closed up after: the millions of small vectors that held the links weighed
-  // anew until they were copied left a furnished box's solve 80 MB of freed memory that the
-  // allocator kept.
+  // Each link's entries go straight to their place, in arrays sized for one entry per leaf below
+  // each end, and are closed up after: the vector per link weighed anew that held them until
+  // they were copied left a furnished box's solve 80 MB of freed memory that the allocator kept.
   std::vector<std::size_t> received_count(n, 0), sent_count(n, 0);
   light.first.assign(n + 1, 0), light.sent_first.assign(n + 1, 0);
   for (int k = 0; k < n; ++k) {
@@ -670,7 +669,11 @@ ClusterLeafLight cluster_leaf_light(const ClusterTree& t, const Hierarchy& h, co
       const auto& [l, receiving, sent] = links[k];
       weighed.clear();
       weigh(l, !sending, sending ? sent : receiving, weighed, rays[k]);
-      for (const auto& [y, f] : weighed) leaf[at + count] = y, factor[at + count++] = f;
+      for (const auto& [y, f] : weighed) {
+        leaf[at + count] = y;
+        factor[at + count] = f;
+        ++count;
+      }
     }
   });
   // Closed up: each link's entries moved down to follow the last's.
