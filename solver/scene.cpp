@@ -250,6 +250,9 @@ Scene with_boxes_on_floor(const Scene& scene, int count) {
       if (distance(x, *p) < tolerance) return true;
     return false;
   };
+  std::vector<Box> patch_bounds(scene.patches.size());
+  for (size_t k = 0; k < scene.patches.size(); ++k)
+    for (const Vec3& v : scene.patches[k].shape.vertices()) patch_bounds[k].extend(v);
   SceneInput input = patches_as_input(scene, 1);
   const int material = floor.front()->material;
   const double y = extent.lower.y;
@@ -265,14 +268,9 @@ Scene with_boxes_on_floor(const Scene& scene, int count) {
         const double x1 = x0 + w, z1 = z0 + w, y1 = y + w;
         if (!on_floor({x0, y, z0}) || !on_floor({x1, y, z0}) || !on_floor({x1, y, z1}) || !on_floor({x0, y, z1}))
           continue;
-        Box room{{x0 - w, y + tolerance, z0 - w}, {x1 + w, y1 + w, z1 + w}};  // clear by a box width
-        bool clear = true;
-        for (const Patch& p : scene.patches) {
-          Box b;
-          for (const Vec3& v : p.shape.vertices()) b.extend(v);
-          clear &= !room.overlaps(b);
-        }
-        if (!clear) continue;
+        const Box room{{x0 - w, y + tolerance, z0 - w}, {x1 + w, y1 + w, z1 + w}};  // clear by a box width
+        if (std::any_of(patch_bounds.begin(), patch_bounds.end(), [&](const Box& b) { return room.overlaps(b); }))
+          continue;
         // Counter-clockwise seen from outside: up, +x, -x, +z, -z.
         const std::vector<std::array<Vec3, 4>> faces{{{{x0, y1, z0}, {x0, y1, z1}, {x1, y1, z1}, {x1, y1, z0}}},
                                                      {{{x1, y, z0}, {x1, y1, z0}, {x1, y1, z1}, {x1, y, z1}}},
