@@ -202,7 +202,11 @@ ClusterTree build_cluster_tree(const Scene& scene) {
     build(scene, t, 0, n, -1, 0);
   }
   t.area_before.assign(n + 1, 0);
-  for (int k = 0; k < n; ++k) t.area_before[k + 1] = t.area_before[k] + scene.patches[t.order[k]].area;
+  t.position.resize(n);
+  for (int k = 0; k < n; ++k) {
+    t.area_before[k + 1] = t.area_before[k] + scene.patches[t.order[k]].area;
+    t.position[t.order[k]] = k;
+  }
   return t;
 }
 
@@ -314,9 +318,16 @@ double cluster_oracle_factor(const Oracle& oracle, const ClusterTree& t, const H
 }
 
 int child_holding(const ClusterTree& t, int node, int patch) {
-  int child = patch;
-  for (int c = t.parent[patch]; cluster_node(c) != node; c = t.clusters[c].parent) child = cluster_node(c);
-  return child;
+  const int at = t.position[patch];
+  for (int child : t.clusters[cluster_index(node)].children) {
+    if (!is_cluster(child)) {
+      if (child == patch) return child;
+      continue;
+    }
+    const Cluster& c = t.clusters[cluster_index(child)];
+    if (at >= c.first && at < c.first + c.count) return child;
+  }
+  return -1;  // not below node
 }
 
 ClusterTransport cluster_transport(const ClusterTree& t, const Hierarchy& h, int receiver, int source, int points,

@@ -72,6 +72,7 @@ struct ClusterTree {
   std::vector<int> order;           // the patches, each cluster's consecutive
   std::vector<double> area_before;  // area_before[k]: the area of order[0 .. k)
   std::vector<int> parent;          // per patch, the cluster that holds it directly; -1 if none
+  std::vector<int> position;        // per patch, its index in order
 
   int root() const { return clusters.empty() ? 0 : cluster_node(0); }
 };
@@ -131,7 +132,8 @@ double cluster_oracle_factor(const Oracle& oracle, const ClusterTree& t, const H
 void set_cluster_transport(ClusterLink& link, const ClusterTree& t, const Hierarchy& h, int samples, std::uint64_t seed,
                            const RayCaster& caster, double total_area);
 
-// The child of a cluster node that holds a patch below it: a cluster node, or the patch itself.
+// The child of a cluster node that holds a patch below it: a cluster node, or the patch itself
+// (-1 if the patch is not below it).
 int child_holding(const ClusterTree& t, int node, int patch);
 
 // How a link with a cluster end lights the leaves below its receiver and what it carries from

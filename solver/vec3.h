@@ -1,6 +1,7 @@
 #pragma once
 // Points and directions in scene units (whatever the input file uses; the Cornell box: mm).
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -73,9 +74,11 @@ struct Box {
   Vec3 lower{INFINITY, INFINITY, INFINITY};
   Vec3 upper{-INFINITY, -INFINITY, -INFINITY};
 
+  // std::min and max, which the compiler inlines where it calls fmin and fmax; with p second
+  // they too leave the box as it was for a NaN coordinate.
   void extend(const Vec3& p) {
-    lower = {std::fmin(lower.x, p.x), std::fmin(lower.y, p.y), std::fmin(lower.z, p.z)};
-    upper = {std::fmax(upper.x, p.x), std::fmax(upper.y, p.y), std::fmax(upper.z, p.z)};
+    lower = {std::min(lower.x, p.x), std::min(lower.y, p.y), std::min(lower.z, p.z)};
+    upper = {std::max(upper.x, p.x), std::max(upper.y, p.y), std::max(upper.z, p.z)};
   }
   double diagonal() const { return length(upper - lower); }
   bool overlaps(const Box& b) const {
