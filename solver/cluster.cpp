@@ -35,6 +35,24 @@ void extend(Box& b, const Box& other) {
 }
 
 // Builds the cluster over order[first .. first + count) (count >= 2) and returns its index.
+// How far a point may lie off a plane and still be in it, relative to the size of what is tested.
+constexpr double plane_tolerance = 1e-9;
+
+void set_plane(const Scene& scene, const ClusterTree& t, Cluster& c) {
+  const Patch& first = scene.patches[t.order[c.first]];
+  const Vec3 n = first.normal;
+  const double offset = dot(n, first.centroid), tolerance = plane_tolerance * c.radius;
+  for (int k = c.first; k < c.first + c.count; ++k) {
+    const Patch& p = scene.patches[t.order[k]];
+    if (dot(p.normal, n) < 1 - 1e-12) return;
+    for (const Vec3& v : p.shape.vertices())
+      if (std::abs(dot(n, v) - offset) > tolerance) return;
+  }
+  c.planar = true;
+  c.plane_normal = n;
+  c.plane_offset = offset;
+}
+
 int build(const Scene& scene, ClusterTree& t, int first, int count, int parent, int level) {
   const int index = static_cast<int>(t.clusters.size());
   t.clusters.emplace_back();
@@ -75,6 +93,7 @@ int build(const Scene& scene, ClusterTree& t, int first, int count, int parent, 
                       std::max(cl.reflectance.b, rho.b)};
   }
   cl.radius = cl.bounds.diagonal() / 2;
+  set_plane(scene, t, cl);
   return index;
 }
 
@@ -92,29 +111,32 @@ class NodeSampler {
       first_ = c.first, count_ = c.count;
     } else {
       element_ = node;
+      element_map_ = make_area_map(h.elements[node].surface.shape);
     }
   }
 
   NodePoint at(double u, double v) const {
-    int element = element_;
-    if (element < 0) {
-      // u picks the patch by area, then places within it, so stratified u stays stratified.
-      const double from = t_.area_before[first_], to = t_.area_before[first_ + count_];
-      const double target = from + u * (to - from);
-      const auto begin = t_.area_before.begin() + first_ + 1, end = t_.area_before.begin() + first_ + count_;
-      const int k = static_cast<int>(std::upper_bound(begin, end, target) - t_.area_before.begin()) - 1;
-      const double below = t_.area_before[k], width = t_.area_before[k + 1] - below;
-      u = width > 0 ? std::clamp((target - below) / width, 0.0, 1.0) : 0.5;
-      element = t_.order[k];
+    if (element_ >= 0) {
+      const Surface& s = h_.elements[element_].surface;
+      return {sample_point(element_map_, u, v), s.normal, s.patch};
     }
-    const Surface& s = h_.elements[element].surface;
-    return {sample_point(s.shape, u, v), s.normal, s.patch};
+    // u picks the patch by area, then places within it, so stratified u stays stratified.
+    const double from = t_.area_before[first_], to = t_.area_before[first_ + count_];
+    const double target = from + u * (to - from);
+    const auto begin = t_.area_before.begin() + first_ + 1, end = t_.area_before.begin() + first_ + count_;
+    const int k = static_cast<int>(std::upper_bound(begin, end, target) - t_.area_before.begin()) - 1;
+    const double below = t_.area_before[k], width = t_.area_before[k + 1] - below;
+    u = width > 0 ? std::clamp((target - below) / width, 0.0, 1.0) : 0.5;
+    const int patch = t_.order[k];
+    const Surface& s = h_.elements[patch].surface;
+    return {sample_point(t_.area_map[patch], u, v), s.normal, s.patch};
   }
 
  private:
   const ClusterTree& t_;
   const Hierarchy& h_;
   int element_ = -1, first_ = 0, count_ = 0;
+  AreaMap element_map_;
 };
 
 // A point of the node that light can travel to or from x along a line (both cosines positive):
@@ -165,7 +187,7 @@ std::vector<PatchShare> orientation_shares(const ClusterTree& t, const Hierarchy
     RandomStream rng(stream_key(seed, static_cast<std::uint64_t>(patch), node_key(other), 5));
     const auto from = latin_hypercube(lines, rng), to = latin_hypercube(lines, rng);
     for (int l = 0; l < lines; ++l) {
-      const Vec3 x = sample_point(p.shape, from[l].first, from[l].second);
+      const Vec3 x = sample_point(t.area_map[patch], from[l].first, from[l].second);
       if (const auto y = facing_point(on_other, x, p.normal, to[l], rng)) {
         segments.push_back({x, y->x, patch, y->patch});
         of_share.push_back(k);
@@ -203,6 +225,8 @@ ClusterTree build_cluster_tree(const Scene& scene) {
   }
   t.area_before.assign(n + 1, 0);
   t.position.resize(n);
+  t.area_map.reserve(n);
+  for (const Patch& p : scene.patches) t.area_map.push_back(make_area_map(p.shape));
   for (int k = 0; k < n; ++k) {
     t.area_before[k + 1] = t.area_before[k] + scene.patches[t.order[k]].area;
     t.position[t.order[k]] = k;
@@ -241,19 +265,53 @@ bool well_separated(const ClusterTree& t, const Hierarchy& h, int receiver, int 
   return gap2 >= r * r;
 }
 
-bool nodes_can_interact(const ClusterTree& t, const Hierarchy& h, int receiver, int source) {
-  auto in_front = [&](int patch_node, int other) {
-    if (is_cluster(patch_node)) return true;
-    const Surface& s = h.elements[patch_node].surface;
-    const Box b = node_bounds(t, h, other);
-    for (int corner = 0; corner < 8; ++corner) {
-      const Vec3 c{corner & 1 ? b.upper.x : b.lower.x, corner & 2 ? b.upper.y : b.lower.y,
-                   corner & 4 ? b.upper.z : b.lower.z};
-      if (dot(c - s.centroid, s.normal) > 0) return true;
-    }
+namespace {
+
+struct Plane {
+  Vec3 normal;
+  double offset = 0;  // dot(normal, x) for x in it
+};
+
+std::optional<Plane> plane_of(const ClusterTree& t, const Hierarchy& h, int node) {
+  if (!is_cluster(node)) {
+    const Surface& s = h.elements[node].surface;
+    return Plane{s.normal, dot(s.normal, s.centroid)};
+  }
+  const Cluster& c = t.clusters[cluster_index(node)];
+  if (!c.planar) return std::nullopt;
+  return Plane{c.plane_normal, c.plane_offset};
+}
+
+// Whether some point of a node lies ahead of a plane: of an element's polygon; of a cluster's
+// bounds, unless the cluster lies in that very plane (a tilted wall's pieces have bounds that
+// stick out of it on both sides).
+bool partly_ahead(const ClusterTree& t, const Hierarchy& h, int node, const Plane& plane) {
+  const double tolerance = plane_tolerance * node_radius(t, h, node);
+  if (!is_cluster(node)) {
+    for (const Vec3& v : h.elements[node].surface.shape.vertices())
+      if (dot(v, plane.normal) - plane.offset > tolerance) return true;
     return false;
-  };
-  return in_front(receiver, source) && in_front(source, receiver);
+  }
+  const Cluster& c = t.clusters[cluster_index(node)];
+  if (c.planar) {
+    const double along = dot(c.plane_normal, plane.normal);
+    if (std::abs(along) > 1 - 1e-12 && std::abs(along * c.plane_offset - plane.offset) <= tolerance) return false;
+  }
+  const Box& b = c.bounds;
+  for (int corner = 0; corner < 8; ++corner) {
+    const Vec3 x{corner & 1 ? b.upper.x : b.lower.x, corner & 2 ? b.upper.y : b.lower.y,
+                 corner & 4 ? b.upper.z : b.lower.z};
+    if (dot(x, plane.normal) - plane.offset > tolerance) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+bool nodes_can_interact(const ClusterTree& t, const Hierarchy& h, int receiver, int source) {
+  for (auto [node, other] : {std::pair{receiver, source}, std::pair{source, receiver}})
+    if (const auto plane = plane_of(t, h, node); plane && !partly_ahead(t, h, other, *plane)) return false;
+  return true;
 }
 
 LinkSamples sample_nodes(const ClusterTree& t, const Hierarchy& h, int receiver, int source, int points,
@@ -539,12 +597,13 @@ struct LeafWeighing {
         // inner integrals, stratified.
         RandomStream rng(stream_key(seed, static_cast<std::uint64_t>(leaves[i]), node_key(other), 6));
         const auto from = latin_hypercube(lines, rng);
+        const AreaMap on_leaf = make_area_map(y.shape);
         for (auto& p : points_to) p.clear();
         double below = 0;
         for (int j = 0, q = 0; j < lines; ++j) {
           const double share = (j + 0.5) / lines * w;
           while (q + 1 < static_cast<int>(polygons.size()) && below + to_polygon[q] < share) below += to_polygon[q++];
-          points_to[q].push_back(sample_point(y.shape, from[j].first, from[j].second));
+          points_to[q].push_back(sample_point(on_leaf, from[j].first, from[j].second));
         }
         for (size_t q = 0; q < polygons.size(); ++q)
           if (!points_to[q].empty())

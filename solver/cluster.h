@@ -37,11 +37,17 @@ constexpr int cluster_node(int cluster) { return ~cluster; }
 constexpr int cluster_index(int node) { return ~node; }
 
 struct Cluster {
-  Box bounds;                     // of its patches
-  double radius = 0;              // half the bounds' diagonal
-  double area = 0;                // of its patches
-  Rgb reflectance;                // the largest of its patches', per channel: the oracles' rho_i
-  bool emits = false;             // whether any of its patches emits
+  Box bounds;          // of its patches
+  double radius = 0;   // half the bounds' diagonal
+  double area = 0;     // of its patches
+  Rgb reflectance;     // the largest of its patches', per channel: the oracles' rho_i
+  bool emits = false;  // whether any of its patches emits
+  // Where all its patches lie in one plane and face one way (the pieces of a cut wall), that
+  // plane, dot(plane_normal, x) = plane_offset: no light passes between it and what lies behind
+  // or within it.
+  bool planar = false;
+  Vec3 plane_normal;
+  double plane_offset = 0;
   Rgb radiosity;                  // the area-weighted mean of its patches'
   int parent = -1;                // a cluster index; -1 for the root
   std::array<int, 2> children{};  // nodes
@@ -73,6 +79,7 @@ struct ClusterTree {
   std::vector<double> area_before;  // area_before[k]: the area of order[0 .. k)
   std::vector<int> parent;          // per patch, the cluster that holds it directly; -1 if none
   std::vector<int> position;        // per patch, its index in order
+  std::vector<AreaMap> area_map;    // per patch, for its points: lines to clusters sample many
 
   int root() const { return clusters.empty() ? 0 : cluster_node(0); }
 };
@@ -94,8 +101,8 @@ const Rgb& node_radiosity(const ClusterTree& t, const Hierarchy& h, int node);
 // cluster with a larger patch, and gave a link from it an oracle value of 0).
 bool well_separated(const ClusterTree& t, const Hierarchy& h, int receiver, int source);
 
-// Whether any light can pass between the two nodes: false only where a patch end has the
-// other's whole bounds behind its plane.
+// Whether any light can pass between the two nodes: false only where an end with a plane (an
+// element, or a cluster whose patches share one) has the other's whole bounds behind or in it.
 bool nodes_can_interact(const ClusterTree& t, const Hierarchy& h, int receiver, int source);
 
 // Lines between two nodes, at least one a cluster: `points` area-stratified points over the

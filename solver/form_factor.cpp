@@ -295,9 +295,10 @@ FormFactorEstimate estimate_form_factor(const Surface& receiver, const Surface& 
   std::vector<Segment> segments;
   segments.reserve(samples);
   std::vector<int> segment_sample;
+  const AreaMap receiver_map = make_area_map(receiver.shape), source_map = make_area_map(source.shape);
   for (int k = 0; k < samples; ++k) {
-    Vec3 x = sample_point(receiver.shape, on_receiver[k].first, on_receiver[k].second);
-    Vec3 y = sample_point(source.shape, on_source[k].first, on_source[k].second);
+    Vec3 x = sample_point(receiver_map, on_receiver[k].first, on_receiver[k].second);
+    Vec3 y = sample_point(source_map, on_source[k].first, on_source[k].second);
     double f = point_kernel(x, receiver.normal, y, source.normal);
     if (f == 0) continue;  // facing away: no ray needed
     value[k] = method == FormFactorMethod::point_pairs ? source.area * f : point_to_polygon(x, receiver.normal, source);

@@ -60,7 +60,8 @@ double distance(const Vec3& x, const Surface& s) {
 namespace {
 // x in [0, 1] where the integral of the linear density (1 - s) f0 + s f1 reaches the fraction t.
 double invert_linear_density(double f0, double f1, double t) {
-  const double c = t * (f0 + f1);  // twice the mass to reach
+  if (std::fabs(f1 - f0) <= 1e-12 * std::fabs(f0 + f1)) return t;  // uniform: parallelograms, most patches
+  const double c = t * (f0 + f1);                                  // twice the mass to reach
   const double root = std::sqrt(std::max(0.0, f0 * f0 + (f1 - f0) * c));
   return f0 + root > 0 ? std::clamp(c / (f0 + root), 0.0, 1.0) : t;
 }

@@ -64,6 +64,60 @@ TEST(Clusters, EveryPatchIsHeldOnceAndEveryClusterBoundsItsPatches) {
   }
 }
 
+// A wall cut into pieces is, cluster by cluster, one plane: no light passes between two of its
+// clusters, nor to what lies behind it, and the links that joined them carried nothing.
+TEST(Clusters, APlaneOfPatchesExchangesNothingWithinItOrBehindIt) {
+  const Scene scene = cut_quads(test::cornell_box(), 4);
+  const ClusterTree t = build_cluster_tree(scene);
+  const Hierarchy h = make_hierarchy(scene);
+  std::vector<int> planar;
+  for (size_t c = 0; c < t.clusters.size(); ++c) {
+    const Cluster& cl = t.clusters[c];
+    bool one_plane = true;
+    const Patch& first = scene.patches[t.order[cl.first]];
+    for (int k = cl.first; k < cl.first + cl.count; ++k) {
+      const Patch& p = scene.patches[t.order[k]];
+      one_plane = one_plane && dot(p.normal, first.normal) > 1 - 1e-9;
+      for (const Vec3& v : p.shape.vertices())
+        one_plane = one_plane && std::abs(dot(v - first.centroid, first.normal)) < 1e-9;
+    }
+    EXPECT_EQ(cl.planar, one_plane) << c;
+    if (cl.planar) planar.push_back(cluster_node(static_cast<int>(c)));
+  }
+  ASSERT_GT(planar.size(), 20u);  // the walls' 16 pieces each, in clusters of 2 to 16
+  int coplanar_pairs = 0, facing_pairs = 0;
+  for (int a : planar)
+    for (int b : planar) {
+      if (a == b) continue;
+      const Cluster &A = t.clusters[cluster_index(a)], &B = t.clusters[cluster_index(b)];
+      const bool same_plane =
+          dot(A.plane_normal, B.plane_normal) > 1 - 1e-9 && std::abs(A.plane_offset - B.plane_offset) < 1e-9;
+      const bool facing = dot(A.plane_normal, B.plane_normal) < -1 + 1e-9;  // the floor and the ceiling
+      if (same_plane) {
+        ++coplanar_pairs;
+        EXPECT_FALSE(nodes_can_interact(t, h, a, b)) << a << " " << b;
+      }
+      if (facing) {
+        ++facing_pairs;
+        EXPECT_TRUE(nodes_can_interact(t, h, a, b)) << a << " " << b;
+      }
+    }
+  EXPECT_GT(coplanar_pairs, 0);
+  EXPECT_GT(facing_pairs, 0);
+  // A planar cluster with each patch: none in its plane or behind it interacts with it.
+  for (int a : planar) {
+    const Cluster& A = t.clusters[cluster_index(a)];
+    for (int p = 0; p < h.patch_count; ++p) {
+      double ahead = 0;
+      for (const Vec3& v : scene.patches[p].shape.vertices())
+        ahead = std::max(ahead, dot(v, A.plane_normal) - A.plane_offset);
+      if (ahead < 1e-9) {
+        EXPECT_FALSE(nodes_can_interact(t, h, a, p)) << a << " " << p;
+      }
+    }
+  }
+}
+
 // Two groups of three patches a unit apart, nothing between them: the first split of the tree
 // separates them.
 Scene two_groups() {
