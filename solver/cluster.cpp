@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <map>
 #include <numeric>
 #include <optional>
@@ -262,7 +263,8 @@ bool well_separated(const ClusterTree& t, const Hierarchy& h, int receiver, int 
   double r = 0;
   for (int node : {receiver, source})
     if (is_cluster(node)) r = std::max(r, t.clusters[cluster_index(node)].radius);
-  return gap2 >= r * r;
+  static const double theta = std::getenv("HRAD_THETA") ? std::atof(std::getenv("HRAD_THETA")) : 1.0;
+  return gap2 >= theta * theta * r * r;
 }
 
 namespace {
@@ -704,15 +706,23 @@ ClusterLeafLight cluster_leaf_light(const ClusterTree& t, const Hierarchy& h, co
   // Each link's entries go straight to their place, in arrays sized for one entry per leaf below
   // each end, and are closed up after: the vector per link weighed anew that held them until
   // they were copied left a furnished box's solve 80 MB of freed memory that the allocator kept.
+  // A link that delivers nothing (its lines found it wholly hidden: most of those in RenderPark's
+  // office) lights no leaf and carries no leaf's light.
+  auto dark = [&](int k) { return links[k].link.form_factor == 0; };
   std::vector<std::size_t> received_count(n, 0), sent_count(n, 0);
   light.first.assign(n + 1, 0), light.sent_first.assign(n + 1, 0);
   for (int k = 0; k < n; ++k) {
     const bool keeps = from[k] >= 0;
-    light.first[k + 1] = light.first[k] + (keeps ? previous->first[from[k] + 1] - previous->first[from[k]]
-                                                 : static_cast<std::size_t>(light.receiver_leaves[k]));
-    light.sent_first[k + 1] =
-        light.sent_first[k] + (keeps ? previous->sent_first[from[k] + 1] - previous->sent_first[from[k]]
-                                     : static_cast<std::size_t>(light.source_leaves[k]));
+    std::size_t received = 0, sent = 0;
+    if (keeps) {
+      received = previous->first[from[k] + 1] - previous->first[from[k]];
+      sent = previous->sent_first[from[k] + 1] - previous->sent_first[from[k]];
+    } else if (!dark(k)) {
+      received = static_cast<std::size_t>(light.receiver_leaves[k]);
+      sent = static_cast<std::size_t>(light.source_leaves[k]);
+    }
+    light.first[k + 1] = light.first[k] + received;
+    light.sent_first[k + 1] = light.sent_first[k] + sent;
   }
   light.leaf.resize(light.first.back()), light.factor.resize(light.first.back());
   light.sent_leaf.resize(light.sent_first.back()), light.sent_factor.resize(light.sent_first.back());
@@ -735,6 +745,7 @@ ClusterLeafLight cluster_leaf_light(const ClusterTree& t, const Hierarchy& h, co
         count = end - begin;
         continue;
       }
+      if (dark(k)) continue;
       stop.check();
       const auto& [l, receiving, sent] = links[k];
       weighed.clear();

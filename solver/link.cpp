@@ -273,7 +273,7 @@ void set_transport(Link& link, const LinkSamples& samples, const Surface& receiv
   if (method == FormFactorMethod::point_pairs) {
     for (double v : samples.kernel) f += v;
     f *= source.area / static_cast<double>(samples.kernel.size());
-  } else {
+  } else if (samples.visibility > 0) {  // most links in a furnished room are wholly hidden
     f = unoccluded_form_factor(receiver, source, quadrature_tolerance, 6, solver_evaluations).value *
         samples.visibility;
   }

@@ -354,6 +354,33 @@ TEST(Clusters, LeafLightKeptFromTheLastSolveIsWhatWeighingAnewGives) {
   EXPECT_EQ(with_lines.kept, 0);
 }
 
+// A link with a cluster end that its lines find wholly hidden delivers nothing: it lights no
+// leaf and carries no leaf's light (most such links in RenderPark's office are), while every
+// other link still lights some.
+TEST(Clusters, AWhollyHiddenLinkLightsNoLeaf) {
+  const auto& [scene, with, without] = room_both_ways();
+  const ClusterLeafLight& light = with.leaf_light;
+  ASSERT_EQ(light.first.size(), with.cluster_links.size() + 1);
+  int hidden = 0, lit = 0;
+  for (size_t k = 0; k < with.cluster_links.size(); ++k) {
+    const Link& l = with.cluster_links[k].link;
+    const std::size_t received = light.first[k + 1] - light.first[k],
+                      sent = light.sent_first[k + 1] - light.sent_first[k];
+    if (l.form_factor == 0) {
+      ++hidden;
+      EXPECT_EQ(received, 0u) << k;
+      EXPECT_EQ(sent, 0u) << k;
+    } else {
+      ++lit;
+      EXPECT_GT(received, 0u) << k;
+      EXPECT_GT(sent, 0u) << k;
+    }
+  }
+  std::printf("measured: %d links with a cluster end wholly hidden, %d lit\n", hidden, lit);
+  EXPECT_GT(hidden, 0);
+  EXPECT_GT(lit, 0);
+}
+
 TEST(Clusters, AFurnishedRoomNeedsFarFewerLinksThanAllPairs) {
   const auto& [scene, with, without] = room_both_ways();
   const double lost = 1 - with.stats.absorbed.g / with.stats.emitted.g;
