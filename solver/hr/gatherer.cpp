@@ -1,5 +1,6 @@
 #include "solver/hr/gatherer.h"
 
+#include <tbb/parallel_for.h>
 #include <tbb/parallel_reduce.h>
 
 #include <algorithm>
@@ -27,6 +28,17 @@ Gatherer::Gatherer(const Scene& scene, Hierarchy& h, const std::vector<Link>& li
   for (size_t e = 0; e < h.elements.size(); ++e) sent_[e] = cluster_sent_[e] = h.elements[e].radiosity;
   if (rows.per_link()) carried_.resize(links.size());
   pull_cluster_radiosity(clusters_, h_);
+  if (cluster_links.empty()) return;
+  const std::size_t n = cluster_links.size();
+  auto entries_before = [&](std::size_t k) { return leaf_light.first[k] + leaf_light.sent_first[k]; };
+  part_first_.assign(cluster_parts + 1, n);
+  part_first_[0] = 0;
+  for (int p = 1, k = 0; p < cluster_parts; ++p) {
+    const double share = static_cast<double>(entries_before(n)) * p / cluster_parts;
+    while (static_cast<std::size_t>(k) < n && static_cast<double>(entries_before(k)) < share) ++k;
+    part_first_[p] = static_cast<std::size_t>(k);
+  }
+  part_light_.assign(cluster_parts, std::vector<Rgb>(h.elements.size()));
 }
 
 Iteration Gatherer::solve(double tolerance, int max_iterations, const StopToken& stop) {
@@ -95,17 +107,25 @@ void Gatherer::gather() {
 
 void Gatherer::gather_clusters() {
   if (cluster_links_.empty()) return;
-  std::fill(from_clusters_.begin(), from_clusters_.end(), Rgb{});
-  // Few next to the element links (they stand for many): serially, as many share a leaf.
-  for (size_t k = 0; k < cluster_links_.size(); ++k) {
-    const Link& l = cluster_links_[k].link;
-    Rgb carried;
-    for (std::size_t i = leaf_light_.sent_first[k]; i < leaf_light_.sent_first[k + 1]; ++i)
-      carried += cluster_sent_[leaf_light_.sent_leaf[i]] * leaf_light_.sent_factor[i];
-    const Rgb gathered = carried * l.form_factor;  // irradiance, over the receiver's area
-    for (std::size_t i = leaf_light_.first[k]; i < leaf_light_.first[k + 1]; ++i)
-      from_clusters_[leaf_light_.leaf[i]] += gathered * leaf_light_.factor[i];
-  }
+  const ClusterLeafLight& light = leaf_light_;
+  tbb::parallel_for(0, cluster_parts, [&](int p) {
+    std::vector<Rgb>& into = part_light_[p];
+    std::fill(into.begin(), into.end(), Rgb{});
+    for (std::size_t k = part_first_[p]; k < part_first_[p + 1]; ++k) {
+      if (light.first[k] == light.first[k + 1]) continue;  // it lights no leaf
+      Rgb carried;
+      for (std::size_t i = light.sent_first[k]; i < light.sent_first[k + 1]; ++i)
+        carried += cluster_sent_[light.sent_leaf[i]] * light.sent_factor[i];
+      const Rgb gathered = carried * cluster_links_[k].link.form_factor;  // irradiance, over the receiver's area
+      for (std::size_t i = light.first[k]; i < light.first[k + 1]; ++i)
+        into[light.leaf[i]] += gathered * light.factor[i];
+    }
+  });
+  parallel_for_index(from_clusters_.size(), [&](std::size_t e) {
+    Rgb sum;
+    for (const std::vector<Rgb>& part : part_light_) sum += part[e];
+    from_clusters_[e] = sum;
+  });
 }
 
 std::pair<double, double> Gatherer::push_pull(int e, std::vector<int>& path) {

@@ -51,7 +51,13 @@ class Gatherer {
   std::vector<Rgb> carried_;  // per link, with correction
   ClusterTree& clusters_;
   const std::vector<ClusterLink>& cluster_links_;
-  std::vector<Rgb> from_clusters_;      // per leaf: what it gathers along links with a cluster end
+  std::vector<Rgb> from_clusters_;  // per leaf: what it gathers along links with a cluster end
+  // Those links in a fixed number of consecutive parts with about as many entries each, every
+  // part gathering into its own copy of from_clusters_: in parallel, and added in the same order
+  // whatever the threads. Many links share a leaf.
+  static constexpr int cluster_parts = 4;
+  std::vector<std::size_t> part_first_;  // cluster_parts + 1 link indices
+  std::vector<std::vector<Rgb>> part_light_;
   std::vector<Rgb> cluster_sent_;       // per element: its leaves' radiosity as links with a cluster end carry it
   const ClusterLeafLight& leaf_light_;  // how those links light the leaves
 };
