@@ -653,10 +653,9 @@ void set_cluster_transport(ClusterLink& link, const ClusterTree& t, const Hierar
   l.visibility = transport.visibility;
   const LinkInformation info = link_information(l.form_factor, transport.kernel, node_area(t, h, l.receiver),
                                                 node_area(t, h, l.source), total_area);
-  l.entropy = info.entropy;
-  l.mutual_information = info.mutual_information;
-  l.continuous_mi = info.continuous_mi;
-  l.delta = info.delta;
+  l.entropy = static_cast<float>(info.entropy);
+  l.mutual_information = static_cast<float>(info.mutual_information);
+  l.delta = static_cast<float>(info.delta);
   l.has_transport = true;
   link.receiving = is_cluster(l.receiver) ? transport.receiving : std::vector<PatchShare>{};
   link.sending = is_cluster(l.source) ? transport.sending : std::vector<PatchShare>{};

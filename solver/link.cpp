@@ -280,10 +280,9 @@ void set_transport(Link& link, const LinkSamples& samples, const Surface& receiv
   link.form_factor = f;
   link.visibility = samples.visibility;
   const LinkInformation info = link_information(f, samples.kernel, receiver.area, source.area, total_area);
-  link.entropy = info.entropy;
-  link.mutual_information = info.mutual_information;
-  link.continuous_mi = info.continuous_mi;
-  link.delta = info.delta;
+  link.entropy = static_cast<float>(info.entropy);
+  link.mutual_information = static_cast<float>(info.mutual_information);
+  link.delta = static_cast<float>(info.delta);
   link.has_transport = true;
 }
 

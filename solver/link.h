@@ -16,13 +16,14 @@ struct Link {
   int receiver = -1, source = -1;  // element indices
   double form_factor = 0;          // F_ij, unitless
   double visibility = 1;           // visible fraction of the lines, weighted by the kernel F(x, y)
-  double entropy = 0;              // H_ij (9), bits
-  double mutual_information = 0;   // I_ij (11), bits
-  double continuous_mi = 0;        // Iv_ij (13), bits
-  double delta = 0;                // delta_ij (15), bits
-  double oracle_factor = 0;        // the oracle's value divided by its radiometric factor rho_i B_j
-  double oracle = 0;               // the oracle's value at the last refinement
-  bool has_transport = false;      // form factor and information computed
+  // Bits. Single precision, as a link holds a millionth of a scene's total (summed in double)
+  // and links are most of a solve's memory; Iv_ij (13) is their I_ij + delta_ij.
+  float entropy = 0;             // H_ij (9)
+  float mutual_information = 0;  // I_ij (11)
+  float delta = 0;               // delta_ij (15)
+  bool has_transport = false;    // form factor and information computed
+  double oracle_factor = 0;      // the oracle's value divided by its radiometric factor rho_i B_j
+  double oracle = 0;             // the oracle's value at the last refinement
 };
 
 // Lines between a receiver and a source: `points` stratified points x_p on the receiver, each
