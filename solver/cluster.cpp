@@ -308,11 +308,25 @@ bool partly_ahead(const ClusterTree& t, const Hierarchy& h, int node, const Plan
   return false;
 }
 
+// Whether some patch of a cluster has part of the other node ahead of its plane: one whose
+// patches all face away from the other exchanges nothing with it (in RenderPark's office, a
+// fifth of the links with a cluster end that carried nothing).
+bool some_patch_faces(const ClusterTree& t, const Hierarchy& h, int cluster, int other) {
+  const Cluster& c = t.clusters[cluster_index(cluster)];
+  for (int k = c.first; k < c.first + c.count; ++k) {
+    const Surface& p = h.elements[t.order[k]].surface;
+    if (partly_ahead(t, h, other, {p.normal, dot(p.normal, p.centroid)})) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 bool nodes_can_interact(const ClusterTree& t, const Hierarchy& h, int receiver, int source) {
-  for (auto [node, other] : {std::pair{receiver, source}, std::pair{source, receiver}})
+  for (auto [node, other] : {std::pair{receiver, source}, std::pair{source, receiver}}) {
     if (const auto plane = plane_of(t, h, node); plane && !partly_ahead(t, h, other, *plane)) return false;
+    if (is_cluster(node) && !some_patch_faces(t, h, node, other)) return false;
+  }
   return true;
 }
 

@@ -101,8 +101,9 @@ const Rgb& node_radiosity(const ClusterTree& t, const Hierarchy& h, int node);
 // cluster with a larger patch, and gave a link from it an oracle value of 0).
 bool well_separated(const ClusterTree& t, const Hierarchy& h, int receiver, int source);
 
-// Whether any light can pass between the two nodes: false only where an end with a plane (an
-// element, or a cluster whose patches share one) has the other's whole bounds behind or in it.
+// Whether any light can pass between the two nodes: false where an end with a plane (an
+// element, or a cluster whose patches share one) has the other's whole bounds behind or in it,
+// or where every patch of a cluster end has the other end behind or in its plane.
 bool nodes_can_interact(const ClusterTree& t, const Hierarchy& h, int receiver, int source);
 
 // Lines between two nodes, at least one a cluster: `points` area-stratified points over the

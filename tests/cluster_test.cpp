@@ -118,6 +118,32 @@ TEST(Clusters, APlaneOfPatchesExchangesNothingWithinItOrBehindIt) {
   }
 }
 
+// Two shelves' tops at different heights above a floor: every patch of their cluster has the
+// floor behind its plane, so no light passes, though the floor faces them and they are in no
+// one plane. With one top turned over (a shelf's underside) light passes again.
+TEST(Clusters, AClusterWhosePatchesAllFaceAwayExchangesNothing) {
+  const Rgb grey{0.5, 0.5, 0.5};
+  for (bool underside : {false, true}) {
+    const Scene scene = test::make_scene({{rectangle(1, 0, 0, 1, 0, 1), grey, {}},
+                                          {rectangle(1, 0.5, 0, 0.4, 0, 0.4), grey, {}},
+                                          {rectangle(1, 0.7, 0.6, 1, 0.6, 1, underside), grey, {}}});
+    const ClusterTree t = build_cluster_tree(scene);
+    const Hierarchy h = make_hierarchy(scene);
+    int shelves = -1;  // the cluster of the two tops
+    for (size_t c = 0; c < t.clusters.size(); ++c)
+      if (t.clusters[c].count == 2) shelves = cluster_node(static_cast<int>(c));
+    ASSERT_LT(shelves, 0);
+    const Cluster& c = t.clusters[cluster_index(shelves)];
+    ASSERT_FALSE(c.planar);
+    int floor = -1;
+    for (int p = 0; p < 3; ++p)
+      if (t.order[c.first] != p && t.order[c.first + 1] != p) floor = p;
+    ASSERT_EQ(scene.patches[floor].centroid.y, 0);
+    EXPECT_EQ(nodes_can_interact(t, h, shelves, floor), underside);
+    EXPECT_EQ(nodes_can_interact(t, h, floor, shelves), underside);
+  }
+}
+
 // Two groups of three patches a unit apart, nothing between them: the first split of the tree
 // separates them.
 Scene two_groups() {
