@@ -90,7 +90,7 @@ void Gatherer::send_along_links() {
     Rgb sum;
     for (std::size_t k = rows_.sent_first[l]; k < rows_.sent_first[l + 1]; ++k)
       sum += h_.elements[*leaf++].radiosity * rows_.sent[k];
-    carried_[l] = sum;
+    carried_[l] = {static_cast<float>(sum.r), static_cast<float>(sum.g), static_cast<float>(sum.b)};
   });
 }
 
@@ -138,7 +138,7 @@ std::pair<double, double> Gatherer::push_pull(int e, std::vector<int>& path) {
       for (int level = 0; level < el.level; ++level) {
         const int ancestor = path[level];
         for (int k = by_receiver_.offset[ancestor]; k < by_receiver_.offset[ancestor + 1]; ++k)
-          el.irradiance += carried_[by_receiver_.order[k]] * *received++;
+          el.irradiance += carried(by_receiver_.order[k]) * *received++;
       }
     } else {
       for (int level = 0; level < el.level; ++level)

@@ -32,7 +32,11 @@ class Gatherer {
  private:
   // With correction: the radiosity each link carries, from its source's leaves.
   void send_along_links();
-  Rgb carried(int link) const { return rows_.per_link() ? carried_[link] : sent_[links_[link].source]; }
+  Rgb carried(int link) const {
+    if (!rows_.per_link()) return sent_[links_[link].source];
+    const CarriedRgb& c = carried_[link];
+    return {c.r, c.g, c.b};
+  }
   void gather();
   // Along the links with a cluster end, into from_clusters_.
   void gather_clusters();
@@ -48,7 +52,11 @@ class Gatherer {
   // Per element, the radiosity its links carry: its leaves' B, weighted by sending factors; as of
   // the last iteration, and as the current one builds it.
   std::vector<Rgb> sent_, next_sent_;
-  std::vector<Rgb> carried_;  // per link, with correction
+  // Per link, with correction, in single precision: there are millions.
+  struct CarriedRgb {
+    float r = 0, g = 0, b = 0;
+  };
+  std::vector<CarriedRgb> carried_;
   ClusterTree& clusters_;
   const std::vector<ClusterLink>& cluster_links_;
   std::vector<Rgb> from_clusters_;  // per leaf: what it gathers along links with a cluster end

@@ -22,9 +22,6 @@ void solve_links(const Scene& scene, const RayCaster& caster, Solution& s, const
   const auto t = Clock::now();
   SolveStats& st = s.stats;
   const LinksByElement by_receiver = group_by_receiver(s.hierarchy, s.links);
-  // Only the corrections read the links by source.
-  const LinksByElement by_source =
-      correction == Correction::none ? LinksByElement{} : group_by_source(s.hierarchy, s.links);
   RowCorrection how{.correct = correction == Correction::full,
                     .tolerance = options.quadrature_tolerance,
                     .caster = &caster,
@@ -42,9 +39,14 @@ void solve_links(const Scene& scene, const RayCaster& caster, Solution& s, const
   if (how.correct && !s.cluster_links.empty())
     how.cluster_column = cluster_columns(s.hierarchy, s.clusters, s.cluster_links, leaf_light);
   CorrectionCost cost;
-  const RowScales rows = correction == Correction::patch_sources
-                             ? patch_source_scales(s.hierarchy, s.links, by_receiver, by_source)
-                             : row_scales(s.hierarchy, s.links, by_receiver, by_source, how, &cost);
+  const RowScales rows = [&] {
+    // Only the corrections read the links by source, and not while gathering.
+    const LinksByElement by_source =
+        correction == Correction::none ? LinksByElement{} : group_by_source(s.hierarchy, s.links);
+    return correction == Correction::patch_sources
+               ? patch_source_scales(s.hierarchy, s.links, by_receiver, by_source)
+               : row_scales(s.hierarchy, s.links, by_receiver, by_source, how, &cost);
+  }();
   st.rays += cost.rays;
   st.correction_rays += cost.rays;
   if (correction != Correction::none) st.correction_seconds = seconds_since(t);
