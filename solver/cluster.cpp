@@ -677,7 +677,7 @@ void set_cluster_transport(ClusterLink& link, const ClusterTree& t, const Hierar
 
 ClusterLeafLight cluster_leaf_light(const ClusterTree& t, const Hierarchy& h, const std::vector<ClusterLink>& links,
                                     const RayCaster& caster, double tolerance, int lines, std::uint64_t seed,
-                                    int max_source_patches, const StopToken& stop, const ClusterLeafLight* previous) {
+                                    int max_source_patches, const StopToken& stop, ClusterLeafLight* previous) {
   const int n = static_cast<int>(links.size());
   // The leaves below each element and each cluster.
   const std::vector<int> below = leaf_counts(h);
@@ -716,73 +716,118 @@ ClusterLeafLight cluster_leaf_light(const ClusterTree& t, const Hierarchy& h, co
         previous->source_leaves[j] == light.source_leaves[k] && previous->visibility[j] == l.visibility)
       from[k] = j;
   });
-  // Each link's entries go straight to their place, in arrays sized for one entry per leaf below
-  // each end, and are closed up after: the vector per link weighed anew that held them until
-  // they were copied left a furnished box's solve 80 MB of freed memory that the allocator kept.
   // A link that delivers nothing (its lines found it wholly hidden: most of those in RenderPark's
   // office) lights no leaf and carries no leaf's light.
   auto dark = [&](int k) { return links[k].link.form_factor == 0; };
-  std::vector<std::size_t> received_count(n, 0), sent_count(n, 0);
-  light.first.assign(n + 1, 0), light.sent_first.assign(n + 1, 0);
-  for (int k = 0; k < n; ++k) {
-    const bool keeps = from[k] >= 0;
-    std::size_t received = 0, sent = 0;
-    if (keeps) {
-      received = previous->first[from[k] + 1] - previous->first[from[k]];
-      sent = previous->sent_first[from[k] + 1] - previous->sent_first[from[k]];
-    } else if (!dark(k)) {
-      received = static_cast<std::size_t>(light.receiver_leaves[k]);
-      sent = static_cast<std::size_t>(light.source_leaves[k]);
+  // Per link, its entries receiving (0) and sending (1): a link kept has as many as before, one
+  // weighed anew writes its own straight to a slot of one per leaf below its end, closed up
+  // after (a vector per link that held them until they were copied left a furnished box's solve
+  // 80 MB of freed memory that the allocator kept).
+  std::array<std::vector<std::size_t>, 2> count{std::vector<std::size_t>(n, 0), std::vector<std::size_t>(n, 0)};
+  for (int k = 0; k < n; ++k)
+    if (from[k] >= 0) {
+      count[0][k] = previous->first[from[k] + 1] - previous->first[from[k]];
+      count[1][k] = previous->sent_first[from[k] + 1] - previous->sent_first[from[k]];
     }
-    light.first[k + 1] = light.first[k] + received;
-    light.sent_first[k + 1] = light.sent_first[k] + sent;
+  auto slot_size = [&](int s, int k) -> std::size_t {
+    if (from[k] >= 0) return count[s][k];
+    if (dark(k)) return 0;
+    return static_cast<std::size_t>(s == 0 ? light.receiver_leaves[k] : light.source_leaves[k]);
+  };
+  // A refinement removes links and appends new ones, so the links kept follow the previous
+  // solve's order: its arrays are then taken over, the kept entries moved down within them and
+  // out again to their slots, instead of copied to new arrays (both at once were the larger
+  // part of a cut box's peak memory).
+  int last_kept = -1;
+  bool in_order = true;
+  for (int k = 0; k < n; ++k) {
+    if (from[k] < 0) continue;
+    in_order = in_order && from[k] > last_kept;
+    last_kept = from[k];
   }
-  light.leaf.resize(light.first.back()), light.factor.resize(light.first.back());
-  light.sent_leaf.resize(light.sent_first.back()), light.sent_factor.resize(light.sent_first.back());
+  const bool take_over = last_kept >= 0 && in_order;
+  for (int s : {0, 1}) {
+    auto& first = s == 1 ? light.sent_first : light.first;
+    auto& leaf = s == 1 ? light.sent_leaf : light.leaf;
+    auto& factor = s == 1 ? light.sent_factor : light.factor;
+    first.assign(n + 1, 0);
+    for (int k = 0; k < n; ++k) first[k + 1] = first[k] + slot_size(s, k);
+    if (!take_over) {
+      leaf.resize(first[n]), factor.resize(first[n]);
+      continue;
+    }
+    const auto& old_first = s == 1 ? previous->sent_first : previous->first;
+    leaf = std::move(s == 1 ? previous->sent_leaf : previous->leaf);
+    factor = std::move(s == 1 ? previous->sent_factor : previous->factor);
+    std::vector<std::size_t> packed(n, 0);  // where each kept link's entries are, moved down
+    std::size_t end = 0;
+    for (int k = 0; k < n; ++k) {
+      if (from[k] < 0) continue;
+      const std::size_t begin = old_first[from[k]], size = count[s][k];
+      if (begin != end) {  // end < begin: the links kept before are a part of those before
+        std::copy(leaf.begin() + begin, leaf.begin() + begin + size, leaf.begin() + end);
+        std::copy(factor.begin() + begin, factor.begin() + begin + size, factor.begin() + end);
+      }
+      packed[k] = end;
+      end += size;
+    }
+    leaf.resize(std::max(end, first[n])), factor.resize(std::max(end, first[n]));
+    for (int k = n; k-- > 0;) {  // from the last: its slot lies above every earlier link's entries
+      if (from[k] < 0 || packed[k] == first[k]) continue;
+      const std::size_t size = count[s][k];
+      std::copy_backward(leaf.begin() + packed[k], leaf.begin() + packed[k] + size, leaf.begin() + first[k] + size);
+      std::copy_backward(factor.begin() + packed[k], factor.begin() + packed[k] + size,
+                         factor.begin() + first[k] + size);
+    }
+  }
   std::vector<int> rays(n, 0);
   const LeafWeighing weigh{t, h, caster, tolerance, lines, seed, max_source_patches};
   tbb::parallel_for(0, n, [&](int k) {
-    std::vector<std::pair<int, float>> weighed;
-    for (bool sending : {false, true}) {
-      const std::size_t at = (sending ? light.sent_first : light.first)[k];
-      auto& leaf = sending ? light.sent_leaf : light.leaf;
-      auto& factor = sending ? light.sent_factor : light.factor;
-      std::size_t& count = (sending ? sent_count : received_count)[k];
-      if (from[k] >= 0) {
-        const auto& old_first = sending ? previous->sent_first : previous->first;
+    if (from[k] >= 0) {
+      if (take_over) return;  // in place already
+      for (int s : {0, 1}) {
+        const auto& old_first = s == 1 ? previous->sent_first : previous->first;
+        const auto& old_leaf = s == 1 ? previous->sent_leaf : previous->leaf;
+        const auto& old_factor = s == 1 ? previous->sent_factor : previous->factor;
         const std::size_t begin = old_first[from[k]], end = old_first[from[k] + 1];
-        const auto& old_leaf = sending ? previous->sent_leaf : previous->leaf;
-        const auto& old_factor = sending ? previous->sent_factor : previous->factor;
-        std::copy(old_leaf.begin() + begin, old_leaf.begin() + end, leaf.begin() + at);
-        std::copy(old_factor.begin() + begin, old_factor.begin() + end, factor.begin() + at);
-        count = end - begin;
-        continue;
+        const std::size_t at = (s == 1 ? light.sent_first : light.first)[k];
+        std::copy(old_leaf.begin() + begin, old_leaf.begin() + end,
+                  (s == 1 ? light.sent_leaf : light.leaf).begin() + at);
+        std::copy(old_factor.begin() + begin, old_factor.begin() + end,
+                  (s == 1 ? light.sent_factor : light.factor).begin() + at);
       }
-      if (dark(k)) continue;
-      stop.check();
+      return;
+    }
+    if (dark(k)) return;
+    stop.check();
+    std::vector<std::pair<int, float>> weighed;
+    for (int s : {0, 1}) {
       const auto& [l, receiving, sent] = links[k];
+      const std::size_t at = (s == 1 ? light.sent_first : light.first)[k];
+      auto& leaf = s == 1 ? light.sent_leaf : light.leaf;
+      auto& factor = s == 1 ? light.sent_factor : light.factor;
       weighed.clear();
-      weigh(l, !sending, sending ? sent : receiving, weighed, rays[k]);
+      weigh(l, s == 0, s == 1 ? sent : receiving, weighed, rays[k]);
       for (const auto& [y, f] : weighed) {
-        leaf[at + count] = y;
-        factor[at + count] = f;
-        ++count;
+        leaf[at + count[s][k]] = y;
+        factor[at + count[s][k]] = f;
+        ++count[s][k];
       }
     }
   });
-  // Closed up: each link's entries moved down to follow the last's.
-  for (bool sending : {false, true}) {
-    auto& first = sending ? light.sent_first : light.first;
-    auto& leaf = sending ? light.sent_leaf : light.leaf;
-    auto& factor = sending ? light.sent_factor : light.factor;
-    const auto& count = sending ? sent_count : received_count;
+  for (int s : {0, 1}) {  // closed up: each link's entries moved down to follow the last's
+    auto& first = s == 1 ? light.sent_first : light.first;
+    auto& leaf = s == 1 ? light.sent_leaf : light.leaf;
+    auto& factor = s == 1 ? light.sent_factor : light.factor;
     std::size_t end = 0;
     for (int k = 0; k < n; ++k) {
       const std::size_t begin = first[k];
-      std::copy(leaf.begin() + begin, leaf.begin() + begin + count[k], leaf.begin() + end);
-      std::copy(factor.begin() + begin, factor.begin() + begin + count[k], factor.begin() + end);
+      if (begin != end) {
+        std::copy(leaf.begin() + begin, leaf.begin() + begin + count[s][k], leaf.begin() + end);
+        std::copy(factor.begin() + begin, factor.begin() + begin + count[s][k], factor.begin() + end);
+      }
       first[k] = end;
-      end += count[k];
+      end += count[s][k];
     }
     first[n] = end;
     leaf.resize(end), factor.resize(end);

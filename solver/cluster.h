@@ -180,7 +180,7 @@ struct ClusterLeafLight {
 ClusterLeafLight cluster_leaf_light(const ClusterTree& t, const Hierarchy& h, const std::vector<ClusterLink>& links,
                                     const RayCaster& caster, double tolerance, int lines = 4, std::uint64_t seed = 1,
                                     int max_patches = weighed_patches, const StopToken& stop = {},
-                                    const ClusterLeafLight* previous = nullptr);
+                                    ClusterLeafLight* previous = nullptr);
 
 // Pulls radiosity up from the patches: each cluster's is the area-weighted mean of its patches'.
 void pull_cluster_radiosity(ClusterTree& t, const Hierarchy& h);

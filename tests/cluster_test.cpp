@@ -358,11 +358,13 @@ TEST(Clusters, LeafLightKeptFromTheLastSolveIsWhatWeighingAnewGives) {
   const double start = largest_oracle(s);
   refine_link_hr(scene, caster, o, start / 100, s, {}, {});
   const ClusterTree& t = s.clusters;
-  const ClusterLeafLight before = cluster_leaf_light(t, s.hierarchy, s.cluster_links, caster, 1e-2, 0);
+  ClusterLeafLight before = cluster_leaf_light(t, s.hierarchy, s.cluster_links, caster, 1e-2, 0);
+  ClusterLeafLight before_too = before;
   refine_link_hr(scene, caster, o, start / 200, s, {}, {});
   const ClusterLeafLight kept =
       cluster_leaf_light(t, s.hierarchy, s.cluster_links, caster, 1e-2, 0, 1, weighed_patches, {}, &before);
-  const ClusterLeafLight anew = cluster_leaf_light(t, s.hierarchy, s.cluster_links, caster, 1e-2, 0);
+  EXPECT_TRUE(before.leaf.empty());  // its arrays taken over: the links kept lead, in its order
+  ClusterLeafLight anew = cluster_leaf_light(t, s.hierarchy, s.cluster_links, caster, 1e-2, 0);
   std::printf("measured: %d leaves, %zu links with a cluster end, %d kept\n", count_leaves(s.hierarchy),
               s.cluster_links.size(), kept.kept);
   EXPECT_GT(kept.kept, 0);
@@ -374,6 +376,19 @@ TEST(Clusters, LeafLightKeptFromTheLastSolveIsWhatWeighingAnewGives) {
   EXPECT_EQ(kept.sent_first, anew.sent_first);
   EXPECT_EQ(kept.sent_leaf, anew.sent_leaf);
   EXPECT_EQ(kept.sent_factor, anew.sent_factor);
+  // The links in another order than the previous solve's: their entries are copied, the same.
+  const std::vector<ClusterLink> reversed(s.cluster_links.rbegin(), s.cluster_links.rend());
+  const ClusterLeafLight copied =
+      cluster_leaf_light(t, s.hierarchy, reversed, caster, 1e-2, 0, 1, weighed_patches, {}, &before_too);
+  const ClusterLeafLight reversed_anew = cluster_leaf_light(t, s.hierarchy, reversed, caster, 1e-2, 0);
+  EXPECT_FALSE(before_too.leaf.empty());
+  EXPECT_EQ(copied.kept, kept.kept);
+  EXPECT_EQ(copied.first, reversed_anew.first);
+  EXPECT_EQ(copied.leaf, reversed_anew.leaf);
+  EXPECT_EQ(copied.factor, reversed_anew.factor);
+  EXPECT_EQ(copied.sent_first, reversed_anew.sent_first);
+  EXPECT_EQ(copied.sent_leaf, reversed_anew.sent_leaf);
+  EXPECT_EQ(copied.sent_factor, reversed_anew.sent_factor);
   // Weighed with lines, nothing is kept from a solve without.
   const ClusterLeafLight with_lines =
       cluster_leaf_light(t, s.hierarchy, s.cluster_links, caster, 1e-2, 4, 1, weighed_patches, {}, &anew);
