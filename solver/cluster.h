@@ -162,7 +162,9 @@ constexpr int weighed_patches = 16;
 // alone, so each solve of a refinement keeps those of the links that refinement left as they
 // were: given the previous solve's, a link whose ends still have as many leaves below them (a
 // subdivision adds three) and the same visibility takes its entries, in RenderPark's office
-// most of them.
+// most of them. The previous solve's arrays are taken over where the links kept are in its
+// order (they are after a refinement), so that it is left without entries. A link that its
+// lines find wholly hidden (F_RS = 0) has none.
 struct ClusterLeafLight {
   std::vector<std::size_t> first;  // per link, into leaf and factor; one past the last at the end
   std::vector<int> leaf;
