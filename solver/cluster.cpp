@@ -331,7 +331,7 @@ bool nodes_can_interact(const ClusterTree& t, const Hierarchy& h, int receiver, 
 }
 
 LinkSamples sample_nodes(const ClusterTree& t, const Hierarchy& h, int receiver, int source, int points,
-                         int lines_per_point, std::uint64_t seed, const RayCaster& caster) {
+                         int lines_per_point, std::uint64_t seed, const RayCaster& caster, bool with_visibility) {
   LinkSamples s;
   s.points = points;
   s.lines_per_point = lines_per_point;
@@ -359,8 +359,10 @@ LinkSamples sample_nodes(const ClusterTree& t, const Hierarchy& h, int receiver,
     }
   }
   std::vector<std::uint8_t> blocked(segments.size());
-  caster.occluded(segments, blocked);
-  s.rays = static_cast<int>(segments.size());
+  if (with_visibility) {
+    caster.occluded(segments, blocked);
+    s.rays = static_cast<int>(segments.size());
+  }
   for (size_t k = 0; k < segments.size(); ++k)
     if (blocked[k]) s.kernel[line_of_segment[k]] = 0;
   double visible = 0;
@@ -382,7 +384,7 @@ double cluster_oracle_factor(const Oracle& oracle, const ClusterTree& t, const H
   const OracleSampling asked = oracle.sampling();
   const OracleSampling sampling = asked.points > 0 ? asked : OracleSampling{transport_samples, 1};
   const LinkSamples samples =
-      sample_nodes(t, h, receiver, source, sampling.points, sampling.lines_per_point, seed, caster);
+      sample_nodes(t, h, receiver, source, sampling.points, sampling.lines_per_point, seed, caster, asked.points > 0);
   if (rays) *rays += samples.rays;
   return oracle.geometric_factor({.receiver_area = node_area(t, h, receiver),
                                   .source_area = node_area(t, h, source),

@@ -109,9 +109,9 @@ bool nodes_can_interact(const ClusterTree& t, const Hierarchy& h, int receiver, 
 // Lines between two nodes, at least one a cluster: `points` area-stratified points over the
 // receiver's patches, each joined to `lines_per_point` over the source's, their kernel with
 // each point's own normal (eq. 2). samples.unoccluded holds A_S times the mean kernel without
-// visibility.
+// visibility; without with_visibility no line is cast and every one counts as visible.
 LinkSamples sample_nodes(const ClusterTree& t, const Hierarchy& h, int receiver, int source, int points,
-                         int lines_per_point, std::uint64_t seed, const RayCaster& caster);
+                         int lines_per_point, std::uint64_t seed, const RayCaster& caster, bool with_visibility = true);
 
 // F_RS of a link with a cluster end from `points` stratified points on a cluster end. Where the
 // other end is an element, each point's exact inner integral to it (point_to_polygon; by
@@ -129,7 +129,8 @@ ClusterTransport cluster_transport(const ClusterTree& t, const Hierarchy& h, int
                                    std::uint64_t seed, const RayCaster& caster);
 
 // The oracle's g(R, S) on a link with a cluster end, from its own lines between the nodes, or
-// transport_samples lines where it casts none: no closed form stands for a cluster. Adds the
+// where it casts none (TP and TI, whose F_ij leaves visibility out) from the kernel of
+// transport_samples point pairs, without rays: no closed form stands for a cluster. Adds the
 // lines cast to *rays where given.
 double cluster_oracle_factor(const Oracle& oracle, const ClusterTree& t, const Hierarchy& h, int receiver, int source,
                              double total_area, int transport_samples, std::uint64_t seed, const RayCaster& caster,

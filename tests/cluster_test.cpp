@@ -12,12 +12,14 @@
 #include <cstdio>
 #include <limits>
 #include <numeric>
+#include <string>
 
 #include "io/scene_reader.h"
 #include "io/solution_writer.h"
 #include "solver/fields.h"
 #include "solver/form_factor.h"
 #include "solver/hr/link_hr.h"
+#include "solver/oracle.h"
 #include "solver/ray_caster.h"
 #include "solver/solver.h"
 #include "tests/support.h"
@@ -202,6 +204,37 @@ TEST(Clusters, ALinksFormFactorIsThatOfThePatchesItStandsFor) {
       EXPECT_NEAR(from_points, to_patch, 0.01 * to_patch) << q;
       EXPECT_NEAR(reciprocal * scene.patches[q].area, to_patch * R.area, 0.01 * to_patch * R.area) << q;
     }
+  }
+}
+
+// TP's and TI's F_ij leaves visibility out (eq. 3): on a link with a cluster end their value
+// comes from the unoccluded kernel of point pairs, and no ray is cast for it. KS reads its
+// lines' visibility, and casts them.
+TEST(Clusters, TpAndTiCastNoRayForTheirValueOnALinkWithAClusterEnd) {
+  const Scene scene = two_groups();
+  RayCaster caster(scene);
+  const ClusterTree t = build_cluster_tree(scene);
+  const Hierarchy h = make_hierarchy(scene);
+  const auto [low, high] = t.clusters[0].children;
+  constexpr int lines = 10;
+  const LinkSamples seen = sample_nodes(t, h, low, high, lines, 1, 7, caster);
+  ASSERT_GT(seen.rays, 0);
+  for (const char* name : {"tp", "ti", "ks"}) {
+    const auto oracle = make_oracle(name);
+    int rays = 0;
+    const double value = cluster_oracle_factor(*oracle, t, h, low, high, scene.total_area, lines, 7, caster, &rays);
+    if (std::string(name) == "ks") {
+      EXPECT_GT(rays, 0);
+      continue;
+    }
+    EXPECT_EQ(rays, 0) << name;
+    const double expected = oracle->geometric_factor({.receiver_area = node_area(t, h, low),
+                                                      .source_area = node_area(t, h, high),
+                                                      .total_area = scene.total_area,
+                                                      .cheap_form_factor = seen.unoccluded,
+                                                      .samples = seen});
+    EXPECT_GT(value, 0) << name;
+    EXPECT_EQ(value, expected) << name;
   }
 }
 
