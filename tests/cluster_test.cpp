@@ -377,6 +377,15 @@ const RoomSolutions& room_both_ways() {
   return solved;
 }
 
+void expect_same_entries(const ClusterLeafLight& a, const ClusterLeafLight& b) {
+  EXPECT_EQ(a.first, b.first);
+  EXPECT_EQ(a.leaf, b.leaf);
+  EXPECT_EQ(a.factor, b.factor);
+  EXPECT_EQ(a.sent_first, b.sent_first);
+  EXPECT_EQ(a.sent_leaf, b.sent_leaf);
+  EXPECT_EQ(a.sent_factor, b.sent_factor);
+}
+
 // A solve keeps the leaves' light of the links that refinement left unchanged: after a further
 // refinement, what it keeps and weighs anew is what weighing every link anew gives, entry for
 // entry, and only links whose ends gained leaves are weighed again.
@@ -403,12 +412,7 @@ TEST(Clusters, LeafLightKeptFromTheLastSolveIsWhatWeighingAnewGives) {
   EXPECT_GT(kept.kept, 0);
   EXPECT_LT(kept.kept, static_cast<int>(s.cluster_links.size()));
   EXPECT_EQ(anew.kept, 0);
-  EXPECT_EQ(kept.first, anew.first);
-  EXPECT_EQ(kept.leaf, anew.leaf);
-  EXPECT_EQ(kept.factor, anew.factor);
-  EXPECT_EQ(kept.sent_first, anew.sent_first);
-  EXPECT_EQ(kept.sent_leaf, anew.sent_leaf);
-  EXPECT_EQ(kept.sent_factor, anew.sent_factor);
+  expect_same_entries(kept, anew);
   // The links in another order than the previous solve's: their entries are copied, the same.
   const std::vector<ClusterLink> reversed(s.cluster_links.rbegin(), s.cluster_links.rend());
   const ClusterLeafLight copied =
@@ -416,12 +420,7 @@ TEST(Clusters, LeafLightKeptFromTheLastSolveIsWhatWeighingAnewGives) {
   const ClusterLeafLight reversed_anew = cluster_leaf_light(t, s.hierarchy, reversed, caster, 1e-2, 0);
   EXPECT_FALSE(before_too.leaf.empty());
   EXPECT_EQ(copied.kept, kept.kept);
-  EXPECT_EQ(copied.first, reversed_anew.first);
-  EXPECT_EQ(copied.leaf, reversed_anew.leaf);
-  EXPECT_EQ(copied.factor, reversed_anew.factor);
-  EXPECT_EQ(copied.sent_first, reversed_anew.sent_first);
-  EXPECT_EQ(copied.sent_leaf, reversed_anew.sent_leaf);
-  EXPECT_EQ(copied.sent_factor, reversed_anew.sent_factor);
+  expect_same_entries(copied, reversed_anew);
   // Weighed with lines, nothing is kept from a solve without.
   const ClusterLeafLight with_lines =
       cluster_leaf_light(t, s.hierarchy, s.cluster_links, caster, 1e-2, 4, 1, weighed_patches, {}, &anew);
