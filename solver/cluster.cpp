@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <map>
 #include <numeric>
 #include <optional>
@@ -35,10 +34,10 @@ void extend(Box& b, const Box& other) {
   b.extend(other.upper);
 }
 
-// Builds the cluster over order[first .. first + count) (count >= 2) and returns its index.
 // How far a point may lie off a plane and still be in it, relative to the size of what is tested.
 constexpr double plane_tolerance = 1e-9;
 
+// Marks a cluster planar where its patches all lie in its first one's plane and face its way.
 void set_plane(const Scene& scene, const ClusterTree& t, Cluster& c) {
   const Patch& first = scene.patches[t.order[c.first]];
   const Vec3 n = first.normal;
@@ -54,6 +53,7 @@ void set_plane(const Scene& scene, const ClusterTree& t, Cluster& c) {
   c.plane_offset = offset;
 }
 
+// Builds the cluster over order[first .. first + count) (count >= 2) and returns its index.
 int build(const Scene& scene, ClusterTree& t, int first, int count, int parent, int level) {
   const int index = static_cast<int>(t.clusters.size());
   t.clusters.emplace_back();
@@ -263,8 +263,7 @@ bool well_separated(const ClusterTree& t, const Hierarchy& h, int receiver, int 
   double r = 0;
   for (int node : {receiver, source})
     if (is_cluster(node)) r = std::max(r, t.clusters[cluster_index(node)].radius);
-  static const double theta = std::getenv("HRAD_THETA") ? std::atof(std::getenv("HRAD_THETA")) : 1.0;
-  return gap2 >= theta * theta * r * r;
+  return gap2 >= r * r;
 }
 
 namespace {
