@@ -676,6 +676,19 @@ void set_cluster_transport(ClusterLink& link, const ClusterTree& t, const Hierar
   link.sending = is_cluster(l.source) ? transport.sending : std::vector<PatchShare>{};
 }
 
+namespace {
+// One side of a ClusterLeafLight: the receiving entries (0) or the sending ones (1).
+struct LightSide {
+  std::vector<std::size_t>& first;
+  std::vector<int>& leaf;
+  std::vector<float>& factor;
+};
+LightSide side(ClusterLeafLight& light, int s) {
+  return s == 1 ? LightSide{light.sent_first, light.sent_leaf, light.sent_factor}
+                : LightSide{light.first, light.leaf, light.factor};
+}
+}  // namespace
+
 ClusterLeafLight cluster_leaf_light(const ClusterTree& t, const Hierarchy& h, const std::vector<ClusterLink>& links,
                                     const RayCaster& caster, double tolerance, int lines, std::uint64_t seed,
                                     int max_source_patches, const StopToken& stop, ClusterLeafLight* previous) {
@@ -726,10 +739,8 @@ ClusterLeafLight cluster_leaf_light(const ClusterTree& t, const Hierarchy& h, co
   // 80 MB of freed memory that the allocator kept).
   std::array<std::vector<std::size_t>, 2> count{std::vector<std::size_t>(n, 0), std::vector<std::size_t>(n, 0)};
   for (int k = 0; k < n; ++k)
-    if (from[k] >= 0) {
-      count[0][k] = previous->first[from[k] + 1] - previous->first[from[k]];
-      count[1][k] = previous->sent_first[from[k] + 1] - previous->sent_first[from[k]];
-    }
+    if (from[k] >= 0)
+      for (int s : {0, 1}) count[s][k] = side(*previous, s).first[from[k] + 1] - side(*previous, s).first[from[k]];
   auto slot_size = [&](int s, int k) -> std::size_t {
     if (from[k] >= 0) return count[s][k];
     if (dark(k)) return 0;
@@ -748,37 +759,35 @@ ClusterLeafLight cluster_leaf_light(const ClusterTree& t, const Hierarchy& h, co
   }
   const bool take_over = last_kept >= 0 && in_order;
   for (int s : {0, 1}) {
-    auto& first = s == 1 ? light.sent_first : light.first;
-    auto& leaf = s == 1 ? light.sent_leaf : light.leaf;
-    auto& factor = s == 1 ? light.sent_factor : light.factor;
-    first.assign(n + 1, 0);
-    for (int k = 0; k < n; ++k) first[k + 1] = first[k] + slot_size(s, k);
+    const LightSide mine = side(light, s);
+    mine.first.assign(n + 1, 0);
+    for (int k = 0; k < n; ++k) mine.first[k + 1] = mine.first[k] + slot_size(s, k);
     if (!take_over) {
-      leaf.resize(first[n]), factor.resize(first[n]);
+      mine.leaf.resize(mine.first[n]), mine.factor.resize(mine.first[n]);
       continue;
     }
-    const auto& old_first = s == 1 ? previous->sent_first : previous->first;
-    leaf = std::move(s == 1 ? previous->sent_leaf : previous->leaf);
-    factor = std::move(s == 1 ? previous->sent_factor : previous->factor);
+    const LightSide old = side(*previous, s);
+    mine.leaf = std::move(old.leaf), mine.factor = std::move(old.factor);
     std::vector<std::size_t> packed(n, 0);  // where each kept link's entries are, moved down
     std::size_t end = 0;
     for (int k = 0; k < n; ++k) {
       if (from[k] < 0) continue;
-      const std::size_t begin = old_first[from[k]], size = count[s][k];
+      const std::size_t begin = old.first[from[k]], size = count[s][k];
       if (begin != end) {  // end < begin: the links kept before are a part of those before
-        std::copy(leaf.begin() + begin, leaf.begin() + begin + size, leaf.begin() + end);
-        std::copy(factor.begin() + begin, factor.begin() + begin + size, factor.begin() + end);
+        std::copy(mine.leaf.begin() + begin, mine.leaf.begin() + begin + size, mine.leaf.begin() + end);
+        std::copy(mine.factor.begin() + begin, mine.factor.begin() + begin + size, mine.factor.begin() + end);
       }
       packed[k] = end;
       end += size;
     }
-    leaf.resize(std::max(end, first[n])), factor.resize(std::max(end, first[n]));
+    mine.leaf.resize(mine.first[n]), mine.factor.resize(mine.first[n]);  // end <= first[n]
     for (int k = n; k-- > 0;) {  // from the last: its slot lies above every earlier link's entries
-      if (from[k] < 0 || packed[k] == first[k]) continue;
-      const std::size_t size = count[s][k];
-      std::copy_backward(leaf.begin() + packed[k], leaf.begin() + packed[k] + size, leaf.begin() + first[k] + size);
-      std::copy_backward(factor.begin() + packed[k], factor.begin() + packed[k] + size,
-                         factor.begin() + first[k] + size);
+      if (from[k] < 0 || packed[k] == mine.first[k]) continue;
+      const std::size_t from_at = packed[k], to_end = mine.first[k] + count[s][k];
+      std::copy_backward(mine.leaf.begin() + from_at, mine.leaf.begin() + from_at + count[s][k],
+                         mine.leaf.begin() + to_end);
+      std::copy_backward(mine.factor.begin() + from_at, mine.factor.begin() + from_at + count[s][k],
+                         mine.factor.begin() + to_end);
     }
   }
   std::vector<int> rays(n, 0);
@@ -787,51 +796,42 @@ ClusterLeafLight cluster_leaf_light(const ClusterTree& t, const Hierarchy& h, co
     if (from[k] >= 0) {
       if (take_over) return;  // in place already
       for (int s : {0, 1}) {
-        const auto& old_first = s == 1 ? previous->sent_first : previous->first;
-        const auto& old_leaf = s == 1 ? previous->sent_leaf : previous->leaf;
-        const auto& old_factor = s == 1 ? previous->sent_factor : previous->factor;
-        const std::size_t begin = old_first[from[k]], end = old_first[from[k] + 1];
-        const std::size_t at = (s == 1 ? light.sent_first : light.first)[k];
-        std::copy(old_leaf.begin() + begin, old_leaf.begin() + end,
-                  (s == 1 ? light.sent_leaf : light.leaf).begin() + at);
-        std::copy(old_factor.begin() + begin, old_factor.begin() + end,
-                  (s == 1 ? light.sent_factor : light.factor).begin() + at);
+        const LightSide mine = side(light, s), old = side(*previous, s);
+        const std::size_t begin = old.first[from[k]], end = old.first[from[k] + 1];
+        std::copy(old.leaf.begin() + begin, old.leaf.begin() + end, mine.leaf.begin() + mine.first[k]);
+        std::copy(old.factor.begin() + begin, old.factor.begin() + end, mine.factor.begin() + mine.first[k]);
       }
       return;
     }
     if (dark(k)) return;
     stop.check();
     std::vector<std::pair<int, float>> weighed;
+    const auto& [l, receiving, sent] = links[k];
     for (int s : {0, 1}) {
-      const auto& [l, receiving, sent] = links[k];
-      const std::size_t at = (s == 1 ? light.sent_first : light.first)[k];
-      auto& leaf = s == 1 ? light.sent_leaf : light.leaf;
-      auto& factor = s == 1 ? light.sent_factor : light.factor;
+      const LightSide mine = side(light, s);
       weighed.clear();
       weigh(l, s == 0, s == 1 ? sent : receiving, weighed, rays[k]);
       for (const auto& [y, f] : weighed) {
-        leaf[at + count[s][k]] = y;
-        factor[at + count[s][k]] = f;
+        mine.leaf[mine.first[k] + count[s][k]] = y;
+        mine.factor[mine.first[k] + count[s][k]] = f;
         ++count[s][k];
       }
     }
   });
   for (int s : {0, 1}) {  // closed up: each link's entries moved down to follow the last's
-    auto& first = s == 1 ? light.sent_first : light.first;
-    auto& leaf = s == 1 ? light.sent_leaf : light.leaf;
-    auto& factor = s == 1 ? light.sent_factor : light.factor;
+    const LightSide mine = side(light, s);
     std::size_t end = 0;
     for (int k = 0; k < n; ++k) {
-      const std::size_t begin = first[k];
+      const std::size_t begin = mine.first[k];
       if (begin != end) {
-        std::copy(leaf.begin() + begin, leaf.begin() + begin + count[s][k], leaf.begin() + end);
-        std::copy(factor.begin() + begin, factor.begin() + begin + count[s][k], factor.begin() + end);
+        std::copy(mine.leaf.begin() + begin, mine.leaf.begin() + begin + count[s][k], mine.leaf.begin() + end);
+        std::copy(mine.factor.begin() + begin, mine.factor.begin() + begin + count[s][k], mine.factor.begin() + end);
       }
-      first[k] = end;
+      mine.first[k] = end;
       end += count[s][k];
     }
-    first[n] = end;
-    leaf.resize(end), factor.resize(end);
+    mine.first[n] = end;
+    mine.leaf.resize(end), mine.factor.resize(end);
   }
   for (int r : rays) light.rays += static_cast<std::uint64_t>(r);
   light.kept = static_cast<int>(std::count_if(from.begin(), from.end(), [](int j) { return j >= 0; }));
