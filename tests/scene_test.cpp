@@ -55,6 +55,7 @@ TEST(CornellBox, FurnishedWithBoxesOnItsFloor) {
   EXPECT_EQ(furnished.input_faces, before + 5 * 300);
   EXPECT_EQ(furnished.emitted_power.g, box.emitted_power.g);
   std::vector<Vec3> top(300);
+  std::vector<Box> bounds(300);  // each box's
   int faces = 0;
   for (const Patch& p : furnished.patches)
     if (p.face >= before && (p.face - before) % 5 == 0) top[(p.face - before) / 5] = p.centroid;
@@ -65,17 +66,24 @@ TEST(CornellBox, FurnishedWithBoxesOnItsFloor) {
     const Vec3& t = top[(p.face - before) / 5];
     const Vec3 centre{t.x, t.y / 2, t.z};
     EXPECT_GT(dot(p.normal, p.centroid - centre), 0) << "face " << p.face;
-    Box b;
-    for (const Vec3& v : p.shape.vertices()) b.extend(v);
+    for (const Vec3& v : p.shape.vertices()) bounds[(p.face - before) / 5].extend(v);
+  }
+  EXPECT_GE(faces, 5 * 300);
+  // Each box, as high as it is wide, clear of every other patch but the floor by its width.
+  for (size_t k = 0; k < bounds.size(); ++k) {
+    const Box& b = bounds[k];
+    const double w = b.upper.y - b.lower.y;
     EXPECT_GE(b.lower.y, 0);
+    EXPECT_NEAR(b.upper.x - b.lower.x, w, 1e-9 * w);
+    EXPECT_NEAR(b.upper.z - b.lower.z, w, 1e-9 * w);
+    const Box room{{b.lower.x - w, b.lower.y + 1e-3 * w, b.lower.z - w}, {b.upper.x + w, b.upper.y + w, b.upper.z + w}};
     for (const Patch& q : box.patches) {
       if (q.normal.y > 0.999 && q.centroid.y < 1) continue;  // the floor
       Box other;
       for (const Vec3& v : q.shape.vertices()) other.extend(v);
-      EXPECT_FALSE(b.overlaps(other)) << "face " << p.face << " against patch " << q.patch;
+      EXPECT_FALSE(room.overlaps(other)) << "box " << k << " against patch " << q.patch;
     }
   }
-  EXPECT_GE(faces, 5 * 300);
   // A light facing down has no floor to stand boxes on.
   const Scene light = test::make_scene({{test::rectangle(1, 1, 0, 1, 0, 1, true), {}, {1, 1, 1}}}, true);
   EXPECT_THROW(with_boxes_on_floor(light, 1), SceneError);
