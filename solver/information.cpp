@@ -28,7 +28,6 @@ LinkInformation link_information(double form_factor, std::span<const double> ker
     // >= 0 by the log-sum inequality (16); the max only absorbs rounding.
     info.delta = std::max(0.0, receiver_area * source_area / total_area * (mean_x_log_x - x_log_x(mean)));
   }
-  info.continuous_mi = info.mutual_information + info.delta;
   return info;
 }
 

@@ -16,7 +16,7 @@ struct LinkInformation {
   double entropy = 0;             // H_ij = -(A_i/A_T) F_ij log F_ij                         (9)
   double mutual_information = 0;  // I_ij = (A_i/A_T) F_ij log(F_ij A_T / A_j)                (11)
   double delta = 0;               // delta_ij = (A_i A_j/A_T) [mean F_k log F_k - Fbar log Fbar] (15)
-  double continuous_mi = 0;       // Iv_ij = I_ij + delta_ij                                   (13, 15)
+  // Iv_ij (13) is I_ij + delta_ij.
 };
 
 // form_factor: F_ij (clamped to [0, 1]); kernel: F_k = F(x_k, y_k) V on the link's lines.
