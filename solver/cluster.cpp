@@ -529,7 +529,6 @@ struct LeafWeighing {
   const Hierarchy& h;
   const RayCaster& caster;
   double tolerance;
-  int lines;
   std::uint64_t seed;
   int max_patches;
 
@@ -565,7 +564,7 @@ struct LeafWeighing {
     }
   }
 
-  void operator()(const Link& l, bool receiving, const std::vector<PatchShare>& shares,
+  void operator()(const Link& l, bool receiving, const std::vector<PatchShare>& shares, int lines,
                   std::vector<std::pair<int, float>>& out, int& rays) const {
     const int end = receiving ? l.receiver : l.source, other = receiving ? l.source : l.receiver;
     std::vector<int> polygons;  // elements
@@ -702,6 +701,41 @@ ClusterLeafLight cluster_leaf_light(const ClusterTree& t, const Hierarchy& h, co
     const Cluster& c = t.clusters[static_cast<size_t>(cluster_index(node))];
     return before[static_cast<size_t>(c.first + c.count)] - before[static_cast<size_t>(c.first)];
   };
+  // What each node received at the last solve, per channel: its leaves' irradiance times area.
+  std::vector<Rgb> received(h.elements.size());
+  for (size_t e = h.elements.size(); e-- > 0;) {  // children follow their parents
+    const Element& el = h.elements[e];
+    if (el.is_leaf()) {
+      received[e] = el.irradiance * el.surface.area;
+    } else {
+      for (int c = el.first_child; c < el.first_child + 4; ++c) received[e] += received[static_cast<size_t>(c)];
+    }
+  }
+  std::vector<Rgb> received_before(t.order.size() + 1);  // by patches order[0 .. k)
+  for (size_t k = 0; k < t.order.size(); ++k)
+    received_before[k + 1] = received_before[k] + received[static_cast<size_t>(t.order[k])];
+  auto received_by = [&](int node) {
+    if (!is_cluster(node)) return received[static_cast<size_t>(node)];
+    const Cluster& c = t.clusters[static_cast<size_t>(cluster_index(node))];
+    return received_before[static_cast<size_t>(c.first + c.count)] - received_before[static_cast<size_t>(c.first)];
+  };
+  // A leaf's few lines give its visible fraction as a coarse ratio, whose noise becomes the
+  // leaf's where the link brings much of its light: the receiving leaves take from half of
+  // `lines`, where a link brings less than 1/512 of its end's light at the last solve (one of
+  // hundreds that light it, whose noise averages out), to 16 times as many, in steps of 2 so
+  // that a solve's small changes seldom change them. With 4 everywhere, the Cornell box's
+  // ceiling, lit mostly by a few links with a cluster end, read 4.2% off with RS, against 1.7%
+  // without clustering; 2.7% now.
+  auto receiving_lines = [&](const Link& l) {
+    const Rgb brought = node_radiosity(t, h, l.source) * (l.form_factor * node_area(t, h, l.receiver));
+    const Rgb got = received_by(l.receiver);
+    double share = 0;
+    for (double Rgb::*c : {&Rgb::r, &Rgb::g, &Rgb::b})
+      if (got.*c > 0) share = std::max(share, brought.*c / got.*c);
+    int scale = 1;
+    while (2 * scale <= max_line_scale && 2 * scale <= 1 + 512 * share) scale *= 2;
+    return (lines + 1) / 2 * scale;
+  };
   auto key = [](int receiver, int source) {
     return static_cast<std::uint64_t>(static_cast<std::uint32_t>(receiver)) << 32 | static_cast<std::uint32_t>(source);
   };
@@ -717,17 +751,19 @@ ClusterLeafLight cluster_leaf_light(const ClusterTree& t, const Hierarchy& h, co
   ClusterLeafLight light;
   light.lines = lines;
   light.receiver.resize(n), light.source.resize(n), light.visibility.resize(n);
-  light.receiver_leaves.resize(n), light.source_leaves.resize(n);
+  light.receiver_leaves.resize(n), light.source_leaves.resize(n), light.receiving_lines.resize(n);
   std::vector<int> from(n, -1);  // per link: j >= 0, kept from previous link j; -1, weighed anew
   tbb::parallel_for(0, n, [&](int k) {
     const Link& l = links[k].link;
     light.receiver[k] = l.receiver, light.source[k] = l.source, light.visibility[k] = l.visibility;
     light.receiver_leaves[k] = leaves_below_node(l.receiver), light.source_leaves[k] = leaves_below_node(l.source);
+    light.receiving_lines[k] = receiving_lines(l);
     const auto found = before_index.find(key(l.receiver, l.source));
     if (found == before_index.end()) return;
     const int j = found->second;
     if (previous->receiver_leaves[j] == light.receiver_leaves[k] &&
-        previous->source_leaves[j] == light.source_leaves[k] && previous->visibility[j] == l.visibility)
+        previous->source_leaves[j] == light.source_leaves[k] && previous->visibility[j] == l.visibility &&
+        previous->receiving_lines[j] == light.receiving_lines[k])
       from[k] = j;
   });
   // A link that delivers nothing (its lines found it wholly hidden: most of those in RenderPark's
@@ -791,7 +827,7 @@ ClusterLeafLight cluster_leaf_light(const ClusterTree& t, const Hierarchy& h, co
     }
   }
   std::vector<int> rays(n, 0);
-  const LeafWeighing weigh{t, h, caster, tolerance, lines, seed, max_source_patches};
+  const LeafWeighing weigh{t, h, caster, tolerance, seed, max_source_patches};
   tbb::parallel_for(0, n, [&](int k) {
     if (from[k] >= 0) {
       if (take_over) return;  // in place already
@@ -810,7 +846,7 @@ ClusterLeafLight cluster_leaf_light(const ClusterTree& t, const Hierarchy& h, co
     for (int s : {0, 1}) {
       const LightSide mine = side(light, s);
       weighed.clear();
-      weigh(l, s == 0, s == 1 ? sent : receiving, weighed, rays[k]);
+      weigh(l, s == 0, s == 1 ? sent : receiving, s == 1 ? lines : light.receiving_lines[k], weighed, rays[k]);
       for (const auto& [y, f] : weighed) {
         mine.leaf[mine.first[k] + count[s][k]] = y;
         mine.factor[mine.first[k] + count[s][k]] = f;

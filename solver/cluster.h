@@ -158,6 +158,9 @@ int child_holding(const ClusterTree& t, int node, int patch);
 // The largest cluster whose patches' inner integrals weigh the leaves at a link's other end
 // (each leaf costs one per patch); beyond, patch shares (PatchShare) stand in.
 constexpr int weighed_patches = 16;
+// The receiving leaves' lines range over this factor, by the share of their end's light that
+// the link brings (cluster_leaf_light).
+constexpr int max_line_scale = 32;
 
 // A link's entries depend on its ends, the leaves below them, its visibility and the lines
 // alone, so each solve of a refinement keeps those of the links that refinement left as they
@@ -176,9 +179,10 @@ struct ClusterLeafLight {
   // Per link, what its entries were weighed for: its ends, the leaves below each, its visibility.
   std::vector<int> receiver, source, receiver_leaves, source_leaves;
   std::vector<double> visibility;
-  int lines = 0;
-  std::uint64_t rays = 0;  // cast for the links weighed anew
-  int kept = 0;            // links whose entries came from the previous solve's
+  std::vector<int> receiving_lines;  // per link, the lines each leaf below its receiver took
+  int lines = 0;                     // each sending leaf's
+  std::uint64_t rays = 0;            // cast for the links weighed anew
+  int kept = 0;                      // links whose entries came from the previous solve's
 };
 ClusterLeafLight cluster_leaf_light(const ClusterTree& t, const Hierarchy& h, const std::vector<ClusterLink>& links,
                                     const RayCaster& caster, double tolerance, int lines = 4, std::uint64_t seed = 1,

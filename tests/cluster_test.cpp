@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <map>
 #include <numeric>
 #include <string>
 
@@ -323,8 +324,9 @@ TEST(Clusters, TheClosedCornellBoxThroughClustersAbsorbsWhatItEmits) {
 
 TEST(Clusters, AFurnaceThroughClustersIsLitEvenly) {
   // The closed Cornell box with every patch emitting 1 and reflecting 0.5: B = 2 everywhere. RS
-  // keeps more links with a cluster end than TP (60 at 5,000 leaves). Measured: every patch
-  // within 0.86%, the mean -0.16% (-0.18% without clustering); when a cluster link's lines went
+  // keeps more links with a cluster end than TP (52 at 5,000 leaves). Measured: every patch
+  // within 1.07%, the mean -0.16% (-0.18% without clustering). Not the leaves' visibility: with
+  // 4 lines for every receiving leaf the worst read 0.79%, with 256 1.10%. When a cluster link's lines went
   // to points behind the plane of the faces they left, the tall block's top read -3.8%, the
   // short block's -2.6%, and the closed box lost 1.2% of its power, against 0.2% without.
   Scene scene = read_scene("cornell_box_closed");
@@ -425,6 +427,71 @@ TEST(Clusters, LeafLightKeptFromTheLastSolveIsWhatWeighingAnewGives) {
   const ClusterLeafLight with_lines =
       cluster_leaf_light(t, s.hierarchy, s.cluster_links, caster, 1e-2, 4, 1, weighed_patches, {}, &anew);
   EXPECT_EQ(with_lines.kept, 0);
+}
+
+// A leaf's share of a link's light follows its visible fraction, read from a few lines: where
+// the link brings most of the leaf's light, that fraction's noise is the leaf's, so it takes
+// more lines there. Two panels light a floor over a low wall, whose penumbra crosses the floor.
+TEST(Clusters, ALinkThatBringsMostOfALeafsLightReadsItsVisibilityWithMoreLines) {
+  const Rgb grey{0.5, 0.5, 0.5};
+  const std::vector<test::TestFace> faces = {{rectangle(1, 0, 0, 4, 0, 4), grey, {}},  // the floor
+                                             {rectangle(1, 2, 1.5, 2, 1, 2, true), grey, {}},
+                                             {rectangle(1, 2, 2, 2.5, 1, 2, true), grey, {}},
+                                             {rectangle(0, 2.5, 0, 1, 0, 4, true), grey, {}}};  // the wall
+  const Scene scene = test::make_scene(faces, false, {.cut = false});
+  RayCaster caster(scene);
+  ClusterTree t = build_cluster_tree(scene);
+  Hierarchy h = make_hierarchy(scene);
+  int panels = 0;
+  for (int child : t.clusters[0].children)
+    if (is_cluster(child) && node_bounds(t, h, child).lower.y > 1) panels = child;
+  ASSERT_LT(panels, 0) << "the panels are not a cluster of their own";
+  ASSERT_EQ(t.clusters[cluster_index(panels)].count, 2);
+  const int floor = 0;
+  for (int level = 0, first = floor, count = 1; level < 3; ++level) {  // 64 leaves
+    const int next = static_cast<int>(h.elements.size());
+    for (int e = first; e < first + count; ++e) split(h, e);
+    first = next, count *= 4;
+  }
+  for (int p : {1, 2}) h.elements[p].radiosity = {1, 1, 1};
+  pull_cluster_radiosity(t, h);
+  ClusterLink link;
+  link.link.receiver = floor, link.link.source = panels;
+  set_cluster_transport(link, t, h, 4096, 3, caster, scene.total_area);
+  ASSERT_GT(link.link.visibility, 0.1);
+  ASSERT_LT(link.link.visibility, 0.9);
+  // The floor's leaves received, at the last solve, as much as the link brings, or 1,000 times more.
+  auto weighed = [&](double received, int lines) {
+    for (Element& el : h.elements)
+      if (el.is_leaf() && el.surface.patch == floor) el.irradiance = Rgb{1, 1, 1} * (received * link.link.form_factor);
+    const ClusterLeafLight light = cluster_leaf_light(t, h, {link}, caster, 1e-2, lines, 7);
+    std::map<int, double> factor;
+    for (std::size_t k = light.first[0]; k < light.first[1]; ++k) factor[light.leaf[k]] = light.factor[k];
+    return std::pair{factor, light.receiving_lines[0]};
+  };
+  const auto [truth, truth_lines] = weighed(1e6, 2048);
+  EXPECT_EQ(truth_lines, 1024);
+  double mean = 0;
+  for (const auto& [leaf, f] : truth) mean += f / 64;
+  auto rms_off = [&](const std::map<int, double>& factor) {
+    double sum = 0;
+    for (const auto& [leaf, f] : truth) {
+      const auto found = factor.find(leaf);
+      const double off = (found == factor.end() ? 0 : found->second) - f;
+      sum += off * off / 64;
+    }
+    return std::sqrt(sum) / mean;
+  };
+  const auto [most, most_lines] = weighed(1, 4);
+  const auto [little, little_lines] = weighed(1000, 4);
+  const auto [four, four_lines] = weighed(1000, 8);
+  std::printf("measured: leaves' shares off by %.1f%% rms with %d lines a leaf, %.1f%% with %d, %.1f%% with %d\n",
+              100 * rms_off(most), most_lines, 100 * rms_off(little), little_lines, 100 * rms_off(four), four_lines);
+  EXPECT_EQ(most_lines, 2 * max_line_scale);
+  EXPECT_EQ(little_lines, 2);
+  EXPECT_EQ(four_lines, 4);
+  EXPECT_LT(rms_off(most), 0.02);
+  EXPECT_GT(rms_off(four), 2 * rms_off(most));  // the 4 lines every leaf took before
 }
 
 // A link with a cluster end that its lines find wholly hidden delivers nothing: it lights no
