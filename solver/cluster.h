@@ -151,8 +151,10 @@ int child_holding(const ClusterTree& t, int node, int patch);
 // one's radiosity in what the link carries. A leaf's part follows its own inner integral to the
 // other end, F(c_y, other) at its centroid (summed over a cluster's patches; inner_integral to
 // `tolerance`, which takes the kernel where the patch is far for its size), times the
-// visible fraction of `lines` lines where the link is partly visible, across a cluster end's
-// leaves as a whole. Where the other end is a cluster of more than weighed_patches patches, each
+// visible fraction of its lines where the link is partly visible, across a cluster end's
+// leaves as a whole: `lines` for a sending leaf; for a receiving one, from half as many to
+// max_line_scale times that, by the share of its end's light (at the last solve) the link
+// brings. Where the other end is a cluster of more than weighed_patches patches, each
 // patch of a cluster end keeps its PatchShare and its leaves weigh by area. A whole floor lit
 // uniformly by a block's cluster was the worst of the Cornell box with KS.
 // The largest cluster whose patches' inner integrals weigh the leaves at a link's other end

@@ -326,9 +326,10 @@ TEST(Clusters, AFurnaceThroughClustersIsLitEvenly) {
   // The closed Cornell box with every patch emitting 1 and reflecting 0.5: B = 2 everywhere. RS
   // keeps more links with a cluster end than TP (52 at 5,000 leaves). Measured: every patch
   // within 1.07%, the mean -0.16% (-0.18% without clustering). Not the leaves' visibility: with
-  // 4 lines for every receiving leaf the worst read 0.79%, with 256 1.10%. When a cluster link's lines went
-  // to points behind the plane of the faces they left, the tall block's top read -3.8%, the
-  // short block's -2.6%, and the closed box lost 1.2% of its power, against 0.2% without.
+  // 4 lines for every receiving leaf the worst read 0.79%, with 256 1.10%. When a cluster
+  // link's lines went to points behind the plane of the faces they left, the tall block's top
+  // read -3.8%, the short block's -2.6%, and the closed box lost 1.2% of its power, against 0.2%
+  // without.
   Scene scene = read_scene("cornell_box_closed");
   for (Material& m : scene.materials) m.reflectance = {0.5, 0.5, 0.5}, m.emission = {1, 1, 1};
   scene.emitted_power = {};
