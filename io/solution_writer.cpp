@@ -403,8 +403,8 @@ vtkSmartPointer<vtkUnstructuredGrid> clusters_grid(const Solution& s) {
   patches->SetName("patches");
   n_links->SetName("n_links");
   std::vector<int> gathering(clusters.size(), 0);
-  for (const auto& [l, receiving, sending] : s.cluster_links)
-    if (is_cluster(l.receiver)) ++gathering[cluster_index(l.receiver)];
+  for (const ClusterLink& link : s.cluster_links)
+    if (is_cluster(link.link.receiver)) ++gathering[cluster_index(link.link.receiver)];
   grid->Allocate(cells);
   for (vtkIdType c = 0; c < cells; ++c) {
     const Cluster& cl = clusters[c];

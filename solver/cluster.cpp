@@ -671,6 +671,7 @@ void set_cluster_transport(ClusterLink& link, const ClusterTree& t, const Hierar
   l.mutual_information = static_cast<float>(info.mutual_information);
   l.delta = static_cast<float>(info.delta);
   l.has_transport = true;
+  link.points = samples;
   link.receiving = is_cluster(l.receiver) ? transport.receiving : std::vector<PatchShare>{};
   link.sending = is_cluster(l.source) ? transport.sending : std::vector<PatchShare>{};
 }
@@ -688,6 +689,44 @@ LightSide side(ClusterLeafLight& light, int s) {
 }
 }  // namespace
 
+ReceivedLight received_light(const ClusterTree& t, const Hierarchy& h) {
+  ReceivedLight r;
+  r.by_element.resize(h.elements.size());
+  for (size_t e = h.elements.size(); e-- > 0;) {  // children follow their parents
+    const Element& el = h.elements[e];
+    if (el.is_leaf()) {
+      r.by_element[e] = el.irradiance * el.surface.area;
+    } else {
+      for (int c = el.first_child; c < el.first_child + 4; ++c) r.by_element[e] += r.by_element[static_cast<size_t>(c)];
+    }
+  }
+  r.before.resize(t.order.size() + 1);
+  for (size_t k = 0; k < t.order.size(); ++k)
+    r.before[k + 1] = r.before[k] + r.by_element[static_cast<size_t>(t.order[k])];
+  return r;
+}
+
+Rgb received_by(const ClusterTree& t, const ReceivedLight& r, int node) {
+  if (!is_cluster(node)) return r.by_element[static_cast<size_t>(node)];
+  const Cluster& c = t.clusters[static_cast<size_t>(cluster_index(node))];
+  return r.before[static_cast<size_t>(c.first + c.count)] - r.before[static_cast<size_t>(c.first)];
+}
+
+double share_of_light(const ClusterTree& t, const Hierarchy& h, const ReceivedLight& r, const Link& l) {
+  const Rgb brought = node_radiosity(t, h, l.source) * (l.form_factor * node_area(t, h, l.receiver));
+  const Rgb got = received_by(t, r, l.receiver);
+  double share = 0;
+  for (double Rgb::*c : {&Rgb::r, &Rgb::g, &Rgb::b})
+    if (got.*c > 0) share = std::max(share, brought.*c / got.*c);
+  return share;
+}
+
+int share_scale(double share) {
+  int scale = 1;
+  while (2 * scale <= max_share_scale && 2 * scale <= 1 + 512 * share) scale *= 2;
+  return scale;
+}
+
 ClusterLeafLight cluster_leaf_light(const ClusterTree& t, const Hierarchy& h, const std::vector<ClusterLink>& links,
                                     const RayCaster& caster, double tolerance, int lines, std::uint64_t seed,
                                     int max_source_patches, const StopToken& stop, ClusterLeafLight* previous) {
@@ -701,40 +740,14 @@ ClusterLeafLight cluster_leaf_light(const ClusterTree& t, const Hierarchy& h, co
     const Cluster& c = t.clusters[static_cast<size_t>(cluster_index(node))];
     return before[static_cast<size_t>(c.first + c.count)] - before[static_cast<size_t>(c.first)];
   };
-  // What each node received at the last solve, per channel: its leaves' irradiance times area.
-  std::vector<Rgb> received(h.elements.size());
-  for (size_t e = h.elements.size(); e-- > 0;) {  // children follow their parents
-    const Element& el = h.elements[e];
-    if (el.is_leaf()) {
-      received[e] = el.irradiance * el.surface.area;
-    } else {
-      for (int c = el.first_child; c < el.first_child + 4; ++c) received[e] += received[static_cast<size_t>(c)];
-    }
-  }
-  std::vector<Rgb> received_before(t.order.size() + 1);  // by patches order[0 .. k)
-  for (size_t k = 0; k < t.order.size(); ++k)
-    received_before[k + 1] = received_before[k] + received[static_cast<size_t>(t.order[k])];
-  auto received_by = [&](int node) {
-    if (!is_cluster(node)) return received[static_cast<size_t>(node)];
-    const Cluster& c = t.clusters[static_cast<size_t>(cluster_index(node))];
-    return received_before[static_cast<size_t>(c.first + c.count)] - received_before[static_cast<size_t>(c.first)];
-  };
+  const ReceivedLight received = received_light(t, h);
   // A leaf's few lines give its visible fraction as a coarse ratio, whose noise becomes the
   // leaf's where the link brings much of its light: the receiving leaves take from half of
-  // `lines`, where a link brings less than 1/512 of its end's light at the last solve (one of
-  // hundreds that light it, whose noise averages out), to 16 times as many, in steps of 2 so
-  // that a solve's small changes seldom change them. With 4 everywhere, the Cornell box's
-  // ceiling, lit mostly by a few links with a cluster end, read 4.2% off with RS, against 1.7%
-  // without clustering; 2.7% now.
+  // `lines` (where a link is one of hundreds that light them, whose noise averages out) to 16
+  // times as many. With 4 everywhere, the Cornell box's ceiling, lit mostly by a few links with
+  // a cluster end, read 4.2% off with RS, against 1.7% without clustering; 2.7% now.
   auto receiving_lines = [&](const Link& l) {
-    const Rgb brought = node_radiosity(t, h, l.source) * (l.form_factor * node_area(t, h, l.receiver));
-    const Rgb got = received_by(l.receiver);
-    double share = 0;
-    for (double Rgb::*c : {&Rgb::r, &Rgb::g, &Rgb::b})
-      if (got.*c > 0) share = std::max(share, brought.*c / got.*c);
-    int scale = 1;
-    while (2 * scale <= max_line_scale && 2 * scale <= 1 + 512 * share) scale *= 2;
-    return (lines + 1) / 2 * scale;
+    return (lines + 1) / 2 * share_scale(share_of_light(t, h, received, l));
   };
   auto key = [](int receiver, int source) {
     return static_cast<std::uint64_t>(static_cast<std::uint32_t>(receiver)) << 32 | static_cast<std::uint32_t>(source);
@@ -842,7 +855,9 @@ ClusterLeafLight cluster_leaf_light(const ClusterTree& t, const Hierarchy& h, co
     if (dark(k)) return;
     stop.check();
     std::vector<std::pair<int, float>> weighed;
-    const auto& [l, receiving, sent] = links[k];
+    const Link& l = links[k].link;
+    const std::vector<PatchShare>& receiving = links[k].receiving;
+    const std::vector<PatchShare>& sent = links[k].sending;
     for (int s : {0, 1}) {
       const LightSide mine = side(light, s);
       weighed.clear();

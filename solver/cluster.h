@@ -71,6 +71,7 @@ struct ClusterLink {
   // For a cluster end with transport, where the other end is too large to weigh its leaves by
   // (ClusterLeafLight); empty otherwise.
   std::vector<PatchShare> receiving, sending;
+  int points = 0;  // of its transport (cluster_transport); 0 before it
 };
 
 struct ClusterTree {
@@ -152,17 +153,31 @@ int child_holding(const ClusterTree& t, int node, int patch);
 // other end, F(c_y, other) at its centroid (summed over a cluster's patches; inner_integral to
 // `tolerance`, which takes the kernel where the patch is far for its size), times the
 // visible fraction of its lines where the link is partly visible, across a cluster end's
-// leaves as a whole: `lines` for a sending leaf; for a receiving one, from half as many to
-// max_line_scale times that, by the share of its end's light (at the last solve) the link
-// brings. Where the other end is a cluster of more than weighed_patches patches, each
-// patch of a cluster end keeps its PatchShare and its leaves weigh by area. A whole floor lit
-// uniformly by a block's cluster was the worst of the Cornell box with KS.
-// The largest cluster whose patches' inner integrals weigh the leaves at a link's other end
-// (each leaf costs one per patch); beyond, patch shares (PatchShare) stand in.
+// leaves as a whole: `lines` for a sending leaf; for a receiving one, half as many times the
+// share_scale of the link's share of its end's light. Where the other end is a cluster of more than weighed_patches
+// patches, each patch of a cluster end keeps its PatchShare and its leaves weigh by area. A whole floor lit uniformly
+// by a block's cluster was the worst of the Cornell box with KS. The largest cluster whose patches' inner integrals
+// weigh the leaves at a link's other end (each leaf costs one per patch); beyond, patch shares (PatchShare) stand in.
 constexpr int weighed_patches = 16;
-// The receiving leaves' lines range over this factor, by the share of their end's light that
-// the link brings (cluster_leaf_light).
-constexpr int max_line_scale = 32;
+
+// What each node received at the last solve, per channel: its leaves' irradiance times their
+// area (a leaf split since has its parent's irradiance).
+struct ReceivedLight {
+  std::vector<Rgb> by_element;
+  std::vector<Rgb> before;  // before[k]: by the patches order[0 .. k)
+};
+ReceivedLight received_light(const ClusterTree& t, const Hierarchy& h);
+Rgb received_by(const ClusterTree& t, const ReceivedLight& r, int node);
+
+// The share of its receiver's light at the last solve that a link brings, A_R F_RS B_S over
+// what R received, the largest over the channels (0 where R received nothing yet): where it is
+// large, the link's noise is its receiver's, and the link takes more lines (share_scale).
+double share_of_light(const ClusterTree& t, const Hierarchy& h, const ReceivedLight& r, const Link& l);
+// 1 where a link brings less than 1/512 of its receiver's light (one of hundreds that light it,
+// whose noise averages out), up to max_share_scale, by powers of two at most 1 + 512 share: steps
+// that a solve's small changes seldom cross.
+constexpr int max_share_scale = 32;
+int share_scale(double share);
 
 // A link's entries depend on its ends, the leaves below them, its visibility and the lines
 // alone, so each solve of a refinement keeps those of the links that refinement left as they

@@ -30,6 +30,7 @@ int split(Hierarchy& h, int e) {
     child.parent = e;
     child.level = parent.level + 1;
     child.radiosity = parent.radiosity;
+    child.irradiance = parent.irradiance;
     h.elements.push_back(child);
   }
   h.elements[e].first_child = first;

@@ -28,7 +28,8 @@ struct Hierarchy {
 // One root element per patch, radiosity initialised to its emission.
 Hierarchy make_hierarchy(const Scene& scene);
 
-// Creates the four children of element e (once; later calls return the same). Returns the
+// Creates the four children of element e (once; later calls return the same), with its
+// radiosity and irradiance until they are solved. Returns the
 // index of the first child. Invalidates references into elements.
 int split(Hierarchy& h, int e);
 

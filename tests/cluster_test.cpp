@@ -20,6 +20,7 @@
 #include "solver/fields.h"
 #include "solver/form_factor.h"
 #include "solver/hr/link_hr.h"
+#include "solver/hr/refiner.h"
 #include "solver/oracle.h"
 #include "solver/ray_caster.h"
 #include "solver/solver.h"
@@ -430,32 +431,52 @@ TEST(Clusters, LeafLightKeptFromTheLastSolveIsWhatWeighingAnewGives) {
   EXPECT_EQ(with_lines.kept, 0);
 }
 
+// Two panels light a floor over a low wall, whose penumbra crosses the floor: a link from the
+// panels' cluster to the floor, whose light is all the floor receives or a part of it.
+struct PanelsOverAWall {
+  Scene scene;
+  RayCaster caster;
+  ClusterTree t;
+  Hierarchy h;
+  int floor = 0, panels = 0;
+
+  PanelsOverAWall()
+      : scene(test::make_scene({{rectangle(1, 0, 0, 4, 0, 4), grey, {}},  // the floor
+                                {rectangle(1, 2, 1.5, 2, 1, 2, true), grey, {}},
+                                {rectangle(1, 2, 2, 2.5, 1, 2, true), grey, {}},
+                                {rectangle(0, 2.5, 0, 1, 0, 4, true), grey, {}}},  // the wall
+                               false, {.cut = false})),
+        caster(scene),
+        t(build_cluster_tree(scene)),
+        h(make_hierarchy(scene)) {
+    for (int child : t.clusters[0].children)
+      if (is_cluster(child) && node_bounds(t, h, child).lower.y > 1) panels = child;
+    for (int p : {1, 2}) h.elements[p].radiosity = {1, 1, 1};
+    pull_cluster_radiosity(t, h);
+  }
+
+  // The floor's leaves received, at the last solve, `times` what a link of form factor F brings.
+  void floor_received(double times, double F) {
+    for (Element& el : h.elements)
+      if (el.is_leaf() && el.surface.patch == floor) el.irradiance = Rgb{1, 1, 1} * (times * F);
+  }
+
+  static constexpr Rgb grey{0.5, 0.5, 0.5};
+};
+
 // A leaf's share of a link's light follows its visible fraction, read from a few lines: where
 // the link brings most of the leaf's light, that fraction's noise is the leaf's, so it takes
-// more lines there. Two panels light a floor over a low wall, whose penumbra crosses the floor.
+// more lines there.
 TEST(Clusters, ALinkThatBringsMostOfALeafsLightReadsItsVisibilityWithMoreLines) {
-  const Rgb grey{0.5, 0.5, 0.5};
-  const std::vector<test::TestFace> faces = {{rectangle(1, 0, 0, 4, 0, 4), grey, {}},  // the floor
-                                             {rectangle(1, 2, 1.5, 2, 1, 2, true), grey, {}},
-                                             {rectangle(1, 2, 2, 2.5, 1, 2, true), grey, {}},
-                                             {rectangle(0, 2.5, 0, 1, 0, 4, true), grey, {}}};  // the wall
-  const Scene scene = test::make_scene(faces, false, {.cut = false});
-  RayCaster caster(scene);
-  ClusterTree t = build_cluster_tree(scene);
-  Hierarchy h = make_hierarchy(scene);
-  int panels = 0;
-  for (int child : t.clusters[0].children)
-    if (is_cluster(child) && node_bounds(t, h, child).lower.y > 1) panels = child;
+  PanelsOverAWall s;
+  auto& [scene, caster, t, h, floor, panels] = s;
   ASSERT_LT(panels, 0) << "the panels are not a cluster of their own";
   ASSERT_EQ(t.clusters[cluster_index(panels)].count, 2);
-  const int floor = 0;
   for (int level = 0, first = floor, count = 1; level < 3; ++level) {  // 64 leaves
     const int next = static_cast<int>(h.elements.size());
     for (int e = first; e < first + count; ++e) split(h, e);
     first = next, count *= 4;
   }
-  for (int p : {1, 2}) h.elements[p].radiosity = {1, 1, 1};
-  pull_cluster_radiosity(t, h);
   ClusterLink link;
   link.link.receiver = floor, link.link.source = panels;
   set_cluster_transport(link, t, h, 4096, 3, caster, scene.total_area);
@@ -463,8 +484,7 @@ TEST(Clusters, ALinkThatBringsMostOfALeafsLightReadsItsVisibilityWithMoreLines) 
   ASSERT_LT(link.link.visibility, 0.9);
   // The floor's leaves received, at the last solve, as much as the link brings, or 1,000 times more.
   auto weighed = [&](double received, int lines) {
-    for (Element& el : h.elements)
-      if (el.is_leaf() && el.surface.patch == floor) el.irradiance = Rgb{1, 1, 1} * (received * link.link.form_factor);
+    s.floor_received(received, link.link.form_factor);
     const ClusterLeafLight light = cluster_leaf_light(t, h, {link}, caster, 1e-2, lines, 7);
     std::map<int, double> factor;
     for (std::size_t k = light.first[0]; k < light.first[1]; ++k) factor[light.leaf[k]] = light.factor[k];
@@ -488,11 +508,47 @@ TEST(Clusters, ALinkThatBringsMostOfALeafsLightReadsItsVisibilityWithMoreLines) 
   const auto [four, four_lines] = weighed(1000, 8);
   std::printf("measured: leaves' shares off by %.1f%% rms with %d lines a leaf, %.1f%% with %d, %.1f%% with %d\n",
               100 * rms_off(most), most_lines, 100 * rms_off(little), little_lines, 100 * rms_off(four), four_lines);
-  EXPECT_EQ(most_lines, 2 * max_line_scale);
+  EXPECT_EQ(most_lines, 2 * max_share_scale);
   EXPECT_EQ(little_lines, 2);
   EXPECT_EQ(four_lines, 4);
   EXPECT_LT(rms_off(most), 0.02);
   EXPECT_GT(rms_off(four), 2 * rms_off(most));  // the 4 lines every leaf took before
+}
+
+// A link's form factor is as noisy as its points make it, and that noise moves its receiver's
+// light by the share of it that the link brings: the link takes a quarter of cluster_samples
+// where that share is small, up to 8 times as many where it is large, and a link kept from an
+// earlier pass is sampled again when its share grows.
+TEST(Clusters, ALinkThatBringsMostOfItsReceiversLightTakesMorePoints) {
+  PanelsOverAWall s;
+  auto& [scene, caster, t, h, floor, panels] = s;
+  ASSERT_LT(panels, 0) << "the panels are not a cluster of their own";
+  SolveOptions o;
+  o.oracle = "tp";
+  const Refiner refiner(scene, caster, o);
+  std::vector<ClusterLink> links(1);
+  links[0].link.receiver = floor, links[0].link.source = panels;
+  s.floor_received(1e6, 1);  // the link brings a millionth of the floor's light at most
+  refiner.complete_cluster_transport(h, t, links);
+  const int fewest = o.cluster_samples / 4;
+  EXPECT_EQ(links[0].points, fewest);
+  ClusterLink alone = links[0];
+  set_cluster_transport(alone, t, h, fewest, o.seed, caster, scene.total_area);
+  EXPECT_EQ(links[0].link.form_factor, alone.link.form_factor);
+  s.floor_received(1, links[0].link.form_factor);  // all the floor's light
+  refiner.complete_cluster_transport(h, t, links);
+  EXPECT_EQ(links[0].points, fewest * max_share_scale);
+  set_cluster_transport(alone, t, h, fewest * max_share_scale, o.seed, caster, scene.total_area);
+  EXPECT_EQ(links[0].link.form_factor, alone.link.form_factor);
+  s.floor_received(1e6, 1);  // a link sampled with more than it needs keeps them
+  refiner.complete_cluster_transport(h, t, links);
+  EXPECT_EQ(links[0].points, fewest * max_share_scale);
+  // share_scale's steps: 1 below 1/512, doubling with 1 + 512 share.
+  EXPECT_EQ(share_scale(0), 1);
+  EXPECT_EQ(share_scale(1.0 / 513), 1);
+  EXPECT_EQ(share_scale(1.0 / 512), 2);
+  EXPECT_EQ(share_scale(3.0 / 512), 4);
+  EXPECT_EQ(share_scale(1), max_share_scale);
 }
 
 // A link with a cluster end that its lines find wholly hidden delivers nothing: it lights no

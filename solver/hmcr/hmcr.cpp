@@ -378,9 +378,8 @@ class HierarchicalMonteCarlo {
   }
 
   void split_element(int e) {
-    const int first = split(s_.hierarchy, e);
+    split(s_.hierarchy, e);
     const Accumulators parent = acc_[e];
-    for (int c = first; c < first + 4; ++c) s_.hierarchy.elements[c].irradiance = s_.hierarchy.elements[e].irradiance;
     for (int c = 0; c < 4; ++c) {
       Accumulators child = parent;
       child.received = child.received_sq = Rgb{};

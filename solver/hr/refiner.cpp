@@ -112,13 +112,24 @@ ClusterLink Refiner::make_cluster_link(const Hierarchy& h, const ClusterTree& t,
 
 void Refiner::complete_cluster_transport(const Hierarchy& h, const ClusterTree& t,
                                          std::vector<ClusterLink>& links) const {
+  // No per-leaf correction follows, so a link's noise moves the power it carries, and its
+  // receiver's light as much as the link brings of it: a quarter of cluster_samples where that
+  // is little, up to 8 times as many where it is much (share_scale, by the last solve). 64
+  // everywhere left the Cornell box's ceiling 2.3% off with RS against 1.7% without
+  // clustering, and took a fifth of RenderPark's office's time.
+  const ReceivedLight received = received_light(t, h);
+  const int fewest = std::max(1, options_.cluster_samples / 4);
   parallel_for_index(links.size(), [&](size_t k) {
-    Link& l = links[k].link;
-    if (l.has_transport) return;
-    options_.limits.stop.check();
-    // More lines than the oracles take: no per-leaf correction follows, so a link's noise
-    // moves the power it carries.
-    set_cluster_transport(links[k], t, h, options_.cluster_samples, options_.seed, caster_, total_area_);
+    ClusterLink& link = links[k];
+    if (!link.link.has_transport) {
+      options_.limits.stop.check();
+      set_cluster_transport(link, t, h, fewest, options_.seed, caster_, total_area_);
+    }
+    const int wanted = fewest * share_scale(share_of_light(t, h, received, link.link));
+    if (wanted > link.points) {
+      options_.limits.stop.check();
+      set_cluster_transport(link, t, h, wanted, options_.seed, caster_, total_area_);
+    }
   });
 }
 

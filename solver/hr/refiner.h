@@ -37,8 +37,10 @@ class Refiner {
   // between the two; not sampled where its ends are not well separated (the root's link with
   // itself too), as it is split at once.
   ClusterLink make_cluster_link(const Hierarchy& h, const ClusterTree& t, int receiver, int source) const;
-  // Form factors, information and patch shares of the links with a cluster end, from
-  // cluster_samples lines.
+  // Form factors, information and patch shares of the links with a cluster end, from a quarter
+  // of cluster_samples lines to 8 times as many, by the share of its receiver's light each
+  // brings at the last solve; a link kept from an earlier pass is sampled again if its share
+  // now asks for more.
   void complete_cluster_transport(const Hierarchy& h, const ClusterTree& t, std::vector<ClusterLink>& links) const;
 
   // Refines the links with a cluster end: those not well separated always, by splitting their
