@@ -41,6 +41,7 @@ struct BenchOptions {
   int threads = 0, reference_points = 4000, reference_paths = 1024;
   std::uint64_t seed = 1;
   Limits limits;
+  std::string office;  // RenderPark's office (office.mgf), for clustering's target on it; empty: not measured
 };
 
 struct Row {
@@ -355,6 +356,68 @@ std::string clustering_targets(const Scene& scene, const BenchOptions& o) {
   return md.str();
 }
 
+// Clustering's target on RenderPark's office: link HR with clustering, TP at 19,000 leaves, the
+// whole solve (search included) in under 30 s and its peak within the memory budget, and its
+// error against a reference next to hmcr's at the paper's 268,500 radiosity rays, in one run.
+std::string office_target(const BenchOptions& o) {
+  constexpr int leaves = 19000;
+  constexpr std::uint64_t paper_rays = 268500;
+  // The office's errors sit at a few bright spots and its light comes from small lamps: 1,024
+  // paths a point leave the reference's noise near the errors being compared.
+  constexpr int office_paths = 16384;
+  std::ostringstream md;
+  md << std::fixed << "\n## RenderPark's office\n\n";
+  const Scene scene = read_scene(o.office, o.build, o.mgf);
+  SceneBuildOptions as_given = o.build;
+  as_given.contacts.cut = false;
+  const auto reference = [&] {
+    const Scene whole = read_scene(o.office, as_given, o.mgf);
+    const RayCaster whole_caster(whole);
+    return reference_radiosity(whole, whole_caster, {o.reference_points, office_paths, o.seed + 1, o.limits.stop});
+  }();
+  const RayCaster caster(scene);
+  SolveOptions options;
+  options.oracle = "tp";
+  options.target_elements = leaves;
+  options.seed = o.seed;
+  options.limits = o.limits;
+  auto run = [&](const SolveOptions& with) {
+    MeasuredSolve m = measured_solve(scene, caster, with);
+    const SolutionError error = solution_error(leaves_grid(scene, m.solution), reference);
+    Solution figures_only;  // the rest is not kept while the other method solves
+    figures_only.stats = m.solution.stats;
+    m.solution = std::move(figures_only);
+    return std::pair{m, error};
+  };
+  SolveOptions hr = options;
+  hr.clustering = true;
+  SolveOptions hmcr = options;
+  hmcr.method = "hmcr";
+  hmcr.rays = paper_rays;
+  const auto [link_hr, link_hr_error] = run(hr);
+  const auto [mc, mc_error] = run(hmcr);
+  const SolveStats& st = link_hr.solution.stats;
+  const double budget = estimated_bytes(st.leaves, st.links);
+  md << o.office << " (" << scene.patches.size() << " patches), link HR with clustering, tp at " << leaves
+     << " leaves, the whole solve (search included): " << st.leaves << " leaves and " << st.links << " links in "
+     << std::setprecision(1) << link_hr.seconds
+     << " s (target under 30 s): " << (link_hr.seconds < 30 ? "met" : "not met") << "; its peak "
+     << link_hr.peak_bytes / 1048576 << " MiB, within 1 KiB per leaf + 256 B per link (" << budget / 1048576
+     << " MiB): " << (link_hr.peak_bytes <= budget ? "met" : "not met") << "\n\n"
+     << "Against a reference of " << o.reference_points << " points x " << office_paths << " paths ("
+     << std::setprecision(0) << link_hr_error.reflecting_points
+     << " reflecting points), flat RMS, then without the point of the largest "
+        "squared error, and linear:\n\n| method | leaves | time s | flat | without that point | linear "
+        "|\n|---|---|---|---|---|---|\n";
+  auto row = [&](const std::string& name, const MeasuredSolve& m, const SolutionError& e) {
+    md << "| " << name << " | " << m.solution.stats.leaves << " | " << std::setprecision(1) << m.seconds << " | "
+       << 100 * e.flat.rms << "% | " << 100 * e.flat.rms_without_largest << "% | " << 100 * e.linear.rms << "% |\n";
+  };
+  row("link HR, clustering, tp", link_hr, link_hr_error);
+  row("hmcr, tp, " + std::to_string(paper_rays) + " rays", mc, mc_error);
+  return md.str();
+}
+
 // Each face's error and bias, as judged() reads them, by the face's own mean, at the largest
 // budget, per method and oracle: a global RMS hides where the errors sit, at contacts, edges and emitters.
 std::string per_face_table(const std::vector<Row>& rows, const Scene& scene) {
@@ -414,6 +477,7 @@ void run_bench(BenchOptions o) {
   const fs::path dir(o.output);
   require_writable_directory(dir);
   const auto x_server = ensure_display();  // for the plots: fail now, not after the runs
+  if (!o.office.empty() && !std::ifstream(o.office)) throw std::runtime_error(o.office + ": cannot be read");
   if (o.oracles == std::vector<std::string>{"all"}) o.oracles = oracle_names();
   for (const std::string& method : o.methods)
     if (method != "hr" && method != "hmcr") throw std::runtime_error("unknown method " + method + " (hr, hmcr)");
@@ -525,6 +589,7 @@ void run_bench(BenchOptions o) {
   if (std::find(o.methods.begin(), o.methods.end(), "hmcr") != o.methods.end())
     md << hmcr_targets(rows, scene, caster, o, threads);
   md << clustering_targets(scene, o);
+  if (!o.office.empty()) md << office_target(o);
   const double bench_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - bench_start).count();
   md << targets(rows, raw, bench_seconds) << accuracy_targets(rows);
   json["bench_seconds"] = bench_seconds;
@@ -579,6 +644,9 @@ void add_bench_command(CLI::App& app) {
   cmd->add_option("--seed", o->seed, "Random seed")->capture_default_str();
   cmd->add_option("--threads", o->threads, "Worker threads (0: all cores)")->capture_default_str();
   cmd->add_option("-o,--output", o->output, "Output directory")->capture_default_str();
+  cmd->add_option("--office", o->office,
+                  "RenderPark's office (office.mgf): also measure link HR with clustering on it, tp at 19,000 "
+                  "leaves, against 30 s, and its error next to hmcr's at 268,500 rays");
   cmd->callback([o] {
     for (const std::string& oracle : o->oracles)
       if (oracle != "all" && !make_oracle(oracle)) throw std::runtime_error("unknown oracle " + oracle);

@@ -11,6 +11,7 @@
 #include <vtkSmartPointer.h>
 
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -205,6 +206,32 @@ TEST(Compare, ParaViewScriptDrawsTheBundle) {
 
 namespace hrad {
 namespace {
+
+// `--office` adds clustering's target on an MGF scene (RenderPark's office in the README; the
+// shared cube room here, which solves in seconds): link HR's time against 30 s and its memory
+// budget, and its error next to hmcr's, both rows with figures.
+TEST(Bench, MeasuresClusteringOnAnOffice) {
+  const std::filesystem::path cube = std::filesystem::path(HRAD_SHARED_DIR) / "scenes" / "mgf" / "cube.mgf";
+  if (!std::filesystem::exists(cube)) GTEST_SKIP() << cube << " is not here";
+  test::TempDir dir;
+  auto r = test::run_hrad({"bench", "--oracles", "tp", "--methods", "hr", "--elements", "150", "--reference-points",
+                           "500", "--reference-paths", "64", "--threads", "2", "--office", cube.string(), "-o",
+                           dir.path().string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string md = bytes_of(dir.path() / "bench.md");
+  ASSERT_THAT(md, HasSubstr("## RenderPark's office"));
+  EXPECT_THAT(md, testing::ContainsRegex("link HR with clustering, tp at 19000 leaves, .* links in [0-9.]+ s "
+                                         "\\(target under 30 s\\): (met|not met); its peak [0-9.]+ MiB"));
+  EXPECT_THAT(md,
+              testing::ContainsRegex("\\| link HR, clustering, tp \\| [0-9]+ \\| [0-9.]+ \\| [0-9.]+% \\| [0-9.]+% \\| "
+                                     "[0-9.]+% \\|"));
+  EXPECT_THAT(md, testing::ContainsRegex("\\| hmcr, tp, 268500 rays \\| [0-9]+ \\| [0-9.]+ \\| [0-9.]+% \\|"));
+  // A missing office fails at once, before the bench's runs, naming the file.
+  auto missing =
+      test::run_hrad({"bench", "--office", (dir.path() / "nowhere.mgf").string(), "-o", (dir.path() / "out").string()});
+  EXPECT_NE(missing.exit_code, 0);
+  EXPECT_THAT(missing.err, HasSubstr("nowhere.mgf: cannot be read"));
+}
 
 TEST(Bench, WritesTablesAndPlots) {
   test::TempDir dir;
