@@ -21,7 +21,8 @@ struct SolveOptions {
   int max_leaves = 0;          // > 0: a leaf budget, granted to the links (rays) whose oracle asks most
   int samples = 0;             // oracle lines; 0: the paper's counts
   int transport_samples = 10;  // lines per link where the oracle casts none (TP, TI, baselines)
-  int cluster_samples = 64;    // lines for the form factor of a link with a cluster end
+  int cluster_samples = 64;    // lines for the form factor of a link with a cluster end (hr: from a quarter as
+                               // many to 8 times as many, by the light it brings: share_scale)
   // Of the adaptive cubature of unoccluded form factors: it bounds the difference of a cell's
   // estimate and its children's, and the value returned is their Richardson extrapolation,
   // far closer; it also sets where one midpoint is enough (form_factor.cpp): 0.045% error by
