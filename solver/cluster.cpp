@@ -745,7 +745,8 @@ ClusterLeafLight cluster_leaf_light(const ClusterTree& t, const Hierarchy& h, co
   // leaf's where the link brings much of its light: the receiving leaves take from half of
   // `lines` (where a link is one of hundreds that light them, whose noise averages out) to 16
   // times as many. With 4 everywhere, the Cornell box's ceiling, lit mostly by a few links with
-  // a cluster end, read 4.2% off with RS, against 1.7% without clustering; 2.7% now.
+  // a cluster end, read 4.2% off with RS, against 1.7% without clustering; 2.3% with these and
+  // the transport's points by the same share (Refiner::complete_cluster_transport).
   auto receiving_lines = [&](const Link& l) {
     return (lines + 1) / 2 * share_scale(share_of_light(t, h, received, l));
   };

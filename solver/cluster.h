@@ -154,10 +154,12 @@ int child_holding(const ClusterTree& t, int node, int patch);
 // `tolerance`, which takes the kernel where the patch is far for its size), times the
 // visible fraction of its lines where the link is partly visible, across a cluster end's
 // leaves as a whole: `lines` for a sending leaf; for a receiving one, half as many times the
-// share_scale of the link's share of its end's light. Where the other end is a cluster of more than weighed_patches
-// patches, each patch of a cluster end keeps its PatchShare and its leaves weigh by area. A whole floor lit uniformly
-// by a block's cluster was the worst of the Cornell box with KS. The largest cluster whose patches' inner integrals
-// weigh the leaves at a link's other end (each leaf costs one per patch); beyond, patch shares (PatchShare) stand in.
+// share_scale of the link's share of its end's light. Where the other end is a cluster of more
+// than weighed_patches patches, each patch of a cluster end keeps its PatchShare and its leaves
+// weigh by area. A whole floor lit uniformly by a block's cluster was the worst of the Cornell
+// box with KS.
+// The largest cluster whose patches' inner integrals weigh the leaves at a link's other end
+// (each leaf costs one per patch); beyond, patch shares (PatchShare) stand in.
 constexpr int weighed_patches = 16;
 
 // What each node received at the last solve, per channel: its leaves' irradiance times their

@@ -115,8 +115,8 @@ void Refiner::complete_cluster_transport(const Hierarchy& h, const ClusterTree& 
   // No per-leaf correction follows, so a link's noise moves the power it carries, and its
   // receiver's light as much as the link brings of it: a quarter of cluster_samples where that
   // is little, up to 8 times as many where it is much (share_scale, by the last solve). 64
-  // everywhere left the Cornell box's ceiling 2.3% off with RS against 1.7% without
-  // clustering, and took a fifth of RenderPark's office's time.
+  // everywhere took a fifth of RenderPark's office's time, most of it on links that bring less
+  // than a thousandth of their receiver's light.
   const ReceivedLight received = received_light(t, h);
   const int fewest = std::max(1, options_.cluster_samples / 4);
   parallel_for_index(links.size(), [&](size_t k) {
