@@ -747,9 +747,16 @@ ClusterLeafLight cluster_leaf_light(const ClusterTree& t, const Hierarchy& h, co
   // times as many. With 4 everywhere, the Cornell box's ceiling, lit mostly by a few links with
   // a cluster end, read 4.2% off with RS, against 1.7% without clustering; 2.3% with these and
   // the transport's points by the same share (Refiner::complete_cluster_transport).
-  auto receiving_lines = [&](const Link& l) {
-    return (lines + 1) / 2 * share_scale(share_of_light(t, h, received, l));
-  };
+  // Where a leaf is lit by a hundred links with a cluster end or more on average, as in
+  // RenderPark's office (610 at 19,000 leaves), the noise of those that bring little of its
+  // light averages out, and they take half of `lines`; the Cornell box's leaves are lit by a
+  // few (1.7 with IS, 3.3 with RS at 5,000 leaves), and there half of them took IS from 1.59%
+  // to 1.64% over six seeds (1.48% without clustering).
+  std::size_t lit = 0;  // (link, leaf below its receiver) pairs
+  for (const ClusterLink& link : links) lit += static_cast<std::size_t>(leaves_below_node(link.link.receiver));
+  const std::size_t all_leaves = static_cast<std::size_t>(before[t.order.size()]);
+  const int fewest = lit >= 100 * all_leaves ? (lines + 1) / 2 : lines;
+  auto receiving_lines = [&](const Link& l) { return fewest * share_scale(share_of_light(t, h, received, l)); };
   auto key = [](int receiver, int source) {
     return static_cast<std::uint64_t>(static_cast<std::uint32_t>(receiver)) << 32 | static_cast<std::uint32_t>(source);
   };

@@ -153,7 +153,8 @@ int child_holding(const ClusterTree& t, int node, int patch);
 // other end, F(c_y, other) at its centroid (summed over a cluster's patches; inner_integral to
 // `tolerance`, which takes the kernel where the patch is far for its size), times the
 // visible fraction of its lines where the link is partly visible, across a cluster end's
-// leaves as a whole: `lines` for a sending leaf; for a receiving one, half as many times the
+// leaves as a whole: `lines` for a sending leaf; for a receiving one, that (or half as many,
+// where a leaf is lit by a hundred links with a cluster end or more on average) times the
 // share_scale of the link's share of its end's light. Where the other end is a cluster of more
 // than weighed_patches patches, each patch of a cluster end keeps its PatchShare and its leaves
 // weigh by area. A whole floor lit uniformly by a block's cluster was the worst of the Cornell
@@ -199,7 +200,7 @@ struct ClusterLeafLight {
   std::vector<int> receiver, source, receiver_leaves, source_leaves;
   std::vector<double> visibility;
   std::vector<int> receiving_lines;  // per link, the lines each leaf below its receiver took
-  int lines = 0;                     // each sending leaf's
+  int lines = 0;                     // each sending leaf's; the receiving ones' unit
   std::uint64_t rays = 0;            // cast for the links weighed anew
   int kept = 0;                      // links whose entries came from the previous solve's
 };

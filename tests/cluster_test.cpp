@@ -482,15 +482,18 @@ TEST(Clusters, ALinkThatBringsMostOfALeafsLightReadsItsVisibilityWithMoreLines) 
   set_cluster_transport(link, t, h, 4096, 3, caster, scene.total_area);
   ASSERT_GT(link.link.visibility, 0.1);
   ASSERT_LT(link.link.visibility, 0.9);
-  // The floor's leaves received, at the last solve, as much as the link brings, or 1,000 times more.
-  auto weighed = [&](double received, int lines) {
+  // The floor's leaves received, at the last solve, as much as the link brings, or 1,000 times
+  // more; the link lights them alone, or with copies of it (as a hundred links light each leaf
+  // of RenderPark's office), where those that bring little take half the lines.
+  auto weighed = [&](double received, int lines, int copies = 1) {
     s.floor_received(received, link.link.form_factor);
-    const ClusterLeafLight light = cluster_leaf_light(t, h, {link}, caster, 1e-2, lines, 7);
+    const ClusterLeafLight light =
+        cluster_leaf_light(t, h, std::vector<ClusterLink>(copies, link), caster, 1e-2, lines, 7);
     std::map<int, double> factor;
     for (std::size_t k = light.first[0]; k < light.first[1]; ++k) factor[light.leaf[k]] = light.factor[k];
     return std::pair{factor, light.receiving_lines[0]};
   };
-  const auto [truth, truth_lines] = weighed(1e6, 2048);
+  const auto [truth, truth_lines] = weighed(1e6, 1024);
   EXPECT_EQ(truth_lines, 1024);
   double mean = 0;
   for (const auto& [leaf, f] : truth) mean += f / 64;
@@ -503,9 +506,9 @@ TEST(Clusters, ALinkThatBringsMostOfALeafsLightReadsItsVisibilityWithMoreLines) 
     }
     return std::sqrt(sum) / mean;
   };
-  const auto [most, most_lines] = weighed(1, 4);
-  const auto [little, little_lines] = weighed(1000, 4);
-  const auto [four, four_lines] = weighed(1000, 8);
+  const auto [most, most_lines] = weighed(1, 2);
+  const auto [little, little_lines] = weighed(1000, 2);
+  const auto [four, four_lines] = weighed(1000, 4);
   std::printf("measured: leaves' shares off by %.1f%% rms with %d lines a leaf, %.1f%% with %d, %.1f%% with %d\n",
               100 * rms_off(most), most_lines, 100 * rms_off(little), little_lines, 100 * rms_off(four), four_lines);
   EXPECT_EQ(most_lines, 2 * max_share_scale);
@@ -513,6 +516,10 @@ TEST(Clusters, ALinkThatBringsMostOfALeafsLightReadsItsVisibilityWithMoreLines) 
   EXPECT_EQ(four_lines, 4);
   EXPECT_LT(rms_off(most), 0.02);
   EXPECT_GT(rms_off(four), 2 * rms_off(most));  // the 4 lines every leaf took before
+  // Copies enough that the scene's leaves are lit by 100 on average (the floor's 64 of 67).
+  const int enough = (100 * count_leaves(h) + 63) / 64;
+  EXPECT_EQ(weighed(1000, 4, enough).second, 2);
+  EXPECT_EQ(weighed(1000, 4, enough - 1).second, 4);
 }
 
 // A link's form factor is as noisy as its points make it, and that noise moves its receiver's
