@@ -282,8 +282,8 @@ TEST(Clusters, ABlocksLinkToAWallCountsOnlyLinesThatLightCouldTake) {
 TEST(Clusters, LinkHrThroughClustersMatchesLinkHrFromAllPairs) {
   // The Cornell box, TP at 2,000 leaves: the same mesh size, and patch by patch the same power
   // to within what links with a cluster end lose by not being corrected per leaf (rows.h):
-  // measured 0.80% at most (1.7% before the lines of links with a cluster end went only where
-  // light could pass).
+  // measured 0.92% at most (0.80% with 64 points for every link's transport; 1.7% before the
+  // lines of links with a cluster end went only where light could pass).
   const Scene scene = test::cornell_box();
   SolveOptions o;
   o.oracle = "tp";
@@ -326,8 +326,9 @@ TEST(Clusters, TheClosedCornellBoxThroughClustersAbsorbsWhatItEmits) {
 TEST(Clusters, AFurnaceThroughClustersIsLitEvenly) {
   // The closed Cornell box with every patch emitting 1 and reflecting 0.5: B = 2 everywhere. RS
   // keeps more links with a cluster end than TP (52 at 5,000 leaves). Measured: every patch
-  // within 1.07%, the mean -0.16% (-0.18% without clustering). Not the leaves' visibility: with
-  // 4 lines for every receiving leaf the worst read 0.79%, with 256 1.10%. When a cluster
+  // within 0.91%, the mean -0.10% (-0.18% without clustering). Not the leaves' visibility: with
+  // 4 lines for every receiving leaf the worst read 0.79%, with 256 1.10% (a version with 64
+  // points for every link's transport, which read 1.07% as the leaves' lines are now). When a cluster
   // link's lines went to points behind the plane of the faces they left, the tall block's top
   // read -3.8%, the short block's -2.6%, and the closed box lost 1.2% of its power, against 0.2%
   // without.
