@@ -79,6 +79,24 @@ MeasuredSolve measured_solve(const Scene& scene, const RayCaster& caster, const 
   return {std::move(s), seconds, 1024 * (status_kib("VmHWM:") - before)};
 }
 
+// The figures of a measured solve alone: its solution is not kept while the next one solves.
+MeasuredSolve figures_only(MeasuredSolve m) {
+  Solution figures;
+  figures.stats = m.solution.stats;
+  m.solution = std::move(figures);
+  return m;
+}
+
+// A reference of the scene as given, not cut at its contacts (as `hrad reference`): a path
+// tracer needs no mesh.
+std::vector<ReferencePoint> reference_as_given(const std::string& path, const BenchOptions& o, int paths) {
+  SceneBuildOptions as_given = o.build;
+  as_given.contacts.cut = false;
+  const Scene whole = read_scene(path, as_given, o.mgf);
+  const RayCaster caster(whole);
+  return reference_radiosity(whole, caster, {o.reference_points, paths, o.seed + 1, o.limits.stop});
+}
+
 double raw_rays_per_second(const Scene& scene, const RayCaster& caster) {
   const auto segments = random_surface_segments(scene, 1 << 18, 11);
   std::vector<std::uint8_t> blocked(segments.size());
@@ -322,13 +340,7 @@ std::string clustering_targets(const Scene& scene, const BenchOptions& o) {
   options.clustering = true;
   options.seed = o.seed;
   options.limits = o.limits;
-  auto run = [&](const Scene& s) {
-    MeasuredSolve m = measured_solve(s, RayCaster(s), options);
-    Solution figures_only;  // the rest is not kept while the other scene is solved
-    figures_only.stats = m.solution.stats;
-    m.solution = std::move(figures_only);
-    return m;
-  };
+  auto run = [&](const Scene& s) { return figures_only(measured_solve(s, RayCaster(s), options)); };
   const MeasuredSolve whole = run(scene);
   md << "Link HR with clustering, " << oracle << " at " << leaves
      << " leaves, the whole solve (search included), against the scene as given (" << scene.patches.size()
@@ -368,13 +380,7 @@ std::string office_target(const BenchOptions& o) {
   std::ostringstream md;
   md << std::fixed << "\n## RenderPark's office\n\n";
   const Scene scene = read_scene(o.office, o.build, o.mgf);
-  SceneBuildOptions as_given = o.build;
-  as_given.contacts.cut = false;
-  const auto reference = [&] {
-    const Scene whole = read_scene(o.office, as_given, o.mgf);
-    const RayCaster whole_caster(whole);
-    return reference_radiosity(whole, whole_caster, {o.reference_points, office_paths, o.seed + 1, o.limits.stop});
-  }();
+  const auto reference = reference_as_given(o.office, o, office_paths);
   const RayCaster caster(scene);
   SolveOptions options;
   options.oracle = "tp";
@@ -384,10 +390,7 @@ std::string office_target(const BenchOptions& o) {
   auto run = [&](const SolveOptions& with) {
     MeasuredSolve m = measured_solve(scene, caster, with);
     const SolutionError error = solution_error(leaves_grid(scene, m.solution), reference);
-    Solution figures_only;  // the rest is not kept while the other method solves
-    figures_only.stats = m.solution.stats;
-    m.solution = std::move(figures_only);
-    return std::pair{m, error};
+    return std::pair{figures_only(std::move(m)), error};
   };
   SolveOptions hr = options;
   hr.clustering = true;
@@ -489,15 +492,8 @@ void run_bench(BenchOptions o) {
   RayCaster caster(scene);
   const bool terminal = ::isatty(STDERR_FILENO);
 
-  // The reference traces the scene as given, not cut at its contacts (as `hrad reference`).
   std::cerr << "hrad bench: reference (" << o.reference_points << " points x " << o.reference_paths << " paths)\n";
-  SceneBuildOptions as_given = o.build;
-  as_given.contacts.cut = false;
-  const Scene whole = read_scene(o.scene, as_given, o.mgf);
-  const auto reference = [&] {
-    const RayCaster whole_caster(whole);
-    return reference_radiosity(whole, whole_caster, {o.reference_points, o.reference_paths, o.seed + 1, o.limits.stop});
-  }();
+  const auto reference = reference_as_given(o.scene, o, o.reference_paths);
   const double raw = raw_rays_per_second(scene, caster);
 
   std::vector<Row> rows;

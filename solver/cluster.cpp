@@ -740,7 +740,8 @@ ClusterLeafLight cluster_leaf_light(const ClusterTree& t, const Hierarchy& h, co
     const Cluster& c = t.clusters[static_cast<size_t>(cluster_index(node))];
     return before[static_cast<size_t>(c.first + c.count)] - before[static_cast<size_t>(c.first)];
   };
-  const ReceivedLight received = received_light(t, h);
+  // Only a solve with lines reads what the leaves received.
+  const ReceivedLight received = lines > 0 ? received_light(t, h) : ReceivedLight{};
   // A leaf's few lines give its visible fraction as a coarse ratio, whose noise becomes the
   // leaf's where the link brings much of its light: the receiving leaves take from half of
   // `lines` (where a link is one of hundreds that light them, whose noise averages out) to 16
@@ -753,10 +754,13 @@ ClusterLeafLight cluster_leaf_light(const ClusterTree& t, const Hierarchy& h, co
   // few (1.7 with IS, 3.3 with RS at 5,000 leaves), and there half of them took IS from 1.59%
   // to 1.64% over six seeds (1.48% without clustering).
   std::size_t lit = 0;  // (link, leaf below its receiver) pairs
-  for (const ClusterLink& link : links) lit += static_cast<std::size_t>(leaves_below_node(link.link.receiver));
+  if (lines > 0)
+    for (const ClusterLink& link : links) lit += static_cast<std::size_t>(leaves_below_node(link.link.receiver));
   const std::size_t all_leaves = static_cast<std::size_t>(before[t.order.size()]);
   const int fewest = lit >= 100 * all_leaves ? (lines + 1) / 2 : lines;
-  auto receiving_lines = [&](const Link& l) { return fewest * share_scale(share_of_light(t, h, received, l)); };
+  auto receiving_lines = [&](const Link& l) {
+    return lines > 0 ? fewest * share_scale(share_of_light(t, h, received, l)) : 0;
+  };
   auto key = [](int receiver, int source) {
     return static_cast<std::uint64_t>(static_cast<std::uint32_t>(receiver)) << 32 | static_cast<std::uint32_t>(source);
   };

@@ -523,6 +523,20 @@ TEST(Clusters, ALinkThatBringsMostOfALeafsLightReadsItsVisibilityWithMoreLines) 
   EXPECT_EQ(weighed(1000, 4, enough - 1).second, 4);
 }
 
+// A link's share of its receiver's light is read from the leaves' light at the last solve, so a
+// leaf split since then takes its parent's: the receiver received as much as before.
+TEST(Clusters, ALeafSplitSinceTheLastSolveKeepsItsLightForTheShares) {
+  PanelsOverAWall s;
+  auto& [scene, caster, t, h, floor, panels] = s;
+  h.elements[floor].irradiance = {2, 3, 4};
+  const Rgb before = received_by(t, received_light(t, h), floor);
+  const int first = split(h, floor);
+  split(h, first);
+  const Rgb after = received_by(t, received_light(t, h), floor);
+  for (double Rgb::*c : {&Rgb::r, &Rgb::g, &Rgb::b}) EXPECT_NEAR(after.*c, before.*c, 1e-9 * before.*c);
+  EXPECT_NEAR(before.g, 3 * scene.patches[floor].area, 1e-9 * before.g);
+}
+
 // A link's form factor is as noisy as its points make it, and that noise moves its receiver's
 // light by the share of it that the link brings: the link takes a quarter of cluster_samples
 // where that share is small, up to 8 times as many where it is large, and a link kept from an
