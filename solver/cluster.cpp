@@ -53,20 +53,111 @@ void set_plane(const Scene& scene, const ClusterTree& t, Cluster& c) {
   c.plane_offset = offset;
 }
 
-// Builds the cluster over order[first .. first + count) (count >= 2) and returns its index.
-int build(const Scene& scene, ClusterTree& t, int first, int count, int parent, int level) {
-  const int index = static_cast<int>(t.clusters.size());
-  t.clusters.emplace_back();
+// The convex hull of a planar cluster's patches where they tile it and it is a triangle or a
+// quad (a Polygon's shapes), counter-clockwise about the plane's normal.
+std::optional<Surface> tiled_outline(const Scene& scene, const ClusterTree& t, const Cluster& c) {
+  const Vec3 n = c.plane_normal;
+  const Vec3 u = normalize(cross(n, std::abs(n.x) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0})), v = cross(n, u);
+  struct Corner {
+    double u, v;
+    Vec3 x;
+  };
+  std::vector<Corner> corners;
+  double area = 0;
+  for (int k = c.first; k < c.first + c.count; ++k) {
+    const Patch& p = scene.patches[t.order[k]];
+    area += p.area;
+    for (const Vec3& x : p.shape.vertices()) corners.push_back({dot(x, u), dot(x, v), x});
+  }
+  std::sort(corners.begin(), corners.end(), [](const Corner& a, const Corner& b) {
+    return a.u != b.u ? a.u < b.u : a.v < b.v;
+  });
+  // Andrew's monotone chain; corners on an edge (turns within rounding of straight) are dropped.
+  const double straight = 1e-9 * c.radius * c.radius;
+  auto turn = [](const Corner& o, const Corner& a, const Corner& b) {
+    return (a.u - o.u) * (b.v - o.v) - (a.v - o.v) * (b.u - o.u);
+  };
+  std::vector<Corner> hull(2 * corners.size() + 1);
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < corners.size(); ++i) {
+    while (k >= 2 && turn(hull[k - 2], hull[k - 1], corners[i]) <= straight) --k;
+    hull[k++] = corners[i];
+  }
+  for (std::size_t i = corners.size() - 1, lower = k + 1; i-- > 0;) {
+    while (k >= lower && turn(hull[k - 2], hull[k - 1], corners[i]) <= straight) --k;
+    hull[k++] = corners[i];
+  }
+  hull.resize(k > 0 ? k - 1 : 0);
+  if (hull.size() < 3 || hull.size() > 4) return std::nullopt;
+  const Polygon shape = hull.size() == 3 ? make_triangle(hull[0].x, hull[1].x, hull[2].x)
+                                         : make_quad(hull[0].x, hull[1].x, hull[2].x, hull[3].x);
+  Surface outline = make_surface(shape);
+  // Equal areas: the patches cover the hull without gaps (they do not overlap in a valid scene).
+  if (std::abs(outline.area - area) > 1e-6 * area || dot(outline.normal, n) < 0.5) return std::nullopt;
+  return outline;
+}
+
+// Orders order[first .. first + count) so that its first `half` patches, returned, make one
+// child and the rest the other. Where the patches lie in at most a quarter as many planes as
+// there are patches, the planes are kept whole: ordered along the longest axis of their
+// centroids, split where the halves come closest to equal.
+int split_in_two(const Scene& scene, ClusterTree& t, int first, int count) {
+  auto begin = t.order.begin() + first;
+  const double offset_unit = 1e-6 * scene.bounds.diagonal();
+  std::map<std::array<long long, 4>, int> plane_of_key;
+  std::vector<int> plane(count);
+  for (int k = 0; k < count && static_cast<int>(plane_of_key.size()) * 4 <= count; ++k) {
+    const Patch& p = scene.patches[begin[k]];
+    const std::array<long long, 4> key{std::llround(p.normal.x * 1e6), std::llround(p.normal.y * 1e6),
+                                       std::llround(p.normal.z * 1e6),
+                                       std::llround(dot(p.normal, p.centroid) / offset_unit)};
+    plane[k] = plane_of_key.emplace(key, static_cast<int>(plane_of_key.size())).first->second;
+  }
+  const int planes = static_cast<int>(plane_of_key.size());
+  if (planes >= 2 && planes * 4 <= count) {
+    std::vector<Vec3> centre(planes);
+    std::vector<int> size(planes, 0);
+    for (int k = 0; k < count; ++k) centre[plane[k]] += scene.patches[begin[k]].centroid, ++size[plane[k]];
+    Box centres;
+    for (int q = 0; q < planes; ++q) centres.extend(centre[q] = centre[q] * (1.0 / size[q]));
+    const Vec3 extent = centres.upper - centres.lower;
+    const int longest = extent.x >= extent.y && extent.x >= extent.z ? 0 : extent.y >= extent.z ? 1 : 2;
+    std::vector<int> by_axis(planes);
+    std::iota(by_axis.begin(), by_axis.end(), 0);
+    std::sort(by_axis.begin(), by_axis.end(), [&](int a, int b) {
+      const double ca = axis(centre[a], longest), cb = axis(centre[b], longest);
+      return ca != cb ? ca < cb : a < b;
+    });
+    std::vector<int> rank(planes);
+    for (int q = 0; q < planes; ++q) rank[by_axis[q]] = q;
+    std::vector<std::pair<int, int>> keyed(count);  // (rank of its plane, patch)
+    for (int k = 0; k < count; ++k) keyed[k] = {rank[plane[k]], begin[k]};
+    std::sort(keyed.begin(), keyed.end());
+    for (int k = 0; k < count; ++k) begin[k] = keyed[k].second;
+    int half = 0, best = count;
+    for (int q = 0, below = 0; q + 1 < planes; ++q) {
+      below += size[by_axis[q]];
+      if (std::abs(2 * below - count) < best) best = std::abs(2 * below - count), half = below;
+    }
+    return half;
+  }
   Box centroids;
   for (int k = first; k < first + count; ++k) centroids.extend(scene.patches[t.order[k]].centroid);
   const Vec3 extent = centroids.upper - centroids.lower;
   const int longest = extent.x >= extent.y && extent.x >= extent.z ? 0 : extent.y >= extent.z ? 1 : 2;
   const int half = count / 2;
-  auto begin = t.order.begin() + first;
   std::nth_element(begin, begin + half, begin + count, [&](int a, int b) {
     const double ca = axis(scene.patches[a].centroid, longest), cb = axis(scene.patches[b].centroid, longest);
     return ca != cb ? ca < cb : a < b;  // ties by index, so the tree does not depend on the library
   });
+  return half;
+}
+
+// Builds the cluster over order[first .. first + count) (count >= 2) and returns its index.
+int build(const Scene& scene, ClusterTree& t, int first, int count, int parent, int level) {
+  const int index = static_cast<int>(t.clusters.size());
+  t.clusters.emplace_back();
+  const int half = split_in_two(scene, t, first, count);
   std::array<int, 2> children{};
   const std::array<std::pair<int, int>, 2> halves{{{first, half}, {first + half, count - half}}};
   for (int c = 0; c < 2; ++c) {
@@ -95,6 +186,8 @@ int build(const Scene& scene, ClusterTree& t, int first, int count, int parent, 
   }
   cl.radius = cl.bounds.diagonal() / 2;
   set_plane(scene, t, cl);
+  if (cl.planar)
+    if (const auto outline = tiled_outline(scene, t, cl)) cl.flat = true, cl.outline = *outline;
   return index;
 }
 
@@ -251,19 +344,46 @@ const Rgb& node_radiosity(const ClusterTree& t, const Hierarchy& h, int node) {
   return is_cluster(node) ? t.clusters[cluster_index(node)].radiosity : h.elements[node].radiosity;
 }
 
+const Surface* node_polygon(const ClusterTree& t, const Hierarchy& h, int node) {
+  if (!is_cluster(node)) return &h.elements[node].surface;
+  const Cluster& c = t.clusters[cluster_index(node)];
+  return c.flat ? &c.outline : nullptr;
+}
+
+namespace {
+// The radius that a link's ends must be apart by: that of its larger end without a polygon.
+double separating_radius(const ClusterTree& t, const Hierarchy& h, int receiver, int source) {
+  double r = 0;
+  for (int node : {receiver, source})
+    if (!node_polygon(t, h, node)) r = std::max(r, t.clusters[cluster_index(node)].radius);
+  return r;
+}
+
+bool emitting_cluster(const ClusterTree& t, int node) {
+  return is_cluster(node) && t.clusters[cluster_index(node)].emits;
+}
+}  // namespace
+
 bool well_separated(const ClusterTree& t, const Hierarchy& h, int receiver, int source) {
-  if (receiver == source) return false;
-  if (is_cluster(source) && t.clusters[cluster_index(source)].emits) return false;
+  if (receiver == source || emitting_cluster(t, source)) return false;
+  const double r = separating_radius(t, h, receiver, source);
+  if (r == 0) return true;
   const Box a = node_bounds(t, h, receiver), b = node_bounds(t, h, source);
   double gap2 = 0;
   for (int k = 0; k < 3; ++k) {
     const double g = std::max({0.0, axis(b.lower, k) - axis(a.upper, k), axis(a.lower, k) - axis(b.upper, k)});
     gap2 += g * g;
   }
-  double r = 0;
-  for (int node : {receiver, source})
-    if (is_cluster(node)) r = std::max(r, t.clusters[cluster_index(node)].radius);
   return gap2 >= r * r;
+}
+
+int end_to_separate(const ClusterTree& t, const Hierarchy& h, int receiver, int source) {
+  auto keeps_close = [&](int node, bool is_source) {
+    return is_cluster(node) && (!node_polygon(t, h, node) || (is_source && emitting_cluster(t, node)));
+  };
+  const bool r = keeps_close(receiver, false) || receiver == source, s = keeps_close(source, true);
+  if (r && s) return node_radius(t, h, receiver) >= node_radius(t, h, source) ? receiver : source;
+  return r ? receiver : source;
 }
 
 namespace {
@@ -381,14 +501,20 @@ double cluster_oracle_factor(const Oracle& oracle, const ClusterTree& t, const H
                              double total_area, int transport_samples, std::uint64_t seed, const RayCaster& caster,
                              int* rays) {
   const OracleSampling asked = oracle.sampling();
-  const OracleSampling sampling = asked.points > 0 ? asked : OracleSampling{transport_samples, 1};
-  const LinkSamples samples =
-      sample_nodes(t, h, receiver, source, sampling.points, sampling.lines_per_point, seed, caster, asked.points > 0);
+  // Between two polygons, as between elements: point pairs' kernel is unbounded where they meet.
+  const Surface *r = node_polygon(t, h, receiver), *s = node_polygon(t, h, source);
+  const bool polygons = r && s;
+  LinkSamples samples;
+  if (asked.points > 0 || !polygons) {
+    const OracleSampling sampling = asked.points > 0 ? asked : OracleSampling{transport_samples, 1};
+    samples =
+        sample_nodes(t, h, receiver, source, sampling.points, sampling.lines_per_point, seed, caster, asked.points > 0);
+  }
   if (rays) *rays += samples.rays;
   return oracle.geometric_factor({.receiver_area = node_area(t, h, receiver),
                                   .source_area = node_area(t, h, source),
                                   .total_area = total_area,
-                                  .cheap_form_factor = samples.unoccluded,
+                                  .cheap_form_factor = polygons ? cheap_form_factor(*r, *s) : samples.unoccluded,
                                   .samples = samples});
 }
 
@@ -406,9 +532,22 @@ int child_holding(const ClusterTree& t, int node, int patch) {
 }
 
 ClusterTransport cluster_transport(const ClusterTree& t, const Hierarchy& h, int receiver, int source, int points,
-                                   std::uint64_t seed, const RayCaster& caster) {
+                                   std::uint64_t seed, const RayCaster& caster, double tolerance) {
   ClusterTransport result;
-  if (is_cluster(receiver) && is_cluster(source)) {
+  const Surface *receiver_polygon = node_polygon(t, h, receiver), *source_polygon = node_polygon(t, h, source);
+  if (receiver_polygon && source_polygon) {
+    // As between elements (Refiner::ensure_transport): the unoccluded form factor integrated to
+    // `tolerance`, times the visible fraction of lines between the polygons. The points' mean
+    // inner integral below varies by tens of per cent where two polygons meet.
+    const LinkSamples samples = sample_link(*receiver_polygon, receiver, *source_polygon, source, points, 1, seed, caster);
+    result.visibility = samples.visibility;
+    result.kernel = samples.kernel;
+    result.rays = samples.rays;
+    if (samples.visibility > 0)
+      result.form_factor =
+          unoccluded_form_factor(*receiver_polygon, *source_polygon, tolerance, 6, solver_evaluations).value *
+          samples.visibility;
+  } else if (!receiver_polygon && !source_polygon) {
     RandomStream rng(stream_key(seed, node_key(receiver), node_key(source), 4));
     const NodeSampler on_receiver(t, h, receiver), on_source(t, h, source);
     const auto receiver_uv = latin_hypercube(points, rng), source_uv = latin_hypercube(points, rng);
@@ -435,15 +574,17 @@ ClusterTransport cluster_transport(const ClusterTree& t, const Hierarchy& h, int
     result.visibility = unoccluded > 0 ? visible / unoccluded : 1;
     result.form_factor = points > 0 ? node_area(t, h, source) * visible / points : 0;
   } else {
-    // Points on the cluster end, the element's polygon integrated exactly from each, less what
-    // lines from them find blocked (BlockedLines: directions uniform in the solid angle the
-    // element subtends, each blocked one its share of the inner integral). Unbiased, and exact
-    // where nothing blocks. A visible fraction of one line per point to a point uniform on the
-    // element instead weighs the element's far parts as its near ones, and counted lines that
-    // no light could take (Clusters.ABlocksLinkToAWallCountsOnlyLinesThatLightCouldTake).
-    const bool element_receives = !is_cluster(receiver);
+    // Points on one end, the other's polygon (an element's, or a flat cluster's outline)
+    // integrated exactly from each, less what lines from them find blocked (BlockedLines:
+    // directions uniform in the solid angle the polygon subtends, each blocked one its share of
+    // the inner integral). Unbiased, and exact where nothing blocks. A visible fraction of one
+    // line per point to a point uniform on the polygon instead weighs its far parts as its near
+    // ones, and counted lines that no light could take
+    // (Clusters.ABlocksLinkToAWallCountsOnlyLinesThatLightCouldTake). The polygon is the
+    // source's where it has one; else the receiver's, by reciprocity.
+    const bool element_receives = !source_polygon;
     const int cluster = element_receives ? source : receiver, element = element_receives ? receiver : source;
-    const Surface& e = h.elements[element].surface;
+    const Surface& e = element_receives ? *receiver_polygon : *source_polygon;
     RandomStream rng(stream_key(seed, static_cast<std::uint64_t>(cluster_index(cluster)), element, 3));
     const NodeSampler on_cluster(t, h, cluster), on_element(t, h, element);
     const auto cluster_uv = latin_hypercube(points, rng), element_uv = latin_hypercube(points, rng);
@@ -495,7 +636,7 @@ ClusterTransport cluster_transport(const ClusterTree& t, const Hierarchy& h, int
   // Only where the other end is too large to weigh the leaves by (ClusterLeafLight).
   constexpr int share_lines = 4;
   auto weighed = [&](int node) {
-    return !is_cluster(node) || t.clusters[cluster_index(node)].count <= weighed_patches;
+    return node_polygon(t, h, node) || t.clusters[cluster_index(node)].count <= weighed_patches;
   };
   if (is_cluster(receiver) && !weighed(source))
     result.receiving = orientation_shares(t, h, receiver, source, share_lines, seed, caster, result.rays);
@@ -567,11 +708,11 @@ struct LeafWeighing {
   void operator()(const Link& l, bool receiving, const std::vector<PatchShare>& shares, int lines,
                   std::vector<std::pair<int, float>>& out, int& rays) const {
     const int end = receiving ? l.receiver : l.source, other = receiving ? l.source : l.receiver;
-    std::vector<int> polygons;  // elements
-    if (!is_cluster(other)) {
-      polygons.push_back(other);
+    std::vector<std::pair<const Surface*, int>> polygons;  // with their nodes
+    if (const Surface* whole = node_polygon(t, h, other)) {
+      polygons.emplace_back(whole, other);
     } else if (const Cluster& c = t.clusters[cluster_index(other)]; c.count <= max_patches) {
-      polygons.assign(t.order.begin() + c.first, t.order.begin() + c.first + c.count);
+      for (int k = c.first; k < c.first + c.count; ++k) polygons.emplace_back(&h.elements[t.order[k]].surface, t.order[k]);
     }
     // Units that keep their part: the end as a whole where the leaves can be weighed by the
     // other end's polygons; else each patch of a cluster end with its share, by area within.
@@ -585,6 +726,11 @@ struct LeafWeighing {
         units.push_back({{s.patch}, receiving ? c.area * s.share / h.elements[s.patch].surface.area : s.share});
     }
     const bool partly_visible = l.visibility > 0 && l.visibility < 1 && lines > 0;
+    // Without lines (the solves that guide refinement), a flat cluster's leaves take and give
+    // alike, as an element's do before its rows are corrected (rows.h): they all face one way.
+    // (An element end's too made no difference that three seeds could tell on the Cornell box,
+    // nor in the office's time.)
+    const bool alike = lines == 0 && is_cluster(end) && t.clusters[cluster_index(end)].flat;
     std::vector<int> leaves;
     std::vector<double> weight, to_polygon, blocked, all_lines;
     std::vector<Seen> seen;
@@ -595,12 +741,12 @@ struct LeafWeighing {
       for (int e : unit) leaves_below(h, e, leaves);
       weight.assign(leaves.size(), 1);
       seen.assign(leaves.size(), {});
-      for (size_t i = 0; i < leaves.size() && !polygons.empty() && leaves.size() > 1; ++i) {
+      for (size_t i = 0; i < leaves.size() && !polygons.empty() && leaves.size() > 1 && !alike; ++i) {
         const Surface& y = h.elements[leaves[i]].surface;
         to_polygon.assign(polygons.size(), 0);
         double w = 0;
         for (size_t q = 0; q < polygons.size(); ++q) {
-          const Surface& polygon = h.elements[polygons[q]].surface;
+          const Surface& polygon = *polygons[q].first;
           if (dot(y.centroid - polygon.centroid, polygon.normal) > 0)
             w += to_polygon[q] = inner_integral(y.centroid, y.normal, polygon, tolerance);
         }
@@ -623,7 +769,7 @@ struct LeafWeighing {
         }
         for (size_t q = 0; q < polygons.size(); ++q)
           if (!points_to[q].empty())
-            lines_to.add(y, leaves[i], points_to[q], h.elements[polygons[q]].surface, polygons[q],
+            lines_to.add(y, leaves[i], points_to[q], *polygons[q].first, polygons[q].second,
                          stream_key(seed, node_key(other), 6), static_cast<int>(q));
         blocked.assign(polygons.size(), 0);
         all_lines.assign(polygons.size(), 0);
@@ -660,9 +806,9 @@ struct LeafWeighing {
 }  // namespace
 
 void set_cluster_transport(ClusterLink& link, const ClusterTree& t, const Hierarchy& h, int samples, std::uint64_t seed,
-                           const RayCaster& caster, double total_area) {
+                           const RayCaster& caster, double total_area, double tolerance) {
   Link& l = link.link;
-  const ClusterTransport transport = cluster_transport(t, h, l.receiver, l.source, samples, seed, caster);
+  const ClusterTransport transport = cluster_transport(t, h, l.receiver, l.source, samples, seed, caster, tolerance);
   l.form_factor = transport.form_factor;
   l.visibility = transport.visibility;
   const LinkInformation info = link_information(l.form_factor, transport.kernel, node_area(t, h, l.receiver),

@@ -48,6 +48,11 @@ struct Cluster {
   bool planar = false;
   Vec3 plane_normal;
   double plane_offset = 0;
+  // Where those patches also tile a convex triangle or quad (a cut wall, or a part of it cut
+  // along its grid), that polygon: the cluster then exchanges light as an element of that shape
+  // would, its inner integrals exact, and needs no separation from what it links to.
+  bool flat = false;
+  Surface outline;
   Rgb radiosity;                  // the area-weighted mean of its patches'
   int parent = -1;                // a cluster index; -1 for the root
   std::array<int, 2> children{};  // nodes
@@ -85,8 +90,15 @@ struct ClusterTree {
   int root() const { return clusters.empty() ? 0 : cluster_node(0); }
 };
 
-// Median splits along the longest axis of the patches' centroids, down to single patches.
+// Median splits along the longest axis of the patches' centroids, down to single patches; where
+// a cluster's patches lie in a few planes (at most a quarter as many as patches), the split
+// keeps each plane's patches together instead, so that walls cut into many pieces make planar
+// clusters down from the walls, not clusters that straddle each corner.
 ClusterTree build_cluster_tree(const Scene& scene);
+
+// The polygon a node exchanges light through as a whole: an element's, or a flat cluster's
+// outline; none (nullptr) for another cluster.
+const Surface* node_polygon(const ClusterTree& t, const Hierarchy& h, int node);
 
 // The area, bounds and radius of a node.
 double node_area(const ClusterTree& t, const Hierarchy& h, int node);
@@ -95,12 +107,16 @@ double node_radius(const ClusterTree& t, const Hierarchy& h, int node);
 const Rgb& node_radiosity(const ClusterTree& t, const Hierarchy& h, int node);
 
 // Whether a link may join two nodes, one of them a cluster: apart by at least the radius of the
-// (larger) cluster, whose points' kernel to the other is then below 1 / (pi r^2). An element end
-// may be larger: then lines sample its part near the cluster poorly, and the oracle splits it.
+// (larger) cluster without a polygon, whose points' kernel to the other is then below
+// 1 / (pi r^2). An element or flat cluster end may be larger or nearer: the transport integrates
+// its polygon exactly from each point of the other end, as between elements.
 // A cluster that holds an emitter is never a source: direct light, most of the power, would be
 // averaged with its dark patches' (the oracles' few lines missed the Cornell box's light in a
 // cluster with a larger patch, and gave a link from it an oracle value of 0).
 bool well_separated(const ClusterTree& t, const Hierarchy& h, int receiver, int source);
+// Which end of a link that is not well separated to split: the larger of its clusters that keep
+// it so (those without a polygon, and an emitting source).
+int end_to_separate(const ClusterTree& t, const Hierarchy& h, int receiver, int source);
 
 // Whether any light can pass between the two nodes: false where an end with a plane (an
 // element, or a cluster whose patches share one) has the other's whole bounds behind or in it,
@@ -126,13 +142,16 @@ struct ClusterTransport {
   std::vector<PatchShare> receiving, sending;  // of the cluster ends, by their patches' orientation
   int rays = 0;
 };
+// Between two polygons, F_RS is their unoccluded form factor to `tolerance` (as an element
+// link's) times the lines' visible fraction.
 ClusterTransport cluster_transport(const ClusterTree& t, const Hierarchy& h, int receiver, int source, int points,
-                                   std::uint64_t seed, const RayCaster& caster);
+                                   std::uint64_t seed, const RayCaster& caster, double tolerance);
 
 // The oracle's g(R, S) on a link with a cluster end, from its own lines between the nodes, or
 // where it casts none (TP and TI, whose F_ij leaves visibility out) from the kernel of
-// transport_samples point pairs, without rays: no closed form stands for a cluster. Adds the
-// lines cast to *rays where given.
+// transport_samples point pairs, without rays: no closed form stands for a cluster; between two
+// polygons (node_polygon), cheap_form_factor as between elements. Adds the lines cast to *rays
+// where given.
 double cluster_oracle_factor(const Oracle& oracle, const ClusterTree& t, const Hierarchy& h, int receiver, int source,
                              double total_area, int transport_samples, std::uint64_t seed, const RayCaster& caster,
                              int* rays = nullptr);
@@ -140,7 +159,7 @@ double cluster_oracle_factor(const Oracle& oracle, const ClusterTree& t, const H
 // A link with a cluster end given its transport from `samples` lines (cluster_transport): F_RS,
 // visibility, information (eq. 11) and the patch shares of its cluster ends.
 void set_cluster_transport(ClusterLink& link, const ClusterTree& t, const Hierarchy& h, int samples, std::uint64_t seed,
-                           const RayCaster& caster, double total_area);
+                           const RayCaster& caster, double total_area, double tolerance);
 
 // The child of a cluster node that holds a patch below it: a cluster node, or the patch itself
 // (-1 if the patch is not below it).

@@ -31,6 +31,9 @@ namespace {
 
 using test::rectangle;
 
+// The solvers' quadrature tolerance, for the transports tested alone.
+const double tolerance = SolveOptions{}.quadrature_tolerance;
+
 TEST(Clusters, EveryPatchIsHeldOnceAndEveryClusterBoundsItsPatches) {
   const Scene scene = test::cornell_box();
   const ClusterTree t = build_cluster_tree(scene);
@@ -122,6 +125,58 @@ TEST(Clusters, APlaneOfPatchesExchangesNothingWithinItOrBehindIt) {
   }
 }
 
+// A floor (emitting) and a wall, unit squares that meet along an edge, each cut 8 x 8: the tree keeps each
+// one's pieces together, as flat clusters with the square as their outline, and a link between
+// the two is kept though they touch, its form factor the closed form's, as between the uncut
+// squares' elements. Pieces that tile no triangle or quad (an L of three squares) are planar,
+// not flat.
+TEST(Clusters, AWallCutIntoPiecesExchangesLightAsTheWholeWall) {
+  const Rgb grey{0.5, 0.5, 0.5};
+  const ContactOptions as_given{.cut = false};
+  const Scene whole = test::make_scene(
+      {{rectangle(1, 0, 0, 1, 0, 1), grey, {1, 1, 1}}, {rectangle(0, 0, 0, 1, 0, 1), grey, {}}}, false, as_given);
+  const Scene scene = cut_quads(whole, 8);
+  RayCaster caster(scene);
+  const ClusterTree t = build_cluster_tree(scene);
+  const Hierarchy h = make_hierarchy(scene);
+  const auto [a, b] = t.clusters[0].children;
+  ASSERT_TRUE(is_cluster(a) && is_cluster(b));
+  for (int node : {a, b}) {
+    const Cluster& c = t.clusters[cluster_index(node)];
+    EXPECT_EQ(c.count, 64);
+    ASSERT_TRUE(c.flat);
+    EXPECT_NEAR(c.outline.area, 1, 1e-12);
+    EXPECT_GT(dot(c.outline.normal, c.plane_normal), 1 - 1e-12);
+    ASSERT_EQ(node_polygon(t, h, node), &c.outline);
+  }
+  int flat = 0;
+  for (const Cluster& c : t.clusters) flat += c.flat;
+  EXPECT_EQ(flat, static_cast<int>(t.clusters.size()) - 1);  // the root is in no one plane
+  const int floor = t.clusters[cluster_index(a)].plane_normal.y > 0.5 ? a : b, wall = floor == a ? b : a;
+  ASSERT_TRUE(well_separated(t, h, floor, wall));
+  // Two unit squares at a right angle along a common edge: F = 0.2000438 (Howell's catalogue, C-14).
+  constexpr double closed_form = 0.2000438;
+  const ClusterTransport transport = cluster_transport(t, h, floor, wall, 16, 5, caster, tolerance);
+  std::printf("measured: F between the cut floor and wall %.6f, closed form %.6f\n", transport.form_factor,
+              closed_form);
+  EXPECT_NEAR(transport.form_factor, closed_form, 2e-3 * closed_form);
+  EXPECT_EQ(transport.visibility, 1);
+  EXPECT_TRUE(transport.receiving.empty() && transport.sending.empty());  // the leaves weigh by the outline
+  // TP's value, as the uncut squares' element link has it.
+  const auto tp = make_oracle("tp", 0);
+  EXPECT_NEAR(cluster_oracle_factor(*tp, t, h, floor, wall, scene.total_area, 10, 5, caster),
+              tp->geometric_factor(element_oracle_input(whole.patches[0], whole.patches[1], whole.total_area, {})),
+              1e-12);
+
+  const Scene l_shape = test::make_scene({{rectangle(1, 0, 0, 1, 0, 1), grey, {1, 1, 1}},
+                                          {rectangle(1, 0, 1, 2, 0, 1), grey, {}},
+                                          {rectangle(1, 0, 0, 1, 1, 2), grey, {}}},
+                                         false, as_given);
+  const ClusterTree l_tree = build_cluster_tree(l_shape);
+  EXPECT_TRUE(l_tree.clusters[0].planar);
+  EXPECT_FALSE(l_tree.clusters[0].flat);
+}
+
 // Two shelves' tops at different heights above a floor: every patch of their cluster has the
 // floor behind its plane, so no light passes, though the floor faces them and they are in no
 // one plane. With one top turned over (a shelf's underside) light passes again.
@@ -191,7 +246,7 @@ TEST(Clusters, ALinksFormFactorIsThatOfThePatchesItStandsFor) {
     EXPECT_LT(se, 0.01 * exact);  // so that the comparison above means something
 
     // The transport's own estimate, which the solve takes: to the cluster, and to each patch.
-    const ClusterTransport transport = cluster_transport(t, h, r, s, lines, 5, caster);
+    const ClusterTransport transport = cluster_transport(t, h, r, s, lines, 5, caster, tolerance);
     std::printf("measured: transport F_RS %.5f\n", transport.form_factor);
     EXPECT_NEAR(transport.form_factor, exact, 4 * se);
     for (int j = S.first; j < S.first + S.count; ++j) {
@@ -201,8 +256,8 @@ TEST(Clusters, ALinksFormFactorIsThatOfThePatchesItStandsFor) {
         const Patch& p = scene.patches[t.order[i]];
         to_patch += p.area * unoccluded_form_factor(p, scene.patches[q], 1e-6, 9).value / R.area;
       }
-      const double from_points = cluster_transport(t, h, r, q, lines, 5, caster).form_factor;
-      const double reciprocal = cluster_transport(t, h, q, r, lines, 5, caster).form_factor;
+      const double from_points = cluster_transport(t, h, r, q, lines, 5, caster, tolerance).form_factor;
+      const double reciprocal = cluster_transport(t, h, q, r, lines, 5, caster, tolerance).form_factor;
       EXPECT_NEAR(from_points, to_patch, 0.01 * to_patch) << q;
       EXPECT_NEAR(reciprocal * scene.patches[q].area, to_patch * R.area, 0.01 * to_patch * R.area) << q;
     }
@@ -270,8 +325,8 @@ TEST(Clusters, ABlocksLinkToAWallCountsOnlyLinesThatLightCouldTake) {
     const Patch& p = scene.patches[t.order[i]];
     exact += p.area * unoccluded_form_factor(p, scene.patches[wall], 1e-6, 9).value / B.area;
   }
-  const ClusterTransport to_wall = cluster_transport(t, h, block, wall, 4096, 5, caster);
-  const ClusterTransport from_wall = cluster_transport(t, h, wall, block, 4096, 5, caster);
+  const ClusterTransport to_wall = cluster_transport(t, h, block, wall, 4096, 5, caster, tolerance);
+  const ClusterTransport from_wall = cluster_transport(t, h, wall, block, 4096, 5, caster, tolerance);
   std::printf("measured: F_RS %.5f and, by reciprocity, %.5f against %.5f; visibility %.4f\n", to_wall.form_factor,
               from_wall.form_factor * scene.patches[wall].area / B.area, exact, to_wall.visibility);
   EXPECT_GT(to_wall.visibility, 0.999);
@@ -480,7 +535,7 @@ TEST(Clusters, ALinkThatBringsMostOfALeafsLightReadsItsVisibilityWithMoreLines) 
   }
   ClusterLink link;
   link.link.receiver = floor, link.link.source = panels;
-  set_cluster_transport(link, t, h, 4096, 3, caster, scene.total_area);
+  set_cluster_transport(link, t, h, 4096, 3, caster, scene.total_area, tolerance);
   ASSERT_GT(link.link.visibility, 0.1);
   ASSERT_LT(link.link.visibility, 0.9);
   // The floor's leaves received, at the last solve, as much as the link brings, or 1,000 times
@@ -555,12 +610,12 @@ TEST(Clusters, ALinkThatBringsMostOfItsReceiversLightTakesMorePoints) {
   const int fewest = o.cluster_samples / 4;
   EXPECT_EQ(links[0].points, fewest);
   ClusterLink alone = links[0];
-  set_cluster_transport(alone, t, h, fewest, o.seed, caster, scene.total_area);
+  set_cluster_transport(alone, t, h, fewest, o.seed, caster, scene.total_area, tolerance);
   EXPECT_EQ(links[0].link.form_factor, alone.link.form_factor);
   s.floor_received(1, links[0].link.form_factor);  // all the floor's light
   refiner.complete_cluster_transport(h, t, links);
   EXPECT_EQ(links[0].points, fewest * max_share_scale);
-  set_cluster_transport(alone, t, h, fewest * max_share_scale, o.seed, caster, scene.total_area);
+  set_cluster_transport(alone, t, h, fewest * max_share_scale, o.seed, caster, scene.total_area, tolerance);
   EXPECT_EQ(links[0].link.form_factor, alone.link.form_factor);
   s.floor_received(1e6, 1);  // a link sampled with more than it needs keeps them
   refiner.complete_cluster_transport(h, t, links);

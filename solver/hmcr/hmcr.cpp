@@ -351,7 +351,7 @@ class HierarchicalMonteCarlo {
     int end = -1;
     double value = 0;
     if (!well_separated(t, h, ray.receiver, ray.source)) {
-      end = !is_cluster(ray.source) || (is_cluster(ray.receiver) && r >= s) ? ray.receiver : ray.source;
+      end = end_to_separate(t, h, ray.receiver, ray.source);
     } else {
       value = oracle_value(ray.receiver, ray.source);
       if (value < eps_) return false;
@@ -559,7 +559,7 @@ class HierarchicalMonteCarlo {
       Link& l = s.cluster_links[k].link;
       std::tie(l.receiver, l.source) = cluster_pairs[k];
       set_cluster_transport(s.cluster_links[k], s.clusters, h, options_.cluster_samples, options_.seed, caster_,
-                            scene_.total_area);
+                            scene_.total_area, options_.quadrature_tolerance);
       l.oracle = oracle_value(l.receiver, l.source);
     });
     s.links.assign(element_pairs.size(), Link{});

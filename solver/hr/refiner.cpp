@@ -123,12 +123,18 @@ void Refiner::complete_cluster_transport(const Hierarchy& h, const ClusterTree& 
     ClusterLink& link = links[k];
     if (!link.link.has_transport) {
       options_.limits.stop.check();
-      set_cluster_transport(link, t, h, fewest, options_.seed, caster_, total_area_);
+      set_cluster_transport(link, t, h, fewest, options_.seed, caster_, total_area_,
+                            options_.quadrature_tolerance);
     }
+    // Between two polygons the form factor is integrated, not sampled: only a partial
+    // visibility has noise to take lines from.
+    const bool integrated = node_polygon(t, h, link.link.receiver) && node_polygon(t, h, link.link.source);
+    if (integrated && (link.link.visibility == 0 || link.link.visibility == 1)) return;
     const int wanted = fewest * share_scale(share_of_light(t, h, received, link.link));
     if (wanted > link.points) {
       options_.limits.stop.check();
-      set_cluster_transport(link, t, h, wanted, options_.seed, caster_, total_area_);
+      set_cluster_transport(link, t, h, wanted, options_.seed, caster_, total_area_,
+                            options_.quadrature_tolerance);
     }
   });
 }
@@ -147,8 +153,8 @@ int Refiner::refine_clusters(Hierarchy& h, const ClusterTree& t, std::vector<Clu
       l.oracle = l.oracle_factor * max_channel(reflectance(h, t, l.receiver) * node_radiosity(t, h, l.source));
       const double r = node_radius(t, h, l.receiver), s = node_radius(t, h, l.source);
       if (!well_separated(t, h, l.receiver, l.source)) {
-        // The larger cluster: splitting an element would refine where no oracle asked.
-        split_of[a] = !is_cluster(l.source) || (is_cluster(l.receiver) && r >= s) ? l.receiver : l.source;
+        // A cluster: splitting an element would refine where no oracle asked.
+        split_of[a] = end_to_separate(t, h, l.receiver, l.source);
       } else if (l.oracle >= eps) {
         // The larger end, as for elements; an element only if it may be split.
         const int larger = r >= s ? l.receiver : l.source, smaller = r >= s ? l.source : l.receiver;
