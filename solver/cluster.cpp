@@ -98,44 +98,69 @@ std::optional<Surface> tiled_outline(const Scene& scene, const ClusterTree& t, c
 }
 
 // Orders order[first .. first + count) so that its first `half` patches, returned, make one
-// child and the rest the other. Where the patches lie in at most a quarter as many planes as
-// there are patches, the planes are kept whole: ordered along the longest axis of their
-// centroids, split where the halves come closest to equal.
+// child and the rest the other. Where the patches form at most a quarter as many sheets as there
+// are patches (a sheet: patches in one plane joined corner to corner, as a cut wall's pieces),
+// the sheets are kept whole: ordered along the longest axis of their centroids, split where the
+// halves come closest to equal. Planes alone would have kept the tops of a furnished room's
+// boxes, all at one height, together across the room (its solve took 10% longer).
 int split_in_two(const Scene& scene, ClusterTree& t, int first, int count) {
   auto begin = t.order.begin() + first;
-  const double offset_unit = 1e-6 * scene.bounds.diagonal();
+  const double unit = 1e-6 * scene.bounds.diagonal();
   std::map<std::array<long long, 4>, int> plane_of_key;
   std::vector<int> plane(count);
   for (int k = 0; k < count && static_cast<int>(plane_of_key.size()) * 4 <= count; ++k) {
     const Patch& p = scene.patches[begin[k]];
     const std::array<long long, 4> key{std::llround(p.normal.x * 1e6), std::llround(p.normal.y * 1e6),
-                                       std::llround(p.normal.z * 1e6),
-                                       std::llround(dot(p.normal, p.centroid) / offset_unit)};
+                                       std::llround(p.normal.z * 1e6), std::llround(dot(p.normal, p.centroid) / unit)};
     plane[k] = plane_of_key.emplace(key, static_cast<int>(plane_of_key.size())).first->second;
   }
-  const int planes = static_cast<int>(plane_of_key.size());
-  if (planes >= 2 && planes * 4 <= count) {
-    std::vector<Vec3> centre(planes);
-    std::vector<int> size(planes, 0);
-    for (int k = 0; k < count; ++k) centre[plane[k]] += scene.patches[begin[k]].centroid, ++size[plane[k]];
+  int sheets = static_cast<int>(plane_of_key.size());  // at least as many as planes
+  std::vector<int> sheet(count);
+  if (sheets * 4 <= count) {
+    std::vector<int> root(count);
+    std::iota(root.begin(), root.end(), 0);
+    auto find = [&](int k) {
+      while (root[k] != k) k = root[k] = root[root[k]];
+      return k;
+    };
+    std::map<std::array<long long, 4>, int> patch_at;  // (plane, corner) -> a patch there
+    for (int k = 0; k < count; ++k)
+      for (const Vec3& v : scene.patches[begin[k]].shape.vertices()) {
+        const std::array<long long, 4> key{plane[k], std::llround(v.x / unit), std::llround(v.y / unit),
+                                           std::llround(v.z / unit)};
+        const auto [at, added] = patch_at.emplace(key, k);
+        if (!added) root[find(k)] = find(at->second);
+      }
+    std::vector<int> id(count, -1);
+    sheets = 0;
+    for (int k = 0; k < count; ++k) {
+      int& r = id[find(k)];
+      if (r < 0) r = sheets++;
+      sheet[k] = r;
+    }
+  }
+  if (sheets >= 2 && sheets * 4 <= count) {
+    std::vector<Vec3> centre(sheets);
+    std::vector<int> size(sheets, 0);
+    for (int k = 0; k < count; ++k) centre[sheet[k]] += scene.patches[begin[k]].centroid, ++size[sheet[k]];
     Box centres;
-    for (int q = 0; q < planes; ++q) centres.extend(centre[q] = centre[q] * (1.0 / size[q]));
+    for (int q = 0; q < sheets; ++q) centres.extend(centre[q] = centre[q] * (1.0 / size[q]));
     const Vec3 extent = centres.upper - centres.lower;
     const int longest = extent.x >= extent.y && extent.x >= extent.z ? 0 : extent.y >= extent.z ? 1 : 2;
-    std::vector<int> by_axis(planes);
+    std::vector<int> by_axis(sheets);
     std::iota(by_axis.begin(), by_axis.end(), 0);
     std::sort(by_axis.begin(), by_axis.end(), [&](int a, int b) {
       const double ca = axis(centre[a], longest), cb = axis(centre[b], longest);
       return ca != cb ? ca < cb : a < b;
     });
-    std::vector<int> rank(planes);
-    for (int q = 0; q < planes; ++q) rank[by_axis[q]] = q;
-    std::vector<std::pair<int, int>> keyed(count);  // (rank of its plane, patch)
-    for (int k = 0; k < count; ++k) keyed[k] = {rank[plane[k]], begin[k]};
+    std::vector<int> rank(sheets);
+    for (int q = 0; q < sheets; ++q) rank[by_axis[q]] = q;
+    std::vector<std::pair<int, int>> keyed(count);  // (rank of its sheet, patch)
+    for (int k = 0; k < count; ++k) keyed[k] = {rank[sheet[k]], begin[k]};
     std::sort(keyed.begin(), keyed.end());
     for (int k = 0; k < count; ++k) begin[k] = keyed[k].second;
     int half = 0, best = count;
-    for (int q = 0, below = 0; q + 1 < planes; ++q) {
+    for (int q = 0, below = 0; q + 1 < sheets; ++q) {
       below += size[by_axis[q]];
       if (std::abs(2 * below - count) < best) best = std::abs(2 * below - count), half = below;
     }

@@ -488,7 +488,8 @@ TEST(Clusters, LeafLightKeptFromTheLastSolveIsWhatWeighingAnewGives) {
 }
 
 // Two panels light a floor over a low wall, whose penumbra crosses the floor: a link from the
-// panels' cluster to the floor, whose light is all the floor receives or a part of it.
+// panels' cluster to the floor, whose light is all the floor receives or a part of it. At one
+// height the panels tile a square (a flat cluster); the second lower, they do not.
 struct PanelsOverAWall {
   Scene scene;
   RayCaster caster;
@@ -496,10 +497,10 @@ struct PanelsOverAWall {
   Hierarchy h;
   int floor = 0, panels = 0;
 
-  PanelsOverAWall()
+  explicit PanelsOverAWall(double second_panel_height = 2)
       : scene(test::make_scene({{rectangle(1, 0, 0, 4, 0, 4), grey, {}},  // the floor
                                 {rectangle(1, 2, 1.5, 2, 1, 2, true), grey, {}},
-                                {rectangle(1, 2, 2, 2.5, 1, 2, true), grey, {}},
+                                {rectangle(1, second_panel_height, 2, 2.5, 1, 2, true), grey, {}},
                                 {rectangle(0, 2.5, 0, 1, 0, 4, true), grey, {}}},  // the wall
                                false, {.cut = false})),
         caster(scene),
@@ -595,31 +596,49 @@ TEST(Clusters, ALeafSplitSinceTheLastSolveKeepsItsLightForTheShares) {
 // A link's form factor is as noisy as its points make it, and that noise moves its receiver's
 // light by the share of it that the link brings: the link takes a quarter of cluster_samples
 // where that share is small, up to 8 times as many where it is large, and a link kept from an
-// earlier pass is sampled again when its share grows.
+// earlier pass is sampled again when its share grows. Between two polygons (the panels at one
+// height, a flat cluster) the form factor is integrated: the lines start from an element
+// link's count, and only a partly visible link takes more.
 TEST(Clusters, ALinkThatBringsMostOfItsReceiversLightTakesMorePoints) {
-  PanelsOverAWall s;
-  auto& [scene, caster, t, h, floor, panels] = s;
-  ASSERT_LT(panels, 0) << "the panels are not a cluster of their own";
-  SolveOptions o;
-  o.oracle = "tp";
-  const Refiner refiner(scene, caster, o);
-  std::vector<ClusterLink> links(1);
-  links[0].link.receiver = floor, links[0].link.source = panels;
-  s.floor_received(1e6, 1);  // the link brings a millionth of the floor's light at most
-  refiner.complete_cluster_transport(h, t, links);
-  const int fewest = o.cluster_samples / 4;
-  EXPECT_EQ(links[0].points, fewest);
-  ClusterLink alone = links[0];
-  set_cluster_transport(alone, t, h, fewest, o.seed, caster, scene.total_area, tolerance);
-  EXPECT_EQ(links[0].link.form_factor, alone.link.form_factor);
-  s.floor_received(1, links[0].link.form_factor);  // all the floor's light
-  refiner.complete_cluster_transport(h, t, links);
-  EXPECT_EQ(links[0].points, fewest * max_share_scale);
-  set_cluster_transport(alone, t, h, fewest * max_share_scale, o.seed, caster, scene.total_area, tolerance);
-  EXPECT_EQ(links[0].link.form_factor, alone.link.form_factor);
-  s.floor_received(1e6, 1);  // a link sampled with more than it needs keeps them
-  refiner.complete_cluster_transport(h, t, links);
-  EXPECT_EQ(links[0].points, fewest * max_share_scale);
+  for (double second_panel_height : {1.9, 2.0}) {
+    PanelsOverAWall s(second_panel_height);
+    auto& [scene, caster, t, h, floor, panels] = s;
+    ASSERT_LT(panels, 0) << "the panels are not a cluster of their own";
+    const bool integrated = t.clusters[cluster_index(panels)].flat;
+    ASSERT_EQ(integrated, second_panel_height == 2.0);
+    SolveOptions o;
+    o.oracle = "tp";
+    const Refiner refiner(scene, caster, o);
+    std::vector<ClusterLink> links(1);
+    links[0].link.receiver = floor, links[0].link.source = panels;
+    s.floor_received(1e6, 1);  // the link brings a millionth of the floor's light at most
+    refiner.complete_cluster_transport(h, t, links);
+    const int fewest = integrated ? o.transport_samples : o.cluster_samples / 4;
+    EXPECT_EQ(links[0].points, fewest);
+    ClusterLink alone = links[0];
+    set_cluster_transport(alone, t, h, fewest, o.seed, caster, scene.total_area, tolerance);
+    EXPECT_EQ(links[0].link.form_factor, alone.link.form_factor);
+    ASSERT_GT(links[0].link.visibility, 0);  // the wall's penumbra
+    ASSERT_LT(links[0].link.visibility, 1);
+    s.floor_received(1, links[0].link.form_factor);  // all the floor's light
+    refiner.complete_cluster_transport(h, t, links);
+    EXPECT_EQ(links[0].points, fewest * max_share_scale);
+    set_cluster_transport(alone, t, h, fewest * max_share_scale, o.seed, caster, scene.total_area, tolerance);
+    EXPECT_EQ(links[0].link.form_factor, alone.link.form_factor);
+    s.floor_received(1e6, 1);  // a link sampled with more than it needs keeps them
+    refiner.complete_cluster_transport(h, t, links);
+    EXPECT_EQ(links[0].points, fewest * max_share_scale);
+    if (!integrated) continue;
+    // Wholly visible (the panels to the wall's top, which nothing hides), an integrated link
+    // keeps its first lines, whatever share of its receiver's light it brings.
+    links.assign(1, {});
+    const int wall = 3;
+    links[0].link.receiver = wall, links[0].link.source = panels;
+    for (Element& el : h.elements) el.irradiance = {};  // so every share is the largest
+    refiner.complete_cluster_transport(h, t, links);
+    EXPECT_EQ(links[0].link.visibility, 1);
+    EXPECT_EQ(links[0].points, fewest);
+  }
   // share_scale's steps: 1 below 1/512, doubling with 1 + 512 share.
   EXPECT_EQ(share_scale(0), 1);
   EXPECT_EQ(share_scale(1.0 / 513), 1);

@@ -117,18 +117,19 @@ void Refiner::complete_cluster_transport(const Hierarchy& h, const ClusterTree& 
   // is little, up to 8 times as many where it is much (share_scale, by the last solve). 64
   // everywhere took a fifth of RenderPark's office's time, most of it on links that bring less
   // than a thousandth of their receiver's light.
+  // Between two polygons (an element or a flat cluster at each end) the form factor is
+  // integrated, not sampled, as between elements: the lines give only its visibility, from as
+  // many as an element link's to begin with, and more only where they find it partly blocked.
   const ReceivedLight received = received_light(t, h);
-  const int fewest = std::max(1, options_.cluster_samples / 4);
   parallel_for_index(links.size(), [&](size_t k) {
     ClusterLink& link = links[k];
+    const bool integrated = node_polygon(t, h, link.link.receiver) && node_polygon(t, h, link.link.source);
+    const int fewest = std::max(1, integrated ? options_.transport_samples : options_.cluster_samples / 4);
     if (!link.link.has_transport) {
       options_.limits.stop.check();
       set_cluster_transport(link, t, h, fewest, options_.seed, caster_, total_area_,
                             options_.quadrature_tolerance);
     }
-    // Between two polygons the form factor is integrated, not sampled: only a partial
-    // visibility has noise to take lines from.
-    const bool integrated = node_polygon(t, h, link.link.receiver) && node_polygon(t, h, link.link.source);
     if (integrated && (link.link.visibility == 0 || link.link.visibility == 1)) return;
     const int wanted = fewest * share_scale(share_of_light(t, h, received, link.link));
     if (wanted > link.points) {
