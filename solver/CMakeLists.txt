@@ -10,6 +10,7 @@ add_library(solver
   form_factor.cpp
   hierarchy.cpp
   cluster.cpp
+  cluster_tree.cpp
   link.cpp
   information.cpp
   fields.cpp
