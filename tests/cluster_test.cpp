@@ -177,6 +177,27 @@ TEST(Clusters, AWallCutIntoPiecesExchangesLightAsTheWholeWall) {
   EXPECT_FALSE(l_tree.clusters[0].flat);
 }
 
+// The Cornell box's floor is cut around the blocks' footprints into 5 quads and 4 triangles;
+// cut 4 x 4 more, each quad's 16 pieces make one flat cluster (the cluster tree follows how the
+// pieces tile, not the median of their centroids), and the triangles stay whole.
+TEST(Clusters, AFloorCutAroundBlocksMakesAFlatClusterOfEachPiece) {
+  const Scene scene = cut_quads(test::cornell_box(), 4);
+  const ClusterTree t = build_cluster_tree(scene);
+  auto on_floor = [](const Vec3& normal, double height) { return normal.y > 1 - 1e-9 && std::abs(height) < 1e-9; };
+  int floor_patches = 0;
+  for (const Patch& p : scene.patches) floor_patches += on_floor(p.normal, p.centroid.y);
+  ASSERT_EQ(floor_patches, 5 * 16 + 4);
+  int largest_flat = 0, covered = 0;
+  for (const Cluster& c : t.clusters) {
+    if (!c.flat || !on_floor(c.plane_normal, c.plane_offset) || (c.parent >= 0 && t.clusters[c.parent].flat)) continue;
+    ++largest_flat;
+    covered += c.count;
+    EXPECT_EQ(c.count, 16);
+  }
+  EXPECT_EQ(largest_flat, 5);
+  EXPECT_EQ(covered, 5 * 16);
+}
+
 // Two shelves' tops at different heights above a floor: every patch of their cluster has the
 // floor behind its plane, so no light passes, though the floor faces them and they are in no
 // one plane. With one top turned over (a shelf's underside) light passes again.
