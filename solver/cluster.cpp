@@ -638,8 +638,11 @@ void set_cluster_transport(ClusterLink& link, const ClusterTree& t, const Hierar
   l.delta = static_cast<float>(info.delta);
   l.has_transport = true;
   link.points = samples;
-  link.receiving = is_cluster(l.receiver) ? transport.receiving : std::vector<PatchShare>{};
-  link.sending = is_cluster(l.source) ? transport.sending : std::vector<PatchShare>{};
+  PatchShares shares{is_cluster(l.receiver) ? transport.receiving : std::vector<PatchShare>{},
+                     is_cluster(l.source) ? transport.sending : std::vector<PatchShare>{}};
+  link.shares = shares.receiving.empty() && shares.sending.empty()
+                    ? nullptr
+                    : std::make_shared<const PatchShares>(std::move(shares));
 }
 
 namespace {
@@ -834,8 +837,8 @@ ClusterLeafLight cluster_leaf_light(const ClusterTree& t, const Hierarchy& h, co
     stop.check();
     std::vector<std::pair<int, float>> weighed;
     const Link& l = links[k].link;
-    const std::vector<PatchShare>& receiving = links[k].receiving;
-    const std::vector<PatchShare>& sent = links[k].sending;
+    const std::vector<PatchShare>& receiving = links[k].receiving();
+    const std::vector<PatchShare>& sent = links[k].sending();
     for (int s : {0, 1}) {
       const LightSide mine = side(light, s);
       weighed.clear();

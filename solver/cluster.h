@@ -20,6 +20,7 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "solver/hierarchy.h"
@@ -70,13 +71,27 @@ struct PatchShare {
   float share = 0;  // of the cluster end's total, which sums to 1
 };
 
+struct PatchShares {
+  std::vector<PatchShare> receiving, sending;
+};
+
 // A link with a cluster end: receiver and source are nodes.
 struct ClusterLink {
   Link link;
   // For a cluster end with transport, where the other end is too large to weigh its leaves by
-  // (ClusterLeafLight); empty otherwise.
-  std::vector<PatchShare> receiving, sending;
+  // (ClusterLeafLight); none otherwise, as for most links, so held apart (two empty vectors in
+  // each of a cut box's million links had its peak above the memory budget).
+  std::shared_ptr<const PatchShares> shares;
   int points = 0;  // of its transport (cluster_transport); 0 before it
+
+  const std::vector<PatchShare>& receiving() const { return shares ? shares->receiving : none(); }
+  const std::vector<PatchShare>& sending() const { return shares ? shares->sending : none(); }
+
+ private:
+  static const std::vector<PatchShare>& none() {
+    static const std::vector<PatchShare> empty;
+    return empty;
+  }
 };
 
 struct ClusterTree {
