@@ -397,11 +397,12 @@ vtkSmartPointer<vtkUnstructuredGrid> clusters_grid(const Solution& s) {
   vtkNew<vtkPoints> points;
   points->SetDataTypeToDouble();
   auto area = make_array("area", 1, cells), radiosity = make_array("radiosity", 3, cells);
-  vtkNew<vtkIntArray> cluster_id, cluster_level, patches, n_links;
+  vtkNew<vtkIntArray> cluster_id, cluster_level, patches, n_links, planarity;
   cluster_id->SetName("cluster_id");
   cluster_level->SetName("cluster_level");
   patches->SetName("patches");
   n_links->SetName("n_links");
+  planarity->SetName("planarity");
   std::vector<int> gathering(clusters.size(), 0);
   for (const ClusterLink& link : s.cluster_links)
     if (is_cluster(link.link.receiver)) ++gathering[cluster_index(link.link.receiver)];
@@ -420,10 +421,11 @@ vtkSmartPointer<vtkUnstructuredGrid> clusters_grid(const Solution& s) {
     cluster_level->InsertNextValue(cl.level);
     patches->InsertNextValue(cl.count);
     n_links->InsertNextValue(gathering[c]);
+    planarity->InsertNextValue(cl.flat ? 2 : cl.planar ? 1 : 0);
   }
   grid->SetPoints(points);
   for (vtkAbstractArray* a :
-       std::initializer_list<vtkAbstractArray*>{cluster_id, cluster_level, patches, area, radiosity, n_links})
+       std::initializer_list<vtkAbstractArray*>{cluster_id, cluster_level, patches, area, radiosity, n_links, planarity})
     grid->GetCellData()->AddArray(a);
   return grid;
 }

@@ -8,6 +8,7 @@
 #include <vtkDataArray.h>
 #include <vtkUnstructuredGrid.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -755,6 +756,16 @@ TEST(Clusters, TheOutputShowsClustersAndTheirLinks) {
   vtkDataArray* patches = boxes->GetCellData()->GetArray("patches");
   ASSERT_NE(patches, nullptr);
   EXPECT_EQ(patches->GetComponent(0, 0), static_cast<double>(scene.patches.size()));  // the root holds all
+  vtkDataArray* planarity = boxes->GetCellData()->GetArray("planarity");
+  ASSERT_NE(planarity, nullptr);
+  std::array<int, 3> kinds{};
+  for (vtkIdType c = 0; c < boxes->GetNumberOfCells(); ++c) {
+    const Cluster& cl = s.clusters.clusters[c];
+    EXPECT_EQ(planarity->GetComponent(c, 0), cl.flat ? 2 : cl.planar ? 1 : 0) << c;
+    ++kinds[cl.flat ? 2 : cl.planar ? 1 : 0];
+  }
+  EXPECT_GT(kinds[0], 0);             // the room's boxes
+  EXPECT_GT(kinds[1] + kinds[2], 0);  // pieces of its floor
   double bounds[6];
   boxes->GetCell(0)->GetBounds(bounds);
   EXPECT_DOUBLE_EQ(bounds[0], s.clusters.clusters[0].bounds.lower.x);
