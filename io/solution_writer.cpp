@@ -424,8 +424,8 @@ vtkSmartPointer<vtkUnstructuredGrid> clusters_grid(const Solution& s) {
     planarity->InsertNextValue(cl.flat ? 2 : cl.planar ? 1 : 0);
   }
   grid->SetPoints(points);
-  for (vtkAbstractArray* a :
-       std::initializer_list<vtkAbstractArray*>{cluster_id, cluster_level, patches, area, radiosity, n_links, planarity})
+  for (vtkAbstractArray* a : std::initializer_list<vtkAbstractArray*>{cluster_id, cluster_level, patches, area,
+                                                                      radiosity, n_links, planarity})
     grid->GetCellData()->AddArray(a);
   return grid;
 }

@@ -359,7 +359,8 @@ ClusterTransport cluster_transport(const ClusterTree& t, const Hierarchy& h, int
     // As between elements (Refiner::ensure_transport): the unoccluded form factor integrated to
     // `tolerance`, times the visible fraction of lines between the polygons. The points' mean
     // inner integral below varies by tens of per cent where two polygons meet.
-    const LinkSamples samples = sample_link(*receiver_polygon, receiver, *source_polygon, source, points, 1, seed, caster);
+    const LinkSamples samples =
+        sample_link(*receiver_polygon, receiver, *source_polygon, source, points, 1, seed, caster);
     result.visibility = samples.visibility;
     result.kernel = samples.kernel;
     result.rays = samples.rays;
@@ -532,7 +533,8 @@ struct LeafWeighing {
     if (const Surface* whole = node_polygon(t, h, other)) {
       polygons.emplace_back(whole, other);
     } else if (const Cluster& c = t.clusters[cluster_index(other)]; c.count <= max_patches) {
-      for (int k = c.first; k < c.first + c.count; ++k) polygons.emplace_back(&h.elements[t.order[k]].surface, t.order[k]);
+      for (int k = c.first; k < c.first + c.count; ++k)
+        polygons.emplace_back(&h.elements[t.order[k]].surface, t.order[k]);
     }
     // Units that keep their part: the end as a whole where the leaves can be weighed by the
     // other end's polygons; else each patch of a cluster end with its share, by area within.

@@ -127,15 +127,13 @@ void Refiner::complete_cluster_transport(const Hierarchy& h, const ClusterTree& 
     const int fewest = std::max(1, integrated ? options_.transport_samples : options_.cluster_samples / 4);
     if (!link.link.has_transport) {
       options_.limits.stop.check();
-      set_cluster_transport(link, t, h, fewest, options_.seed, caster_, total_area_,
-                            options_.quadrature_tolerance);
+      set_cluster_transport(link, t, h, fewest, options_.seed, caster_, total_area_, options_.quadrature_tolerance);
     }
     if (integrated && (link.link.visibility == 0 || link.link.visibility == 1)) return;
     const int wanted = fewest * share_scale(share_of_light(t, h, received, link.link));
     if (wanted > link.points) {
       options_.limits.stop.check();
-      set_cluster_transport(link, t, h, wanted, options_.seed, caster_, total_area_,
-                            options_.quadrature_tolerance);
+      set_cluster_transport(link, t, h, wanted, options_.seed, caster_, total_area_, options_.quadrature_tolerance);
     }
   });
 }
