@@ -403,28 +403,30 @@ ClusterTransport cluster_transport(const ClusterTree& t, const Hierarchy& h, int
     // ones, and counted lines that no light could take
     // (Clusters.ABlocksLinkToAWallCountsOnlyLinesThatLightCouldTake). The polygon is the
     // source's where it has one; else the receiver's, by reciprocity.
-    const bool element_receives = !source_polygon;
-    const int cluster = element_receives ? source : receiver, element = element_receives ? receiver : source;
-    const Surface& e = element_receives ? *receiver_polygon : *source_polygon;
-    RandomStream rng(stream_key(seed, static_cast<std::uint64_t>(cluster_index(cluster)), element, 3));
-    const NodeSampler on_cluster(t, h, cluster), on_element(t, h, element);
-    const auto cluster_uv = latin_hypercube(points, rng), element_uv = latin_hypercube(points, rng);
-    std::map<int, std::vector<Vec3>> by_patch;  // the points that face the element, by patch
+    const bool polygon_receives = !source_polygon;
+    const int sampled = polygon_receives ? source : receiver, polygon = polygon_receives ? receiver : source;
+    const Surface& e = polygon_receives ? *receiver_polygon : *source_polygon;
+    // Keyed as when the sampled end was always a cluster and the polygon an element's: scenes
+    // without flat clusters solve as they did, to every digit.
+    RandomStream rng(stream_key(seed, static_cast<std::uint64_t>(cluster_index(sampled)), polygon, 3));
+    const NodeSampler on_sampled(t, h, sampled), on_polygon(t, h, polygon);
+    const auto sampled_uv = latin_hypercube(points, rng), polygon_uv = latin_hypercube(points, rng);
+    std::map<int, std::vector<Vec3>> by_patch;  // the points that face the polygon, by patch
     // The kernel samples of the information measures: F(x, y) V to a point uniform on the
-    // element, whose kernel is 0 where light cannot pass, with a line only where it is not.
+    // polygon, whose kernel is 0 where light cannot pass, with a line only where it is not.
     std::vector<Segment> segments;
     std::vector<std::size_t> sample_of_segment;
     double unoccluded = 0;
     for (int p = 0; p < points; ++p) {
-      const NodePoint x = on_cluster.at(cluster_uv[p].first, cluster_uv[p].second);
-      // One-sided: a point behind the element's plane exchanges nothing with it (point_to_polygon
+      const NodePoint x = on_sampled.at(sampled_uv[p].first, sampled_uv[p].second);
+      // One-sided: a point behind the polygon's plane exchanges nothing with it (point_to_polygon
       // would count the polygon's back as its front).
       if (dot(x.x - e.centroid, e.normal) <= 0) continue;
       const double f = point_to_polygon(x.x, x.normal, e);
       if (!(f > 0)) continue;
       unoccluded += f;
       by_patch[x.patch].push_back(x.x);
-      const NodePoint y = on_element.at(element_uv[p].first, element_uv[p].second);
+      const NodePoint y = on_polygon.at(polygon_uv[p].first, polygon_uv[p].second);
       result.kernel.push_back(point_kernel(x.x, x.normal, y.x, y.normal));
       if (result.kernel.back() > 0) {
         segments.push_back({x.x, y.x, x.patch, y.patch});
@@ -435,7 +437,7 @@ ClusterTransport cluster_transport(const ClusterTree& t, const Hierarchy& h, int
     BlockedLines lines;
     std::vector<double> points_of_patch;
     for (const auto& [patch, x] : by_patch) {
-      lines.add(h.elements[patch].surface, patch, x, e, element, stream_key(seed, node_key(cluster), 7),
+      lines.add(h.elements[patch].surface, patch, x, e, polygon, stream_key(seed, node_key(sampled), 7),
                 static_cast<int>(points_of_patch.size()));
       points_of_patch.push_back(static_cast<double>(x.size()));
     }
@@ -449,9 +451,9 @@ ClusterTransport cluster_transport(const ClusterTree& t, const Hierarchy& h, int
     result.rays += static_cast<int>(segments.size());
     for (size_t k = 0; k < segments.size(); ++k)
       if (hidden[k]) result.kernel[sample_of_segment[k]] = 0;
-    result.kernel.resize(points, 0);  // the points that see none of the element count as 0
-    const double from_cluster = points > 0 ? visible / points : 0;  // F(cluster, element)
-    result.form_factor = element_receives ? from_cluster * node_area(t, h, cluster) / e.area : from_cluster;
+    result.kernel.resize(points, 0);  // the points that see none of the polygon count as 0
+    const double from_sampled = points > 0 ? visible / points : 0;  // F(sampled, polygon)
+    result.form_factor = polygon_receives ? from_sampled * node_area(t, h, sampled) / e.area : from_sampled;
   }
   // Four lines a patch: a shadow's edge is then placed to a quarter of the patch.
   // Only where the other end is too large to weigh the leaves by (ClusterLeafLight).

@@ -145,11 +145,12 @@ bool nodes_can_interact(const ClusterTree& t, const Hierarchy& h, int receiver, 
 LinkSamples sample_nodes(const ClusterTree& t, const Hierarchy& h, int receiver, int source, int points,
                          int lines_per_point, std::uint64_t seed, const RayCaster& caster, bool with_visibility = true);
 
-// F_RS of a link with a cluster end from `points` stratified points on a cluster end. Where the
-// other end is an element, each point's exact inner integral to it (point_to_polygon; by
-// reciprocity where the element receives) times the visibility of one line to it: bounded, where
-// point pairs next to a large element have a kernel that varies by orders of magnitude. Between
-// two clusters, the point pairs' mean kernel. samples.kernel holds the lines' visible kernels.
+// F_RS of a link with a cluster end from `points` stratified points on an end without a polygon
+// (node_polygon). Where the other end has one (an element, a flat cluster), each point's exact
+// inner integral to it (point_to_polygon; by reciprocity where that end receives) less what lines
+// find blocked: bounded, where point pairs next to a large element have a kernel that varies by
+// orders of magnitude. Between two clusters without one, the point pairs' mean kernel. Between
+// two polygons, as between elements (next). samples.kernel holds the lines' visible kernels.
 struct ClusterTransport {
   double form_factor = 0;
   double visibility = 1;
