@@ -17,6 +17,7 @@
 #include <string>
 
 #include "io/scene_reader.h"
+#include "io/solution_error.h"
 #include "io/solution_writer.h"
 #include "solver/fields.h"
 #include "solver/form_factor.h"
@@ -381,6 +382,31 @@ TEST(Clusters, LinkHrThroughClustersMatchesLinkHrFromAllPairs) {
   std::printf("measured: %d and %d leaves; %d links with a cluster end; patches' power within %.3f%%\n",
               with.stats.leaves, without.stats.leaves, with.stats.cluster_links, 100 * worst);
   EXPECT_LT(worst, 0.04);
+}
+
+// The measure: on the Cornell box at 5,000 leaves, the error against a path-traced
+// reference (of the scene as given, as `hrad reference` makes it) with clustering within a tenth
+// of the error without, linear RMS as in the README's tables. TP and TI at seed 1: measured
+// 1.77% against 1.73% and 2.01% against 2.04% (ratios 0.95 and 1.01 against the README's larger
+// reference). Over three seeds every oracle's mean but IS's is within a tenth, and over six all
+// six are; a single seed of IS, KS or MI may not be (scripts/oracle_seeds.sh).
+TEST(Clusters, TheCornellBoxsErrorWithClustersIsWithinATenthOfItsErrorWithout) {
+  SceneBuildOptions as_given;
+  as_given.contacts.cut = false;
+  const Scene uncut = read_scene("cornell_box", as_given);
+  const auto reference = reference_radiosity(uncut, RayCaster(uncut), {.points = 2000, .paths = 256, .seed = 2});
+  const Scene scene = test::cornell_box();
+  for (const char* oracle : {"tp", "ti"}) {
+    SolveOptions o;
+    o.oracle = oracle;
+    o.target_elements = 5000;
+    const auto [with, without] = test::solve_with_and_without_clustering(scene, o);
+    const double e_with = solution_error(leaves_grid(scene, with), reference).linear.rms;
+    const double e_without = solution_error(leaves_grid(scene, without), reference).linear.rms;
+    std::printf("measured: %s, linear RMS %.2f%% with clustering, %.2f%% without\n", oracle, 100 * e_with,
+                100 * e_without);
+    EXPECT_NEAR(e_with / e_without, 1, 0.1) << oracle;
+  }
 }
 
 TEST(Clusters, TheClosedCornellBoxThroughClustersAbsorbsWhatItEmits) {
