@@ -200,6 +200,36 @@ TEST(Clusters, AFloorCutAroundBlocksMakesAFlatClusterOfEachPiece) {
   EXPECT_EQ(covered, 5 * 16);
 }
 
+// The same box given as many pieces gives the same answer through clusters: its pieces make flat
+// clusters that exchange light as the walls they tile. TP at 2,000 leaves, the Cornell box and
+// the box with every quad cut 4 x 4: each plane's power within 0.72% (0.20% at 20,000 leaves
+// cut 16 x 16, a scratch program).
+TEST(Clusters, TheBoxCutIntoPiecesGivesTheAnswerOfTheBoxAsGiven) {
+  const Scene given = test::cornell_box(), cut = cut_quads(given, 4);
+  SolveOptions o;
+  o.oracle = "tp";
+  o.target_elements = 2000;
+  o.clustering = true;
+  const Solution a = solve(given, RayCaster(given), o), b = solve(cut, RayCaster(cut), o);
+  auto power_by_plane = [](const Solution& s) {
+    std::map<std::array<long long, 4>, double> power;
+    for (const Element& e : s.hierarchy.elements) {
+      if (!e.is_leaf()) continue;
+      const Vec3& n = e.surface.normal;
+      power[{std::llround(n.x * 100), std::llround(n.y * 100), std::llround(n.z * 100),
+             std::llround(dot(n, e.surface.centroid))}] += e.radiosity.g * e.surface.area;
+    }
+    return power;
+  };
+  const auto whole = power_by_plane(a), pieces = power_by_plane(b);
+  ASSERT_EQ(whole.size(), pieces.size());
+  double worst = 0;
+  for (const auto& [plane, power] : whole) worst = std::max(worst, std::abs(pieces.at(plane) / power - 1));
+  std::printf("measured: %zu and %zu patches, %d and %d leaves; each plane's power within %.2f%%\n",
+              given.patches.size(), cut.patches.size(), a.stats.leaves, b.stats.leaves, 100 * worst);
+  EXPECT_LT(worst, 0.015);
+}
+
 // Two shelves' tops at different heights above a floor: every patch of their cluster has the
 // floor behind its plane, so no light passes, though the floor faces them and they are in no
 // one plane. With one top turned over (a shelf's underside) light passes again.
