@@ -29,9 +29,6 @@ Box polygon_bounds(const Polygon& p) {
   return b;
 }
 
-// How far a point may lie off a plane and still be in it, relative to the size of what is tested.
-constexpr double plane_tolerance = 1e-9;
-
 // A point of a node, area-uniform over its patches for (u, v) uniform in the unit square.
 struct NodePoint {
   Vec3 x, normal;
@@ -632,7 +629,7 @@ struct LeafWeighing {
 void set_cluster_transport(ClusterLink& link, const ClusterTree& t, const Hierarchy& h, int samples, std::uint64_t seed,
                            const RayCaster& caster, double total_area, double tolerance) {
   Link& l = link.link;
-  const ClusterTransport transport = cluster_transport(t, h, l.receiver, l.source, samples, seed, caster, tolerance);
+  ClusterTransport transport = cluster_transport(t, h, l.receiver, l.source, samples, seed, caster, tolerance);
   l.form_factor = transport.form_factor;
   l.visibility = transport.visibility;
   const LinkInformation info = link_information(l.form_factor, transport.kernel, node_area(t, h, l.receiver),
@@ -642,8 +639,9 @@ void set_cluster_transport(ClusterLink& link, const ClusterTree& t, const Hierar
   l.delta = static_cast<float>(info.delta);
   l.has_transport = true;
   link.points = samples;
-  PatchShares shares{is_cluster(l.receiver) ? transport.receiving : std::vector<PatchShare>{},
-                     is_cluster(l.source) ? transport.sending : std::vector<PatchShare>{}};
+  PatchShares shares;
+  if (is_cluster(l.receiver)) shares.receiving = std::move(transport.receiving);
+  if (is_cluster(l.source)) shares.sending = std::move(transport.sending);
   link.shares = shares.receiving.empty() && shares.sending.empty()
                     ? nullptr
                     : std::make_shared<const PatchShares>(std::move(shares));

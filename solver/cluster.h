@@ -106,10 +106,14 @@ struct ClusterTree {
 };
 
 // Median splits along the longest axis of the patches' centroids, down to single patches; where
-// a cluster's patches lie in a few planes (at most a quarter as many as patches), the split
-// keeps each plane's patches together instead, so that walls cut into many pieces make planar
-// clusters down from the walls, not clusters that straddle each corner.
+// a cluster's patches form a few sheets (coplanar patches joined corner to corner, at most a
+// quarter as many as patches), the split keeps each sheet whole, and within a sheet each tile
+// (pieces that tile a convex triangle or quad), so that walls cut into many pieces make flat
+// clusters down from the walls, not clusters that straddle each corner (cluster_tree.cpp).
 ClusterTree build_cluster_tree(const Scene& scene);
+
+// How far a point may lie off a plane and still be in it, relative to the size of what is tested.
+constexpr double plane_tolerance = 1e-9;
 
 // The polygon a node exchanges light through as a whole: an element's, or a flat cluster's
 // outline; none (nullptr) for another cluster.

@@ -17,9 +17,10 @@ namespace hrad {
 
 namespace {
 
-// How far a point may lie off a plane and still be in it, relative to the size of what is tested
-// (as in cluster.cpp).
-constexpr double plane_tolerance = 1e-9;
+int longest_axis(const Box& b) {
+  const Vec3 extent = b.upper - b.lower;
+  return extent.x >= extent.y && extent.x >= extent.z ? 0 : extent.y >= extent.z ? 1 : 2;
+}
 
 // The convex hull of coplanar points where it is a triangle or a quad (a Polygon's shapes) of
 // area `area`, so that polygons of that total area with those corners tile it (they do not
@@ -95,7 +96,6 @@ Sheets find_sheets(const Scene& scene) {
     int patches = 1;
     int patch = -1;  // one of them: its normal is the sheet's
     std::set<int> near;
-    bool merged = false;  // into a larger item
   };
   std::vector<Item> items(n);
   for (int p = 0; p < n; ++p) {
@@ -156,11 +156,9 @@ Sheets find_sheets(const Scene& scene) {
       merged.first = a, merged.second = best;
       merged.patches = items[a].patches + items[best].patches;
       merged.patch = items[a].patch;
-      for (int part : {a, best}) {
-        items[part].merged = true;
+      for (int part : {a, best})
         for (int r : items[part].near)
           if (r != a && r != best) merged.near.insert(r);
-      }
       for (int r : merged.near) {
         items[r].near.erase(a), items[r].near.erase(best);
         items[r].near.insert(m);
@@ -177,9 +175,8 @@ Sheets find_sheets(const Scene& scene) {
   s.rank.assign(n, -1);
   int rank = 0;
   for (size_t tile = 0; tile < alive.size(); ++tile) {
-    // (item, first patch's rank once known); a merge is recorded after its first part.
     std::vector<int> open{alive[tile]};
-    std::vector<std::pair<int, int>> merges;  // (item, rank of its first patch)
+    std::vector<std::pair<int, int>> merges;  // (item, rank of its first patch: the next one given)
     while (!open.empty()) {
       const int i = open.back();
       open.pop_back();
@@ -244,8 +241,7 @@ int split_in_two(const Scene& scene, const Sheets& sheets, ClusterTree& t, int f
     }
     Box centres;
     for (auto& [g, c] : centre) centres.extend(c.first = c.first * (1.0 / c.second));
-    const Vec3 extent = centres.upper - centres.lower;
-    const int longest = extent.x >= extent.y && extent.x >= extent.z ? 0 : extent.y >= extent.z ? 1 : 2;
+    const int longest = longest_axis(centres);
     std::vector<int> by_axis;
     for (const auto& [g, c] : centre) by_axis.push_back(g);
     std::sort(by_axis.begin(), by_axis.end(), [&](int a, int b) {
@@ -278,8 +274,7 @@ int split_in_two(const Scene& scene, const Sheets& sheets, ClusterTree& t, int f
   }
   Box centroids;
   for (auto k = begin; k != end; ++k) centroids.extend(scene.patches[*k].centroid);
-  const Vec3 extent = centroids.upper - centroids.lower;
-  const int longest = extent.x >= extent.y && extent.x >= extent.z ? 0 : extent.y >= extent.z ? 1 : 2;
+  const int longest = longest_axis(centroids);
   const int half = count / 2;
   std::nth_element(begin, begin + half, end, [&](int a, int b) {
     const double ca = axis(scene.patches[a].centroid, longest), cb = axis(scene.patches[b].centroid, longest);
