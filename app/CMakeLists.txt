@@ -14,5 +14,5 @@ target_include_directories(app PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(app PUBLIC HRAD_VERSION="${PROJECT_VERSION}")
 target_link_libraries(app PUBLIC hrad::solver hrad::io hrad::vis CLI11::CLI11 PRIVATE hrad_warnings VTK::IOXML nlohmann_json::nlohmann_json)
 
-add_executable(hrad main.cpp)
+add_executable(hrad main.cpp huge_pages.cpp)
 target_link_libraries(hrad PRIVATE hrad::app hrad_warnings)
