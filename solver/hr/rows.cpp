@@ -223,6 +223,10 @@ RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, const L
     };
     tbb::enumerable_thread_specific<std::vector<Known>> known_per_thread{std::vector<Known>(n)};
     tbb::enumerable_thread_specific<std::vector<std::size_t>> sent_at_per_thread;
+    // An element's links lie scattered through `links`, and with millions of them (TI at 20,000
+    // leaves: 3.1 M) waiting for each was a third of the loop's own time: they are fetched a few
+    // ahead.
+    constexpr int ahead = 8;
     parallel_over(rows.leaves.size(), [&](std::size_t i) {
       const int leaf = rows.leaves[i];
       how.limits.stop.check();
@@ -234,8 +238,11 @@ RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, const L
       auto ancestors_links = [&](auto body) {
         for (int a = h.elements[leaf].parent, end = static_cast<int>(above[leaf]); a >= 0; a = h.elements[a].parent) {
           end -= by_receiver.offset[a + 1] - by_receiver.offset[a];
-          for (int k = by_receiver.offset[a], slot = end; k < by_receiver.offset[a + 1]; ++k, ++slot)
+          const int last = by_receiver.offset[a + 1];
+          for (int k = by_receiver.offset[a], slot = end; k < last; ++k, ++slot) {
+            if (k + ahead < last) __builtin_prefetch(&links[by_receiver.order[k + ahead]]);
             body(links[by_receiver.order[k]], slot);
+          }
         }
       };
       scratch.start(above[leaf]);
@@ -258,7 +265,8 @@ RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, const L
       std::vector<std::size_t>& sent_at = sent_at_per_thread.local();
       sent_at.clear();
       for (int a = leaf; a >= 0; a = h.elements[a].parent) {
-        for (int k = by_source.offset[a]; k < by_source.offset[a + 1]; ++k) {
+        for (int k = by_source.offset[a], last = by_source.offset[a + 1]; k < last; ++k) {
+          if (k + ahead < last) __builtin_prefetch(&links[by_source.order[k + ahead]]);
           const int index = by_source.order[k];
           const Link& l = links[index];
           const Known& above_x = known[l.receiver];
