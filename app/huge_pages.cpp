@@ -4,7 +4,8 @@
 // are read out of order, and on 4 KiB pages each first touch is a page fault and most reads a
 // TLB miss. Debian's kernel gives huge pages only to memory advised for them
 // (transparent_hugepage=madvise), and glibc advises none unless GLIBC_TUNABLES asks, which must
-// be set before the process starts. So operator new advises every block of 4 MiB or more.
+// be set before the process starts. So operator new advises every block of 4 MiB or more
+// (measured in the README, Huge pages: TI at 20,000 leaves 9% faster, TP 11%).
 
 #include <sys/mman.h>
 
@@ -27,10 +28,15 @@ void advise_huge_pages(void* block, std::size_t size) {
 }  // namespace
 
 void* operator new(std::size_t size) {
-  void* block = std::malloc(size > 0 ? size : 1);
-  if (!block) throw std::bad_alloc();
-  if (size >= advised_from) advise_huge_pages(block, size);
-  return block;
+  for (;;) {
+    if (void* block = std::malloc(size > 0 ? size : 1)) {
+      if (size >= advised_from) advise_huge_pages(block, size);
+      return block;
+    }
+    const std::new_handler handler = std::get_new_handler();  // as the standard's operator new
+    if (!handler) throw std::bad_alloc();
+    handler();
+  }
 }
 
 void operator delete(void* block) noexcept { std::free(block); }
