@@ -224,8 +224,8 @@ RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, const L
     tbb::enumerable_thread_specific<std::vector<Known>> known_per_thread{std::vector<Known>(n)};
     tbb::enumerable_thread_specific<std::vector<std::size_t>> sent_at_per_thread;
     // An element's links lie scattered through `links`, and with millions of them (TI at 20,000
-    // leaves: 3.1 M) waiting for each was a third of the loop's own time: they are fetched a few
-    // ahead.
+    // leaves: 3.1 M) waiting for each was a third of the loop's own work, form factors and lines
+    // apart. Fetched a few ahead, TI's corrections there take 4% less.
     constexpr int ahead = 8;
     parallel_over(rows.leaves.size(), [&](std::size_t i) {
       const int leaf = rows.leaves[i];
