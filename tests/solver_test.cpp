@@ -8,6 +8,7 @@
 
 #include <cmath>
 
+#include "solver/fields.h"
 #include "solver/form_factor.h"
 #include "solver/ray_caster.h"
 #include "tests/support.h"
@@ -192,6 +193,39 @@ TEST(Information, DeltaIsSymmetricForAMirroredPair) {
   EXPECT_GT(mean_delta, 0);
   EXPECT_LT(standard_error, 0.2 * mean_delta);  // a meaningful check
   EXPECT_LT(std::fabs(mean), 4 * standard_error);
+}
+
+// The fields are made once a solution is final, not after every pass that guides refinement:
+// with and without row corrections, and for each pass an observer sees, they are those of the
+// solution as it stands.
+TEST(Information, EverySolutionCarriesTheFieldsOfItsOwnLinks) {
+  const Scene scene = test::cornell_box();
+  RayCaster caster(scene);
+  auto expect_own_fields = [&](const Solution& s, const std::string& what) {
+    Solution again = s;
+    compute_fields(scene, again, s.stats.eps, s.leaf_light);
+    ASSERT_EQ(s.fields.size(), s.hierarchy.elements.size()) << what;
+    for (size_t e = 0; e < s.fields.size(); ++e) {
+      ASSERT_EQ(s.fields[e].entropy, again.fields[e].entropy) << what << ", element " << e;
+      ASSERT_EQ(s.fields[e].mutual_information, again.fields[e].mutual_information) << what << ", element " << e;
+      ASSERT_EQ(s.fields[e].oracle, again.fields[e].oracle) << what << ", element " << e;
+    }
+    EXPECT_EQ(s.stats.entropy, again.stats.entropy) << what;
+    EXPECT_GT(s.stats.entropy, 0) << what;
+  };
+  for (const bool correct_rows : {true, false}) {
+    SolveOptions o;
+    o.oracle = "mi";
+    o.target_elements = 300;
+    o.correct_rows = correct_rows;
+    int observed = 0;
+    const Solution s = solve(scene, caster, o, {}, [&](const Solution& pass) {
+      expect_own_fields(pass, "pass " + std::to_string(++observed));
+    });
+    EXPECT_GT(observed, 2);
+    expect_own_fields(s, correct_rows ? "corrected" : "uncorrected");
+    expect_own_fields(solve(scene, caster, o), correct_rows ? "corrected, unobserved" : "uncorrected, unobserved");
+  }
 }
 
 TEST(Reproducibility, OneAndTwoThreadsGiveIdenticalResults) {

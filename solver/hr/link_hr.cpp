@@ -63,9 +63,6 @@ void solve_links(const Scene& scene, const RayCaster& caster, Solution& s, const
   st.absorbed = gatherer.absorbed();
   st.emitted = scene.emitted_power;
   st.escaped = st.emitted - st.absorbed;
-  // Here, where the leaves' light from the cluster links is known (the final solve's with the
-  // visibility of their lines).
-  compute_fields(scene, s, st.eps, leaf_light);
 }
 
 void complete_stats(Solution& s, std::uint64_t rays) {
@@ -135,6 +132,7 @@ void refine_link_hr(const Scene& scene, const RayCaster& caster, const SolveOpti
                std::to_string(s.links.size()) + " links; solving");
     solve_links(scene, caster, s, options, Correction::none);
     if (on_pass) {
+      compute_fields(scene, s, st.eps, s.leaf_light);
       complete_stats(s, rays());
       on_pass(s);
     }
@@ -142,6 +140,11 @@ void refine_link_hr(const Scene& scene, const RayCaster& caster, const SolveOpti
   }
   st.eps = eps;
   complete_stats(s, rays());
+  // Only the output reads the fields, and the corrected solve makes its own. Made after every
+  // pass (on one thread, over every link) they were a tenth of a TP solve's wall time at 20,000
+  // leaves. Made here, they are of the links' last oracle values and this epsilon, also where
+  // the last round refined nothing.
+  if (!options.correct_rows) compute_fields(scene, s, st.eps, s.leaf_light);
 }
 
 void correct_rows_and_solve(const Scene& scene, const RayCaster& caster, Solution& s, const SolveOptions& options,
@@ -151,6 +154,7 @@ void correct_rows_and_solve(const Scene& scene, const RayCaster& caster, Solutio
   // The uniform baseline's receivers are leaves, its sources whole patches: its rows need no
   // correction, and its sending one has a shortcut (the full one would cost leaves x links).
   solve_links(scene, caster, s, options, options.oracle == "uniform" ? Correction::patch_sources : Correction::full);
+  compute_fields(scene, s, s.stats.eps, s.leaf_light);
 }
 
 std::uint64_t count_initial_links(const Scene& scene, const StopToken& stop) {
