@@ -140,20 +140,19 @@ void refine_link_hr(const Scene& scene, const RayCaster& caster, const SolveOpti
   }
   st.eps = eps;
   complete_stats(s, rays());
-  // Only the output reads the fields, and the corrected solve makes its own. Made after every
-  // pass (on one thread, over every link) they were a tenth of a TP solve's wall time at 20,000
-  // leaves. Made here, they are of the links' last oracle values and this epsilon, also where
-  // the last round refined nothing.
-  if (!options.correct_rows) compute_fields(scene, s, st.eps, s.leaf_light);
 }
 
 void correct_rows_and_solve(const Scene& scene, const RayCaster& caster, Solution& s, const SolveOptions& options,
                             const Progress& progress) {
-  if (!options.correct_rows) return;
-  if (progress) progress("correcting rows and solving again");
-  // The uniform baseline's receivers are leaves, its sources whole patches: its rows need no
-  // correction, and its sending one has a shortcut (the full one would cost leaves x links).
-  solve_links(scene, caster, s, options, options.oracle == "uniform" ? Correction::patch_sources : Correction::full);
+  if (options.correct_rows) {
+    if (progress) progress("correcting rows and solving again");
+    // The uniform baseline's receivers are leaves, its sources whole patches: its rows need no
+    // correction, and its sending one has a shortcut (the full one would cost leaves x links).
+    solve_links(scene, caster, s, options, options.oracle == "uniform" ? Correction::patch_sources : Correction::full);
+  }
+  // Only the output reads the fields: made once, here, of the links' last oracle values and
+  // epsilon (also where the search's last round refined nothing). Made after every pass (on one
+  // thread, over every link) they were a tenth of a TP solve's wall time at 20,000 leaves.
   compute_fields(scene, s, s.stats.eps, s.leaf_light);
 }
 

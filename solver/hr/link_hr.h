@@ -19,13 +19,13 @@ Solution start_link_hr(const Scene& scene, const RayCaster& caster, const SolveO
 // Refine / solve rounds at eps (at most options.max_passes) until no link asks for more. From a
 // start, the first round's oracles see B = E; from a refined solution, its last solve, so that
 // a solution can be refined further at a smaller epsilon (the epsilon search, epsilon_search.h).
-// Costs and rays add up in s.stats. The fields (fields.h) are made for each pass that on_pass
-// observes, and without options.correct_rows; otherwise correct_rows_and_solve makes them.
+// Costs and rays add up in s.stats. The fields (fields.h) are made only for the passes that
+// on_pass observes; correct_rows_and_solve makes the final ones.
 void refine_link_hr(const Scene& scene, const RayCaster& caster, const SolveOptions& options, double eps, Solution& s,
                     const Progress& progress, const PassObserver& on_pass);
 
-// Corrects each leaf's row and column (rows.h), solves again and makes the fields, if
-// options.correct_rows.
+// If options.correct_rows, corrects each leaf's row and column (rows.h) and solves again; either
+// way, makes the solution's fields (fields.h).
 void correct_rows_and_solve(const Scene& scene, const RayCaster& caster, Solution& solution,
                             const SolveOptions& options, const Progress& progress);
 
