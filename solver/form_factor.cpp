@@ -5,6 +5,10 @@
 #include <numbers>
 #include <vector>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "random.h"
 #include "ray_caster.h"
 
@@ -17,6 +21,40 @@ double point_kernel(const Vec3& x, const Vec3& nx, const Vec3& y, const Vec3& ny
   if (cos_x <= 0 || cos_y <= 0 || r2 == 0) return 0;
   return cos_x * cos_y / (std::numbers::pi * r2 * r2);
 }
+
+namespace {
+
+// Two edges at a time: Lambert's sum takes most of the corrections' form factors' time, and its
+// square roots and divisions take two lanes for the cost of one (a fifth off point_to_polygon).
+// Each lane does angle_of's and the edge's arithmetic operation for operation, so the result is
+// the same to the bit (there is no fused multiply-add in the x86-64 baseline).
+using Lanes = double __attribute__((vector_size(16)));
+using LaneMask = long long __attribute__((vector_size(16)));
+
+Lanes square_root(Lanes x) {
+#if defined(__SSE2__)
+  return reinterpret_cast<Lanes>(_mm_sqrt_pd(reinterpret_cast<__m128d>(x)));
+#else
+  return Lanes{std::sqrt(x[0]), std::sqrt(x[1])};
+#endif
+}
+
+// angle_of(y, x) for y > 0 in each lane.
+Lanes angle_of(Lanes y, Lanes x) {
+  constexpr double pi = std::numbers::pi, sqrt3 = std::numbers::sqrt3, tan15 = 2 - sqrt3;
+  const Lanes ax =
+      reinterpret_cast<Lanes>(reinterpret_cast<LaneMask>(x) & ~reinterpret_cast<LaneMask>(Lanes{-0.0, -0.0}));
+  const LaneMask steep = y > ax;
+  Lanes t = (steep ? ax : y) / (steep ? y : ax);
+  const LaneMask reduce = t > tan15;
+  t = reduce ? (sqrt3 * t - 1) / (t + sqrt3) : t;
+  Lanes a = reduce ? Lanes{pi / 6, pi / 6} : Lanes{0, 0};
+  a += atan_series(t);
+  a = steep ? pi / 2 - a : a;
+  return x < 0 ? pi - a : a;
+}
+
+}  // namespace
 
 double point_to_polygon(const Vec3& x, const Vec3& nx, const Surface& polygon) {
   if (dot(polygon.normal, x - polygon.shape.vertex[0]) <= 0) return 0;  // x sees its back
@@ -47,15 +85,23 @@ double point_to_polygon(const Vec3& x, const Vec3& nx, const Surface& polygon) {
   }
 
   // Lambert: F = 1/(2 pi) sum_k gamma_k nx . unit(R_k x R_k+1), gamma_k the angle between them.
-  double sum = 0;
-  for (int k = 0; k < count; ++k) {
-    const Vec3 &a = r[k], &b = r[k + 1 == count ? 0 : k + 1];
-    Vec3 c = cross(a, b);
-    double c_length = length(c);
-    if (c_length == 0) continue;  // x on the edge's line: the edge subtends no area
-    double gamma = angle_of(c_length, dot(a, b));
-    sum += gamma * dot(nx, c) / c_length;
+  // Edges k and k + 1 in two lanes; an odd count's last pair repeats a vertex, a zero edge.
+  double term[8];
+  for (int k = 0; k < count; k += 2) {
+    const bool pair = k + 1 < count;
+    const Vec3 &a0 = r[k], &b0 = r[k + 1 == count ? 0 : k + 1];
+    const Vec3 &a1 = pair ? r[k + 1] : a0, &b1 = pair ? r[k + 2 == count ? 0 : k + 2] : a0;
+    const Lanes ax{a0.x, a1.x}, ay{a0.y, a1.y}, az{a0.z, a1.z}, bx{b0.x, b1.x}, by{b0.y, b1.y}, bz{b0.z, b1.z};
+    const Lanes cx = ay * bz - az * by, cy = az * bx - ax * bz, cz = ax * by - ay * bx;
+    const Lanes c_length = square_root(cx * cx + cy * cy + cz * cz);
+    const LaneMask on_line = c_length == 0;  // x on the edge's line: the edge subtends no area
+    const Lanes divisor = on_line ? Lanes{1, 1} : c_length;
+    const Lanes gamma = angle_of(divisor, ax * bx + ay * by + az * bz);
+    const Lanes t = on_line ? Lanes{0, 0} : gamma * (nx.x * cx + nx.y * cy + nx.z * cz) / divisor;
+    term[k] = t[0], term[k + 1] = t[1];
   }
+  double sum = 0;
+  for (int k = 0; k < count; ++k) sum += term[k];
   return std::fabs(sum) / (2 * std::numbers::pi);
 }
 

@@ -47,10 +47,19 @@ inline Vec3 normalize(const Vec3& a) { return a / length(a); }
 constexpr Vec3 midpoint(const Vec3& a, const Vec3& b) { return (a + b) * 0.5; }
 inline bool is_finite(const Vec3& a) { return std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z); }
 
+// atan t for |t| <= tan(15 deg), by its alternating series: the first term left out, t^17 / 17,
+// is 1.1e-11 at most. T is a double or a vector of them (form_factor.cpp takes two lanes).
+template <typename T>
+T atan_series(T t) {
+  const T t2 = t * t;
+  return t * (1 + t2 * (-1.0 / 3 +
+                        t2 * (1.0 / 5 + t2 * (-1.0 / 7 +
+                                              t2 * (1.0 / 9 + t2 * (-1.0 / 11 + t2 * (1.0 / 13 - t2 * (1.0 / 15))))))));
+}
+
 // atan2(y, x) for y >= 0, to within 2e-11: the form factors' inner integrals take one per edge
 // and the correction lines one per triangle, and libm's atan2 was a quarter of a solve's time.
-// atan is reduced to |u| <= tan(15 deg), where its alternating series converges fast: the
-// first term left out, u^17 / 17, is 1.1e-11 at most.
+// atan is reduced to |u| <= tan(15 deg), where its series converges fast.
 inline double angle_of(double y, double x) {
   constexpr double pi = std::numbers::pi, sqrt3 = std::numbers::sqrt3, tan15 = 2 - sqrt3;
   const double ax = std::fabs(x);
@@ -59,10 +68,7 @@ inline double angle_of(double y, double x) {
   double t = steep ? ax / y : y / ax;  // in [0, 1]
   double a = 0;
   if (t > tan15) t = (sqrt3 * t - 1) / (t + sqrt3), a = pi / 6;  // atan t = pi/6 + atan of this
-  const double t2 = t * t;
-  a +=
-      t * (1 + t2 * (-1.0 / 3 +
-                     t2 * (1.0 / 5 + t2 * (-1.0 / 7 + t2 * (1.0 / 9 + t2 * (-1.0 / 11 + t2 * (1.0 / 13 - t2 / 15)))))));
+  a += atan_series(t);
   if (steep) a = pi / 2 - a;
   return x < 0 ? pi - a : a;
 }

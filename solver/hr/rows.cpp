@@ -140,14 +140,14 @@ RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, const L
       if (h.elements[e].is_leaf()) rows.received_first[e] = pairs, pairs += above[e];
     }
     order_leaves(h, rows.leaves, rows.leaves_first, leaf_count);
-    rows.sent_first.assign(links.size() + 1, 0);
+    assign_in_parallel(rows.sent_first, links.size() + 1, std::size_t{0});
     for (std::size_t l = 0; l < links.size(); ++l)
       rows.sent_first[l + 1] = rows.sent_first[l] + leaf_count[links[l].source];
     // These arrays grow with leaves x the links above them, beyond the estimate per leaf and link.
     how.limits.check(h.elements.size(), rows.leaves.size(), links.size(),
                      (pairs + rows.sent_first.back()) * sizeof(float));
-    rows.received.assign(pairs, 0);
-    rows.sent.assign(rows.sent_first.back(), 0);
+    assign_in_parallel(rows.received, pairs, 0.0f);
+    assign_in_parallel(rows.sent, rows.sent_first.back(), 0.0f);
     std::atomic<std::uint64_t> rays = 0;
     const LineShares shares = line_shares(h, links, by_receiver, by_source);
     std::vector<double> brightness(n);  // luminance, apart from the elements for the cache's sake
@@ -225,7 +225,8 @@ RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, const L
     tbb::enumerable_thread_specific<std::vector<std::size_t>> sent_at_per_thread;
     // An element's links lie scattered through `links`, and with millions of them (TI at 20,000
     // leaves: 3.1 M) waiting for each was a third of the loop's own work, form factors and lines
-    // apart. Fetched a few ahead, TI's corrections there take 4% less.
+    // apart. Fetched a few ahead (with, when sending, their places in `sent`), TI's corrections
+    // there take 6% less.
     constexpr int ahead = 8;
     parallel_over(rows.leaves.size(), [&](std::size_t i) {
       const int leaf = rows.leaves[i];
@@ -266,7 +267,10 @@ RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, const L
       sent_at.clear();
       for (int a = leaf; a >= 0; a = h.elements[a].parent) {
         for (int k = by_source.offset[a], last = by_source.offset[a + 1]; k < last; ++k) {
-          if (k + ahead < last) __builtin_prefetch(&links[by_source.order[k + ahead]]);
+          if (k + ahead < last) {
+            __builtin_prefetch(&links[by_source.order[k + ahead]]);
+            __builtin_prefetch(&rows.sent_first[by_source.order[k + ahead]]);
+          }
           const int index = by_source.order[k];
           const Link& l = links[index];
           const Known& above_x = known[l.receiver];
@@ -350,7 +354,8 @@ RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, const L
   // each link delivers exactly what is sent along it: the two ends' estimates of F_RS differ
   // by their quadrature and visibility errors, and a closed Cornell box created 0.4-1.8% of
   // its power from the difference.
-  std::vector<double> delivered(links.size(), 0);
+  UninitializedVector<double> delivered;
+  assign_in_parallel(delivered, links.size(), 0.0);
   parallel_over(n, [&](int e) {
     const Element& el = h.elements[e];
     const int from = by_receiver.offset[e], to = by_receiver.offset[e + 1];

@@ -44,6 +44,7 @@
 #include "solver/cluster.h"
 #include "solver/limits.h"
 #include "solver/link.h"
+#include "solver/uninitialized.h"
 
 namespace hrad {
 
@@ -59,12 +60,12 @@ struct RowScales {
   // With correction, per leaf: F(leaf, S_j) times the link's visible fraction for each link of
   // its ancestors, root first and each ancestor's links in by_receiver order, from received_first[leaf].
   std::vector<std::size_t> received_first;
-  std::vector<float> received;
+  UninitializedVector<float> received;
   // With correction, per link: the weight of each leaf of its source (in the order of leaves,
   // from leaves_first[source]) in the radiosity the link carries, from sent_first[link].
   std::vector<int> leaves, leaves_first;
-  std::vector<std::size_t> sent_first;
-  std::vector<float> sent;
+  UninitializedVector<std::size_t> sent_first;
+  UninitializedVector<float> sent;
 
   // With correction and clustering, per element: the factor on a leaf's radiosity in what links
   // with a cluster end carry from it (1 for an interior element); empty without clustering.
