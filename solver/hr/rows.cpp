@@ -77,7 +77,7 @@ struct LineShares {
 };
 
 LineShares line_shares(const Hierarchy& h, const std::vector<Link>& links, const LinksByElement& by_receiver,
-                       const LinksByElement& by_source) {
+                       const LinksByElement& by_source, const std::vector<double>& brightness) {
   const int n = static_cast<int>(h.elements.size());
   // The radiosities are the uncorrected solution's, which the links were refined on.
   std::vector<double> gathered(n, 0), received(n, 0);
@@ -85,7 +85,7 @@ LineShares line_shares(const Hierarchy& h, const std::vector<Link>& links, const
   parallel_over(n, [&](int e) {
     for (int k = by_receiver.offset[e]; k < by_receiver.offset[e + 1]; ++k) {
       const Link& l = links[by_receiver.order[k]];
-      const double b = luminance(h.elements[l.source].radiosity);
+      const double b = brightness[l.source];
       gathered[e] += b * l.form_factor;
       if (seen(l) == Seen::partly) received[e] += b * l.form_factor / l.visibility;
     }
@@ -149,9 +149,9 @@ RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, const L
     assign_in_parallel(rows.received, pairs, 0.0f);
     assign_in_parallel(rows.sent, rows.sent_first.back(), 0.0f);
     std::atomic<std::uint64_t> rays = 0;
-    const LineShares shares = line_shares(h, links, by_receiver, by_source);
     std::vector<double> brightness(n);  // luminance, apart from the elements for the cache's sake
     parallel_over(n, [&](int e) { brightness[e] = luminance(h.elements[e].radiosity); });
+    const LineShares shares = line_shares(h, links, by_receiver, by_source, brightness);
     const double per_variance = 1 / (4 * how.noise * how.noise);
     // The visible form factor from leaf x of a link's receiver to its source, or from leaf x of
     // its source to its receiver: the link's visible fraction of the exact unoccluded one, or
