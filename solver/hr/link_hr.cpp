@@ -22,6 +22,7 @@ void solve_links(const Scene& scene, const RayCaster& caster, Solution& s, const
   const auto t = Clock::now();
   SolveStats& st = s.stats;
   const LinksByElement by_receiver = group_by_receiver(s.hierarchy, s.links);
+  const auto corrections_start = Clock::now();  // the gathering needs by_receiver either way
   RowCorrection how{.correct = correction == Correction::full,
                     .tolerance = options.quadrature_tolerance,
                     .caster = &caster,
@@ -49,7 +50,7 @@ void solve_links(const Scene& scene, const RayCaster& caster, Solution& s, const
   }();
   st.rays += cost.rays;
   st.correction_rays += cost.rays;
-  if (correction != Correction::none) st.correction_seconds = seconds_since(t);
+  if (correction != Correction::none) st.correction_seconds = seconds_since(corrections_start);
   st.rays += leaf_light.rays;
   st.correction_rays += leaf_light.rays;
   Gatherer gatherer(scene, s.hierarchy, s.links, by_receiver, rows, s.clusters, s.cluster_links, leaf_light);
