@@ -13,12 +13,26 @@
 #include "solver/ray_caster.h"
 #include "solver/sampling.h"
 #include "solver/solver.h"
+#include "solver/uninitialized.h"
 #include "tests/support.h"
 
 namespace hrad {
 namespace {
 
 using test::rectangle;
+
+// The corrections' arrays are made without values and filled in parallel: every entry must be
+// written, over chunks of 2^18 and the remainder, and again when the array is taken anew.
+TEST(ParallelFill, WritesEveryEntryWhateverWasThere) {
+  UninitializedVector<float> v;
+  assign_in_parallel(v, (std::size_t{3} << 18) + 5, 7.0f);
+  EXPECT_EQ(std::count(v.begin(), v.end(), 7.0f), static_cast<std::ptrdiff_t>(v.size()));
+  assign_in_parallel(v, (std::size_t{1} << 18) + 1, 0.0f);
+  ASSERT_EQ(v.size(), (std::size_t{1} << 18) + 1);
+  EXPECT_EQ(std::count(v.begin(), v.end(), 0.0f), static_cast<std::ptrdiff_t>(v.size()));
+  assign_in_parallel(v, 0, 1.0f);
+  EXPECT_TRUE(v.empty());
+}
 
 // A room's corner: a back wall (x = 0) meeting a side wall (y = 0) and a floor, lit by a small
 // square light under the ceiling.
