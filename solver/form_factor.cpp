@@ -25,7 +25,7 @@ double point_kernel(const Vec3& x, const Vec3& nx, const Vec3& y, const Vec3& ny
 namespace {
 
 // Two edges at a time: Lambert's sum takes most of the corrections' form factors' time, and its
-// square roots and divisions take two lanes for the cost of one (a fifth off point_to_polygon).
+// square roots and divisions take two lanes for the cost of one (14-23% off point_to_polygon).
 // Each lane does angle_of's and the edge's arithmetic operation for operation, so the result is
 // the same to the bit (there is no fused multiply-add in the x86-64 baseline).
 using Lanes = double __attribute__((vector_size(16)));
