@@ -1,9 +1,9 @@
 #pragma once
-// Arrays too large to be written twice: made without their values, which the caller writes, so
-// that the pages are first touched where they are filled, on every thread, and not all on one
-// by the constructor. On a virtual machine a page the process has not touched before can cost
-// far more to map than to write: zeroing TI's row-correction factors at 20,000 leaves took
-// 0.22 s of one thread, and 0.02 s where the process had freed as much just before.
+// Large arrays made without values and filled in parallel, so that their pages are first
+// touched on every thread, not all on one by the constructor. On a virtual machine a page the
+// process has not touched before can cost far more to map than to write: zeroing TI's
+// row-correction factors at 20,000 leaves took 0.22 s of one thread, and 0.02 s where the
+// process had freed as much just before.
 
 #include <tbb/parallel_for.h>
 

@@ -140,7 +140,7 @@ RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, const L
       if (h.elements[e].is_leaf()) rows.received_first[e] = pairs, pairs += above[e];
     }
     order_leaves(h, rows.leaves, rows.leaves_first, leaf_count);
-    assign_in_parallel(rows.sent_first, links.size() + 1, std::size_t{0});
+    assign_in_parallel(rows.sent_first, links.size() + 1, std::size_t{0});  // first touched on every thread
     for (std::size_t l = 0; l < links.size(); ++l)
       rows.sent_first[l + 1] = rows.sent_first[l] + leaf_count[links[l].source];
     // These arrays grow with leaves x the links above them, beyond the estimate per leaf and link.
