@@ -160,7 +160,9 @@ RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, const L
     // gathers) and column (Neyman's allocation), which keeps the standard deviation of each
     // sum within how.noise for the fewest lines: n lines estimate a share's blocked part within
     // share / (2 sqrt(n)), and with n = share * all shares / (4 noise^2), the sum's variance,
-    // sum share^2 / (4 n), is noise^2. lines_per_unit is the factor on F_unoccluded(x, other).
+    // sum share^2 / (4 n), is noise^2. lines_per_unit() gives the factor on F_unoccluded(x,
+    // other), only asked for partly visible links (TI at 20,000 leaves: 2.1 M of 25.9 M pairs;
+    // evaluated for every pair, it was 2% of the corrections).
     // Returns the unoccluded part, or the visible form factor where no lines are needed; the
     // lines go to `pair.lines` as pair.index, whose blocked part the caller subtracts once a
     // leaf's lines are cast together.
@@ -168,13 +170,13 @@ RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, const L
       BlockedLines& lines;
       int index;
     };
-    auto visible_or_unoccluded = [&](const Link& l, int x, int other, double lines_per_unit, LinePoints& points,
+    auto visible_or_unoccluded = [&](const Link& l, int x, int other, auto lines_per_unit, LinePoints& points,
                                      Pair pair) {
       if (l.visibility <= 0) return 0.0;
       const Surface &from = h.elements[x].surface, &to = h.elements[other].surface;
       const double unoccluded = unoccluded_form_factor(from, to, how.tolerance, 6, solver_evaluations).value;
       if (!how.caster || how.lines <= 0 || l.visibility >= 1) return l.visibility * unoccluded;
-      const double wanted = std::ceil(lines_per_unit * unoccluded);
+      const double wanted = std::ceil(lines_per_unit() * unoccluded);
       // Not std::clamp: a diverging solve's NaN would pass it into the cast.
       const int lines = wanted < how.lines ? std::max(1, static_cast<int>(wanted)) : how.lines;
       pair.lines.add(from, x, points.of(lines), to, other, how.seed, pair.index);
@@ -248,8 +250,10 @@ RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, const L
       };
       scratch.start(above[leaf]);
       ancestors_links([&](const Link& l, int slot) {
-        const double in_row = shares.per_gathered[leaf] * brightness[l.source] * x.row;
-        const double lines_per_unit = std::max({in_row, x.column, in_gather(x, l.source)}) * per_variance;
+        auto lines_per_unit = [&] {
+          const double in_row = shares.per_gathered[leaf] * brightness[l.source] * x.row;
+          return std::max({in_row, x.column, in_gather(x, l.source)}) * per_variance;
+        };
         scratch.value[slot] = visible_or_unoccluded(l, leaf, l.source, lines_per_unit, points, {scratch.lines, slot});
       });
       cast(scratch);
@@ -280,9 +284,9 @@ RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, const L
           else if (a == leaf)
             reaching = h.elements[l.receiver].surface.area * l.form_factor / surface.area;  // reciprocity
           else
-            reaching =
-                visible_or_unoccluded(l, leaf, l.receiver, std::max(x.column, in_gather(x, l.receiver)) * per_variance,
-                                      points, {scratch.lines, static_cast<int>(sent_at.size())});
+            reaching = visible_or_unoccluded(
+                l, leaf, l.receiver, [&] { return std::max(x.column, in_gather(x, l.receiver)) * per_variance; },
+                points, {scratch.lines, static_cast<int>(sent_at.size())});
           // At the leaf's place among the leaves of the link's source.
           sent_at.push_back(rows.sent_first[index] + (position - rows.leaves_first[a]));
         }
