@@ -159,6 +159,38 @@ double inner_integral(const Vec3& x, const Vec3& nx, const Surface& source, doub
                       : point_to_polygon(x, nx, source);
 }
 
+namespace {
+
+// The adaptive cubature's cells and regions (unoccluded_form_factor, below).
+struct Cell {
+  Polygon shape;
+  double area, value;  // value: F(x, S_j) at the centroid
+  int depth;
+  bool touches;  // the source's plane
+};
+struct Region {
+  std::array<Cell, 4> children;
+  double estimate, error;
+};
+
+// Its lists, kept per thread with their capacity: the row corrections take hundreds of
+// thousands of near pairs, and lists made anew for each took 4% of MI's corrections at 20,000
+// leaves and 5% of its refinement. Emptied at each use, so no result depends on them.
+struct CubatureLists {
+  std::vector<Polygon> roots;
+  std::vector<Vec3> part;  // of a receiver cut by the source's plane
+  std::vector<Region> regions;
+  std::vector<std::pair<double, int>> open;
+  std::vector<Cell> unsplit;
+  void clear() { roots.clear(), part.clear(), regions.clear(), open.clear(), unsplit.clear(); }
+};
+CubatureLists& cubature_lists() {
+  thread_local CubatureLists lists;
+  return lists;
+}
+
+}  // namespace
+
 UnoccludedFormFactor unoccluded_form_factor(const Surface& receiver, const Surface& source, double tolerance,
                                             int max_depth, int max_evaluations) {
   UnoccludedFormFactor result;
@@ -233,9 +265,11 @@ UnoccludedFormFactor unoccluded_form_factor(const Surface& receiver, const Surfa
 
   // Adaptive midpoint cubature with Richardson extrapolation, over the receiver's quadtree or,
   // cut, over the triangles of its part in front.
-  std::vector<Polygon> roots;
+  CubatureLists& lists = cubature_lists();
+  lists.clear();
+  auto& roots = lists.roots;
   if (cut) {
-    std::vector<Vec3> part;
+    auto& part = lists.part;
     const auto vertices = receiver.shape.vertices();
     for (size_t k = 0; k < vertices.size(); ++k) {
       const Vec3 &a = vertices[k], &b = vertices[(k + 1) % vertices.size()];
@@ -256,12 +290,6 @@ UnoccludedFormFactor unoccluded_form_factor(const Surface& receiver, const Surfa
   // peak is at the edge and four and 16 can agree too (a 65 x 236 mm sliver along a wall, 6%
   // high): there, 16 and 64. Only the cells along the edge hold the peak, so only they are held
   // to that depth.
-  struct Cell {
-    Polygon shape;
-    double area, value;  // value: F(x, S_j) at the centroid
-    int depth;
-    bool touches;  // the source's plane
-  };
   const bool close = gap < 2 * receiver_radius;
   auto min_depth = [&](const Cell& c) { return std::min(max_depth, close ? (c.touches ? 3 : 2) : 1); };
   auto cell = [&](const Polygon& shape, int depth) {
@@ -277,13 +305,9 @@ UnoccludedFormFactor unoccluded_form_factor(const Surface& receiver, const Surfa
   // the depth. A bound per unit of area instead split every cell along an edge down to
   // max_depth, and the slivers of a cut to rounding: RenderPark's office had 240,000 links of
   // more than 1,024 evaluations each.
-  struct Region {
-    std::array<Cell, 4> children;
-    double estimate, error;
-  };
-  std::vector<Region> regions;
-  std::vector<std::pair<double, int>> open;  // (error, region): a heap, the largest first
-  std::vector<Cell> unsplit;
+  auto& regions = lists.regions;
+  auto& open = lists.open;  // (error, region): a heap, the largest first
+  auto& unsplit = lists.unsplit;
   double settled = 0;              // the regions at max_depth
   double estimate = 0, error = 0;  // of every region; of those that may be split
   for (const Polygon& p : roots) unsplit.push_back(cell(p, 0));
