@@ -5,10 +5,7 @@
 #include <numbers>
 #include <vector>
 
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
-
+#include "lanes.h"
 #include "random.h"
 #include "ray_caster.h"
 
@@ -21,40 +18,6 @@ double point_kernel(const Vec3& x, const Vec3& nx, const Vec3& y, const Vec3& ny
   if (cos_x <= 0 || cos_y <= 0 || r2 == 0) return 0;
   return cos_x * cos_y / (std::numbers::pi * r2 * r2);
 }
-
-namespace {
-
-// Two edges at a time: Lambert's sum takes most of the corrections' form factors' time, and its
-// square roots and divisions take two lanes for the cost of one (14-23% off point_to_polygon).
-// Each lane does angle_of's and the edge's arithmetic operation for operation, so the result is
-// the same to the bit (there is no fused multiply-add in the x86-64 baseline).
-using Lanes = double __attribute__((vector_size(16)));
-using LaneMask = long long __attribute__((vector_size(16)));
-
-Lanes square_root(Lanes x) {
-#if defined(__SSE2__)
-  return reinterpret_cast<Lanes>(_mm_sqrt_pd(reinterpret_cast<__m128d>(x)));
-#else
-  return Lanes{std::sqrt(x[0]), std::sqrt(x[1])};
-#endif
-}
-
-// angle_of(y, x) for y > 0 in each lane.
-Lanes angle_of(Lanes y, Lanes x) {
-  constexpr double pi = std::numbers::pi, sqrt3 = std::numbers::sqrt3, tan15 = 2 - sqrt3;
-  const Lanes ax =
-      reinterpret_cast<Lanes>(reinterpret_cast<LaneMask>(x) & ~reinterpret_cast<LaneMask>(Lanes{-0.0, -0.0}));
-  const LaneMask steep = y > ax;
-  Lanes t = (steep ? ax : y) / (steep ? y : ax);
-  const LaneMask reduce = t > tan15;
-  t = reduce ? (sqrt3 * t - 1) / (t + sqrt3) : t;
-  Lanes a = reduce ? Lanes{pi / 6, pi / 6} : Lanes{0, 0};
-  a += atan_series(t);
-  a = steep ? pi / 2 - a : a;
-  return x < 0 ? pi - a : a;
-}
-
-}  // namespace
 
 double point_to_polygon(const Vec3& x, const Vec3& nx, const Surface& polygon) {
   if (dot(polygon.normal, x - polygon.shape.vertex[0]) <= 0) return 0;  // x sees its back
@@ -85,7 +48,8 @@ double point_to_polygon(const Vec3& x, const Vec3& nx, const Surface& polygon) {
   }
 
   // Lambert: F = 1/(2 pi) sum_k gamma_k nx . unit(R_k x R_k+1), gamma_k the angle between them.
-  // Edges k and k + 1 in two lanes; an odd count's last pair repeats a vertex, a zero edge.
+  // Edges k and k + 1 in two lanes (lanes.h), which took 14-23% off point_to_polygon; an odd
+  // count's last pair repeats a vertex, a zero edge.
   double term[8];
   for (int k = 0; k < count; k += 2) {
     const bool pair = k + 1 < count;

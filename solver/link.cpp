@@ -5,8 +5,10 @@
 #include <cmath>
 #include <numbers>
 #include <span>
+#include <type_traits>
 
 #include "solver/information.h"
+#include "solver/lanes.h"
 #include "solver/random.h"
 #include "solver/ray_caster.h"
 #include "solver/sampling.h"
@@ -62,6 +64,39 @@ bool far_from_source(const Vec3& x, const Surface& source) {
   return dot(d, d) > 16 * source.radius * source.radius;
 }
 
+// The source's corners seen from x (a Vec3, or a LaneVec3 for two points at once): their
+// directions, and the solid angles of its triangles (0, 1, 2) and (0, 2, 3).
+template <typename V>
+struct SeenCorners {
+  std::array<V, 4> towards{};
+  std::array<decltype(V{}.x), 2> omega{};
+};
+template <typename V>
+SeenCorners<V> seen_corners(std::span<const Vec3> corners, const V& x) {
+  SeenCorners<V> seen;
+  for (size_t k = 0; k < corners.size(); ++k) {
+    if constexpr (std::is_same_v<V, Vec3>)
+      seen.towards[k] = normalize(corners[k] - x);
+    else
+      seen.towards[k] = normalize(lanes_of(corners[k], corners[k]) - x);
+  }
+  for (size_t t = 0; t + 2 < corners.size(); ++t)
+    seen.omega[t] = solid_angle(seen.towards[0], seen.towards[t + 1], seen.towards[t + 2]);
+  return seen;
+}
+
+// A direction uniform in the solid angle the corners subtend, from (u, v): u picks the triangle
+// by its solid angle, then places within it.
+template <typename V, typename Real>
+V direction_within(const SeenCorners<V>& seen, bool triangle, Real u, Real v) {
+  const Real total = seen.omega[0] + seen.omega[1];
+  const auto first = either(u * total < seen.omega[0], triangle);  // rounding may reach omega[0]
+  const Real w = choose(first, u * total / seen.omega[0], (u * total - seen.omega[0]) / seen.omega[1]);
+  return spherical_triangle_direction(seen.towards[0], choose(first, seen.towards[1], seen.towards[2]),
+                                      choose(first, seen.towards[2], seen.towards[3]),
+                                      choose(first, seen.omega[0], seen.omega[1]), clamp_between(w, 0.0, 1.0), v);
+}
+
 // Lines from the receiver's points x in directions uniform in the solid angle Omega the source
 // subtends at each (Arvo's sampling of its triangles), `directions_per_point` from each: a
 // direction estimates the visible form factor from its point as Omega cos / pi, the 1/r^2 of
@@ -71,14 +106,35 @@ void add_solid_angle_lines(const Surface& receiver, const Surface& source, std::
                            int directions_per_point, RandomStream& rng, std::vector<Segment>& segments,
                            std::vector<double>& weight, std::vector<std::pair<double, double>>& draws) {
   const auto corners = source.shape.vertices();
+  const bool triangle = corners.size() == 3;
   const AreaMap on_source = make_area_map(source.shape);
+  auto in_front = [&](const Vec3& xp) { return dot(xp - source.centroid, source.normal) > 0; };
+  auto add_line = [&](const Vec3& xp, const Vec3& d, double total) {
+    const double c = dot(d, receiver.normal), along = dot(d, source.normal);
+    if (c <= 0 || along >= 0) return;
+    segments.push_back({xp, xp + d * (dot(source.centroid - xp, source.normal) / along), receiver.patch, source.patch});
+    weight.push_back(total * c);
+  };
   // One direction per point: the directions are stratified across the points, as the points
   // are across the receiver.
   const bool across_points = directions_per_point == 1;
   if (across_points) latin_hypercube(static_cast<int>(x.size()), rng, draws);
   for (size_t p = 0; p < x.size(); ++p) {
     const Vec3& xp = x[p];
-    if (dot(xp - source.centroid, source.normal) <= 0) continue;  // behind the source
+    auto near = [&](const Vec3& point) { return in_front(point) && !far_from_source(point, source); };
+    if (across_points && p + 1 < x.size() && near(xp) && near(x[p + 1])) {
+      // Two points in lanes (lanes.h), in order: a corrected leaf's lines to a near source take
+      // most of their time in these square roots and divisions.
+      const SeenCorners<LaneVec3> seen = seen_corners(corners, lanes_of(xp, x[p + 1]));
+      const Lanes total = seen.omega[0] + seen.omega[1];
+      const LaneVec3 d = direction_within(seen, triangle, Lanes{draws[p].first, draws[p + 1].first},
+                                          Lanes{draws[p].second, draws[p + 1].second});
+      for (int k = 0; k < 2; ++k)
+        if (total[k] > 0) add_line(x[p + k], lane(d, k), total[k]);
+      ++p;
+      continue;
+    }
+    if (!in_front(xp)) continue;  // behind the source
     if (!across_points) latin_hypercube(directions_per_point, rng, draws);
     const auto point_draws = across_points ? std::span(&draws[p], 1) : std::span(draws);
     if (far_from_source(xp, source)) {
@@ -94,24 +150,10 @@ void add_solid_angle_lines(const Surface& receiver, const Surface& source, std::
       }
       continue;
     }
-    std::array<Vec3, 4> towards{};  // the corners' directions
-    for (size_t k = 0; k < corners.size(); ++k) towards[k] = normalize(corners[k] - xp);
-    std::array<double, 2> omega{};
-    for (size_t t = 0; t + 2 < corners.size(); ++t) omega[t] = solid_angle(towards[0], towards[t + 1], towards[t + 2]);
-    const double total = omega[0] + omega[1];
+    const SeenCorners<Vec3> seen = seen_corners(corners, xp);
+    const double total = seen.omega[0] + seen.omega[1];
     if (!(total > 0)) continue;
-    for (auto [u, v] : point_draws) {
-      // The first coordinate picks the triangle by its solid angle, then places within it.
-      const size_t t = corners.size() == 3 || u * total < omega[0] ? 0 : 1;  // rounding may reach omega[0]
-      const double w = t == 0 ? u * total / omega[0] : (u * total - omega[0]) / omega[1];
-      const Vec3 d = spherical_triangle_direction(towards[0], towards[t + 1], towards[t + 2], omega[t],
-                                                  std::clamp(w, 0.0, 1.0), v);
-      const double c = dot(d, receiver.normal), along = dot(d, source.normal);
-      if (c <= 0 || along >= 0) continue;
-      segments.push_back(
-          {xp, xp + d * (dot(source.centroid - xp, source.normal) / along), receiver.patch, source.patch});
-      weight.push_back(total * c);
-    }
+    for (auto [u, v] : point_draws) add_line(xp, direction_within(seen, triangle, u, v), total);
   }
 }
 
