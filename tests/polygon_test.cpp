@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "solver/form_factor.h"
+#include "solver/lanes.h"
 #include "solver/random.h"
 #include "solver/sampling.h"
 
@@ -99,6 +100,37 @@ TEST(SphericalTriangles, DirectionsAreUniformInTheSolidAngle) {
   const double exact = std::numbers::pi * point_to_polygon(x, n, tri) / omega;
   EXPECT_NEAR(mean, exact, 4 * error);
   EXPECT_EQ(outside, 0);
+}
+
+TEST(SphericalTriangles, TwoLanesGiveTheScalarBits) {
+  // The row corrections draw two points' directions at once (lanes.h); every lane must be the
+  // scalar code's result to the bit, or a solve would depend on how its points pair up. The
+  // corners are random, some nearly in line, and the draws reach the ends of [0, 1].
+  RandomStream rng(11);
+  auto corner = [&] { return normalize(Vec3{rng.next() - 0.5, rng.next() - 0.5, rng.next()}); };
+  int compared = 0;
+  for (int k = 0; k < 20000; ++k) {
+    Vec3 a[2], b[2], c[2];
+    double u[2], v[2], omega[2];
+    for (int i = 0; i < 2; ++i) {
+      a[i] = corner(), b[i] = corner(), c[i] = k % 10 == 0 ? normalize(a[i] + b[i] * 1e-9) : corner();
+      u[i] = k % 7 == 0 ? 0 : k % 7 == 1 ? std::nextafter(1.0, 0.0) : rng.next(), v[i] = rng.next();
+      omega[i] = solid_angle(a[i], b[i], c[i]);
+    }
+    const Lanes lane_omega = solid_angle(lanes_of(a[0], a[1]), lanes_of(b[0], b[1]), lanes_of(c[0], c[1]));
+    const LaneVec3 d = spherical_triangle_direction(lanes_of(a[0], a[1]), lanes_of(b[0], b[1]), lanes_of(c[0], c[1]),
+                                                    lane_omega, Lanes{u[0], u[1]}, Lanes{v[0], v[1]});
+    for (int i = 0; i < 2; ++i) {
+      ASSERT_EQ(lane_omega[i], omega[i]) << k;
+      const Vec3 scalar = spherical_triangle_direction(a[i], b[i], c[i], omega[i], u[i], v[i]), in_lane = lane(d, i);
+      if (std::isnan(scalar.x)) continue;  // a degenerate triangle: NaN in both
+      ASSERT_EQ(in_lane.x, scalar.x) << k;
+      ASSERT_EQ(in_lane.y, scalar.y) << k;
+      ASSERT_EQ(in_lane.z, scalar.z) << k;
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 39000);
 }
 
 TEST(Polygon, DistanceToTheNearestPoint) {
