@@ -108,7 +108,8 @@ void add_solid_angle_lines(const Surface& receiver, const Surface& source, std::
   const auto corners = source.shape.vertices();
   const bool triangle = corners.size() == 3;
   const AreaMap on_source = make_area_map(source.shape);
-  auto in_front = [&](const Vec3& xp) { return dot(xp - source.centroid, source.normal) > 0; };
+  auto behind = [&](const Vec3& xp) { return dot(xp - source.centroid, source.normal) <= 0; };
+  auto near = [&](const Vec3& xp) { return !behind(xp) && !far_from_source(xp, source); };
   auto add_line = [&](const Vec3& xp, const Vec3& d, double total) {
     const double c = dot(d, receiver.normal), along = dot(d, source.normal);
     if (c <= 0 || along >= 0) return;
@@ -121,7 +122,6 @@ void add_solid_angle_lines(const Surface& receiver, const Surface& source, std::
   if (across_points) latin_hypercube(static_cast<int>(x.size()), rng, draws);
   for (size_t p = 0; p < x.size(); ++p) {
     const Vec3& xp = x[p];
-    auto near = [&](const Vec3& point) { return in_front(point) && !far_from_source(point, source); };
     if (across_points && p + 1 < x.size() && near(xp) && near(x[p + 1])) {
       // Two points in lanes (lanes.h), in order: a corrected leaf's lines to a near source take
       // most of their time in these square roots and divisions.
@@ -134,7 +134,7 @@ void add_solid_angle_lines(const Surface& receiver, const Surface& source, std::
       ++p;
       continue;
     }
-    if (!in_front(xp)) continue;  // behind the source
+    if (behind(xp)) continue;  // xp sees the source's back
     if (!across_points) latin_hypercube(directions_per_point, rng, draws);
     const auto point_draws = across_points ? std::span(&draws[p], 1) : std::span(draws);
     if (far_from_source(xp, source)) {
