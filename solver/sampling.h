@@ -21,8 +21,10 @@ inline Vec3 cosine_direction(const Vec3& n, double u, double v) {
 
 // The solid angle of the triangle abc seen from the origin (a, b, c the vertices relative to it),
 // by Van Oosterom and Strackee's formula. V is a Vec3, or a LaneVec3 for two at once (lanes.h).
+// This and spherical_triangle_direction are always inlined: called, the lanes went through
+// memory, and KS's corrections at 20,000 leaves took 2% longer.
 template <typename V>
-auto solid_angle(const V& a, const V& b, const V& c) {
+[[gnu::always_inline]] inline auto solid_angle(const V& a, const V& b, const V& c) {
   const auto la = length(a), lb = length(b), lc = length(c);
   const auto numerator = absolute(dot(a, cross(b, c)));
   const auto denominator = la * lb * lc + dot(a, b) * lc + dot(a, c) * lb + dot(b, c) * la;
@@ -36,7 +38,8 @@ auto solid_angle(const V& a, const V& b, const V& c) {
 // cosine: the row corrections draw millions, and three acos and the angles' sines were a
 // third of their time. V is a Vec3 (Real a double), or a LaneVec3 for two at once (Lanes).
 template <typename V, typename Real>
-V spherical_triangle_direction(const V& A, const V& B, const V& C, Real area, Real u, Real v) {
+[[gnu::always_inline]] inline V spherical_triangle_direction(const V& A, const V& B, const V& C, Real area, Real u,
+                                                             Real v) {
   auto tangent = [](const V& from, const V& to) {  // unit tangent at `from` towards `to`
     const V t = to - from * dot(to, from);
     const Real l = length(t);
