@@ -5,7 +5,7 @@
 // Each lane does the scalar code's arithmetic operation for operation, so a result is the same
 // to the bit as one lane at a time (the x86-64 baseline has no fused multiply-add to contract
 // into). The functions below that take a double or Lanes alike (square_root, absolute,
-// choose, ...) let one template serve both: a double, and a Vec3 as LaneVec3's scalar case.
+// choose, ...) let one template take a double and a Vec3, or Lanes and a LaneVec3.
 
 #include <algorithm>
 #include <cmath>

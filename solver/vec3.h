@@ -48,7 +48,7 @@ constexpr Vec3 midpoint(const Vec3& a, const Vec3& b) { return (a + b) * 0.5; }
 inline bool is_finite(const Vec3& a) { return std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z); }
 
 // atan t for |t| <= tan(15 deg), by its alternating series: the first term left out, t^17 / 17,
-// is 1.1e-11 at most. T is a double or a vector of them (form_factor.cpp takes two lanes).
+// is 1.1e-11 at most. T is a double or a vector of them (lanes.h).
 template <typename T>
 T atan_series(T t) {
   const T t2 = t * t;

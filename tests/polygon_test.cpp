@@ -123,7 +123,7 @@ TEST(SphericalTriangles, TwoLanesGiveTheScalarBits) {
     for (int i = 0; i < 2; ++i) {
       ASSERT_EQ(lane_omega[i], omega[i]) << k;
       const Vec3 scalar = spherical_triangle_direction(a[i], b[i], c[i], omega[i], u[i], v[i]), in_lane = lane(d, i);
-      if (std::isnan(scalar.x)) continue;  // a degenerate triangle: NaN in both
+      if (std::isnan(scalar.x)) continue;  // a degenerate triangle, no direction: not compared
       ASSERT_EQ(in_lane.x, scalar.x) << k;
       ASSERT_EQ(in_lane.y, scalar.y) << k;
       ASSERT_EQ(in_lane.z, scalar.z) << k;
