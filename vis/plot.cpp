@@ -54,12 +54,13 @@ void write_line_plot(const std::vector<PlotSeries>& series, const PlotOptions& o
     table->AddColumn(x);
     table->AddColumn(y);
     tables.push_back(table);
-    vtkPlot* line = chart->AddPlot(vtkChart::LINE);
-    line->SetInputData(table, 0, 1);
+    // A series of one point has no line to draw (VTK reports it as an error): it gets a marker.
+    vtkPlot* plot = chart->AddPlot(s.x.size() > 1 ? vtkChart::LINE : vtkChart::POINTS);
+    plot->SetInputData(table, 0, 1);
     const auto& c = colours[k % colours.size()];
-    line->SetColor(c[0], c[1], c[2], 255);
-    line->SetWidth(2);
-    line->GetPen()->SetLineType(s.dashed ? vtkPen::DASH_LINE : vtkPen::SOLID_LINE);
+    plot->SetColor(c[0], c[1], c[2], 255);
+    plot->SetWidth(2);
+    plot->GetPen()->SetLineType(s.dashed ? vtkPen::DASH_LINE : vtkPen::SOLID_LINE);
   }
   view->GetRenderWindow()->Render();
   vtkNew<vtkWindowToImageFilter> capture;
