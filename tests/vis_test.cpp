@@ -218,6 +218,8 @@ TEST(Bench, MeasuresClusteringOnAnOffice) {
                            "500", "--reference-paths", "64", "--threads", "2", "--office", cube.string(), "-o",
                            dir.path().string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
+  // One budget makes one-point series: drawn as markers, not as lines VTK refuses to draw.
+  EXPECT_THAT(r.err, testing::Not(HasSubstr("ERR|")));
   const std::string md = bytes_of(dir.path() / "bench.md");
   ASSERT_THAT(md, HasSubstr("## RenderPark's office"));
   EXPECT_THAT(md, testing::ContainsRegex("link HR with clustering, tp at 19000 leaves, .* links in [0-9.]+ s "
