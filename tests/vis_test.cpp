@@ -10,6 +10,7 @@
 #include <vtkPNGReader.h>
 #include <vtkSmartPointer.h>
 
+#include <array>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -31,6 +32,19 @@ vtkSmartPointer<vtkImageData> read_png(const fs::path& path) {
   auto image = vtkSmartPointer<vtkImageData>::New();
   image->DeepCopy(reader->GetOutput());
   return image;
+}
+
+// Pixels of an RGB image within 8 of a colour in every channel.
+int pixels_near(vtkImageData* image, std::array<int, 3> colour) {
+  int dims[3], count = 0;
+  image->GetDimensions(dims);
+  for (int y = 0; y < dims[1]; ++y)
+    for (int x = 0; x < dims[0]; ++x) {
+      bool near = true;
+      for (int c = 0; c < 3; ++c) near &= std::abs(image->GetScalarComponentAsDouble(x, y, 0, c) - colour[c]) <= 8;
+      count += near;
+    }
+  return count;
 }
 
 std::string bytes_of(const fs::path& path) {
@@ -218,8 +232,14 @@ TEST(Bench, MeasuresClusteringOnAnOffice) {
                            "500", "--reference-paths", "64", "--threads", "2", "--office", cube.string(), "-o",
                            dir.path().string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  // One budget makes one-point series: drawn as markers, not as lines VTK refuses to draw.
+  // One budget makes one-point series: drawn as markers, not as lines VTK refuses to draw, and
+  // seen (the first two series' colours), also where the leaves span less than a factor of 2.
   EXPECT_THAT(r.err, testing::Not(HasSubstr("ERR|")));
+  for (const char* plot : {"error_vs_time.png", "error_vs_leaves.png"}) {
+    auto image = read_png(dir.path() / plot);
+    EXPECT_GT(pixels_near(image, {0, 114, 178}), 10) << plot;
+    EXPECT_GT(pixels_near(image, {213, 94, 0}), 10) << plot;
+  }
   const std::string md = bytes_of(dir.path() / "bench.md");
   ASSERT_THAT(md, HasSubstr("## RenderPark's office"));
   EXPECT_THAT(md, testing::ContainsRegex("link HR with clustering, tp at 19000 leaves, .* links in [0-9.]+ s "

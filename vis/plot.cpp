@@ -16,13 +16,37 @@
 #include <vtkTextProperty.h>
 #include <vtkWindowToImageFilter.h>
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <stdexcept>
 
 #include "vis/display.h"
 #include "vis/render.h"
 
 namespace hrad {
+
+namespace {
+
+// VTK fits an axis to the data exactly, which puts a lone point on the frame, half hidden; and
+// on a log axis over a narrow span of large values (148 and 151 leaves) it drew no marker at all.
+// So the axis gets a margin of a tenth of the data's span (in decades on a log axis; a tenth of
+// the value where the span is nothing), and is linear where the data span less than a factor 2.
+void fit_with_margin(vtkAxis* axis, const std::vector<double>& values, bool log) {
+  double low = INFINITY, high = -INFINITY;
+  for (double v : values)
+    if (std::isfinite(v)) low = std::min(low, v), high = std::max(high, v);
+  if (!(low <= high)) return;
+  log = log && low > 0 && high >= 2 * low;
+  if (log) low = std::log10(low), high = std::log10(high);
+  const double margin = high > low ? 0.1 * (high - low) : std::max(0.1 * std::fabs(low), 1e-12);
+  low -= margin, high += margin;
+  axis->SetLogScale(log);
+  axis->SetBehavior(vtkAxis::FIXED);
+  axis->SetUnscaledRange(log ? std::pow(10.0, low) : low, log ? std::pow(10.0, high) : high);
+}
+
+}  // namespace
 
 void write_line_plot(const std::vector<PlotSeries>& series, const PlotOptions& o, const std::filesystem::path& path) {
   if (auto problem = display_problem()) throw std::runtime_error(*problem);
@@ -54,13 +78,21 @@ void write_line_plot(const std::vector<PlotSeries>& series, const PlotOptions& o
     table->AddColumn(x);
     table->AddColumn(y);
     tables.push_back(table);
-    // A series of one point has no line to draw (VTK reports it as an error): it gets a marker.
+    // A series of one point has no line to draw (VTK reports it as an error): it gets a marker,
+    // and the axes a margin (fit_with_margin).
     vtkPlot* plot = chart->AddPlot(s.x.size() > 1 ? vtkChart::LINE : vtkChart::POINTS);
     plot->SetInputData(table, 0, 1);
     const auto& c = colours[k % colours.size()];
     plot->SetColor(c[0], c[1], c[2], 255);
     plot->SetWidth(2);
     plot->GetPen()->SetLineType(s.dashed ? vtkPen::DASH_LINE : vtkPen::SOLID_LINE);
+  }
+  if (std::any_of(series.begin(), series.end(), [](const PlotSeries& s) { return s.x.size() == 1; })) {
+    std::vector<double> xs, ys;
+    for (const PlotSeries& s : series)
+      xs.insert(xs.end(), s.x.begin(), s.x.end()), ys.insert(ys.end(), s.y.begin(), s.y.end());
+    fit_with_margin(chart->GetAxis(vtkAxis::BOTTOM), xs, o.log_x);
+    fit_with_margin(chart->GetAxis(vtkAxis::LEFT), ys, o.log_y);
   }
   view->GetRenderWindow()->Render();
   vtkNew<vtkWindowToImageFilter> capture;
