@@ -632,7 +632,7 @@ void add_bench_command(CLI::App& app) {
       ->delimiter(',')
       ->capture_default_str();
   cmd->add_option("--rays-per-leaf", o->rays_per_leaf, "hmcr: radiosity rays per leaf of the budget")
-      ->check(CLI::PositiveNumber)
+      ->check(positive_number)
       ->capture_default_str();
   cmd->add_option("--elements", o->elements, "Leaf budgets, comma separated")->delimiter(',')->capture_default_str();
   cmd->add_option("--reference-points", o->reference_points, "Reference points")->capture_default_str();

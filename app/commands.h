@@ -2,6 +2,7 @@
 // Each subcommand of hrad registers itself on the top-level CLI11 app.
 
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -10,6 +11,23 @@
 #include "solver/scene.h"
 
 namespace hrad {
+
+// CLI11's PositiveNumber and NonNegativeNumber state their bounds as doubles ("Value 0 not in
+// range 0.000000 to 179769313486231570814527423731704356798070567525844996598917476803157...",
+// the first bound being the smallest positive double): these state the rule instead.
+inline CLI::Validator number_at_least_zero(bool zero_allowed) {
+  return CLI::Validator(
+      [zero_allowed](std::string& input) -> std::string {
+        double value = 0;
+        if (!CLI::detail::lexical_cast(input, value) || std::isnan(value)) return input + " is not a number";
+        if (value < 0 || (value == 0 && !zero_allowed))
+          return input + (zero_allowed ? " is negative: give 0 or more" : " is not positive: give more than 0");
+        return {};
+      },
+      zero_allowed ? "NONNEGATIVE" : "POSITIVE");
+}
+inline const CLI::Validator positive_number = number_at_least_zero(false);
+inline const CLI::Validator non_negative_number = number_at_least_zero(true);
 
 // The options of every command that reads a scene.
 inline void add_scene_options(CLI::App* cmd, MgfOptions& mgf) {
@@ -27,7 +45,7 @@ inline void add_scene_options(CLI::App* cmd, MgfOptions& mgf, SceneBuildOptions&
       "Do not cut patches where other geometry touches them, nor drop the parts no light reaches");
   cmd->add_option("--contact-tolerance", build.contacts.tolerance,
                   "Gaps up to this wide (scene units) are contacts (default: 1e-3 of the scene's diagonal)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative_number);
 }
 
 // On stderr: how many faces were dropped, and where and why (the first max_dropped_listed).

@@ -193,14 +193,14 @@ void add_compare_command(CLI::App& app) {
       ->check(CLI::IsMember(method_names()))
       ->capture_default_str();
   cmd->add_option("--rays", o->rays, "hmcr: radiosity rays per solution (the paper: 268,500)")
-      ->check(CLI::PositiveNumber)
+      ->check(positive_number)
       ->capture_default_str();
   cmd->add_option("--deposit", o->deposit,
                   "hmcr: a ray's power goes to the leaf at its end, or where the oracle accepted")
       ->check(CLI::IsMember({"leaf", "accepted"}))
       ->capture_default_str();
   cmd->add_option("--target-elements", o->target_elements, "Leaves per solution (within 3%)")
-      ->check(CLI::PositiveNumber)
+      ->check(positive_number)
       ->capture_default_str();
   cmd->add_option("--view", o->views, "Named views to draw, comma separated (default: all the scene's views)")
       ->delimiter(',');

@@ -75,7 +75,7 @@ void add_info_command(CLI::App& app) {
   info->add_option("--planarity-tolerance", options->build.planarity_tolerance,
                    "Split quads whose vertices leave their plane by more than this fraction of the diagonal")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number);
   info->callback([options] { run_info(*options); });
 }
 

@@ -117,9 +117,9 @@ void add_reference_commands(CLI::App& app) {
   add_scene_options(cmd, r->mgf);
   r->reference.stop = interrupt_token();
   cmd->add_option("--points", r->reference.points, "Stratified surface points")
-      ->check(CLI::PositiveNumber)
+      ->check(positive_number)
       ->capture_default_str();
-  cmd->add_option("--paths", r->reference.paths, "Paths per point")->check(CLI::PositiveNumber)->capture_default_str();
+  cmd->add_option("--paths", r->reference.paths, "Paths per point")->check(positive_number)->capture_default_str();
   cmd->add_option("--seed", r->reference.seed, "Random seed")->capture_default_str();
   cmd->add_option("--threads", r->threads, "Worker threads (0: all cores)")->capture_default_str();
   cmd->add_option("-o,--output", r->output, ".vtp to write")->capture_default_str();

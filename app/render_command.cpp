@@ -64,7 +64,7 @@ void add_render_command(CLI::App& app) {
   cmd->add_flag("--edges", o->render.edges, "Overlay the elements' edges");
   cmd->add_flag("--log", o->render.log_scale, "Heat maps: logarithmic colour scale");
   cmd->add_option("--exposure", o->render.exposure, "Radiosity: multiplier on B/pi (default: automatic)")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number);
   cmd->add_option("--range", o->range, "Heat maps: colour range LOW,HIGH (default: the field's)");
   cmd->add_option("--eye", o->eye, "Camera position x y z (default: the scene's camera)")->expected(3);
   cmd->add_option("--center", o->center, "Camera focal point x y z")->expected(3);

@@ -4,6 +4,8 @@
 
 #include <atomic>
 
+#include "app/commands.h"
+
 namespace hrad {
 
 namespace {
@@ -56,7 +58,7 @@ void add_limit_options(CLI::App* cmd, Limits& limits) {
                   "Default: half the physical memory")
       ->transform(CLI::AsSizeValue(false));
   cmd->add_option("--max-elements", limits.max_elements, "No solve makes more elements than this (0: no limit)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(non_negative_number)
       ->capture_default_str();
 }
 

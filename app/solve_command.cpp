@@ -104,7 +104,7 @@ void add_solve_command(CLI::App& app) {
       ->check(CLI::IsMember(method_names()))
       ->capture_default_str();
   cmd->add_option("--rays", o->solve.rays, "hmcr: radiosity rays (the paper: 268,500)")
-      ->check(CLI::PositiveNumber)
+      ->check(positive_number)
       ->capture_default_str();
   cmd->add_flag("!--no-stratification", o->solve.stratified,
                 "hmcr: independent random rays instead of systematic sources and a lattice per source leaf");
@@ -115,27 +115,26 @@ void add_solve_command(CLI::App& app) {
   cmd->add_option("--oracle", o->solve.oracle, "Refinement oracle, or a baseline (uniform, none)")
       ->check(CLI::IsMember(oracles))
       ->capture_default_str();
-  auto eps =
-      cmd->add_option("--eps", o->solve.eps, "Refine while the oracle's value >= eps")->check(CLI::PositiveNumber);
+  auto eps = cmd->add_option("--eps", o->solve.eps, "Refine while the oracle's value >= eps")->check(positive_number);
   cmd->add_option("--target-elements", o->solve.target_elements,
                   "Search eps for this many leaves (within 3%); the uniform baseline's budget")
-      ->check(CLI::PositiveNumber)
+      ->check(positive_number)
       ->excludes(eps);
   cmd->add_option("--samples", o->solve.samples, "Oracle lines (RS: points and lines per point); 0: the paper's")
-      ->check(CLI::NonNegativeNumber)
+      ->check(non_negative_number)
       ->capture_default_str();
   cmd->add_option("--transport-samples", o->solve.transport_samples, "Lines per link where the oracle casts none")
-      ->check(CLI::PositiveNumber)
+      ->check(positive_number)
       ->capture_default_str();
   cmd->add_option("--form-factor", o->form_factor, "Link form factor estimator")
       ->check(CLI::IsMember({"point_to_polygon", "point_pairs"}))
       ->capture_default_str();
   cmd->add_option("--min-area", o->solve.min_area, "Smallest element split, as a fraction of the total area")
-      ->check(CLI::PositiveNumber)
+      ->check(positive_number)
       ->capture_default_str();
   cmd->add_option("--max-depth", o->solve.max_depth, "Deepest level split")->capture_default_str();
   cmd->add_option("--max-passes", o->solve.max_passes, "Refine/solve rounds")
-      ->check(CLI::PositiveNumber)
+      ->check(positive_number)
       ->capture_default_str();
   cmd->add_flag("--clustering,!--no-clustering", o->solve.clustering,
                 "hr: start from the root cluster linked to itself and refine through a cluster tree over the "
@@ -146,25 +145,25 @@ void add_solve_command(CLI::App& app) {
          "hr with --no-clustering: refuse scenes whose initial links (patch pairs facing each other) pass this")
       ->capture_default_str();
   cmd->add_option("--max-leaves", o->solve.max_leaves, "Leaf budget, granted to the links whose oracle asks most")
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative_number);
   cmd->add_flag("!--no-row-correction", o->solve.correct_rows,
                 "Skip the final correction of each leaf's row and column (plain hierarchical radiosity)");
   cmd->add_option("--correction-noise", o->solve.correction_noise,
                   "Standard deviation allowed to the row corrections' lines in each leaf's row (relative to what it "
                   "gathers) and column; the lines go to the partly visible links by their shares of these")
-      ->check(CLI::PositiveNumber)
+      ->check(positive_number)
       ->capture_default_str();
   cmd->add_option("--correction-lines", o->solve.correction_lines,
                   "The most lines per leaf and partly visible link in the row corrections (0: the links' visible "
                   "fractions, no lines)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(non_negative_number)
       ->capture_default_str();
   cmd->add_option("--information-samples", o->solve.information_samples, "Rays for the estimate of I_v")
-      ->check(CLI::NonNegativeNumber)
+      ->check(non_negative_number)
       ->capture_default_str();
   cmd->add_option("--seed", o->solve.seed, "Random seed")->capture_default_str();
   cmd->add_option("--threads", o->threads, "Worker threads (0: all cores)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(non_negative_number)
       ->capture_default_str();
   cmd->add_option("-o,--output", o->output, "Output directory")->capture_default_str();
   cmd->add_flag("--links", o->links, "Also write the links as lines (links.vtu; can be large)");

@@ -200,6 +200,27 @@ TEST(CliSolve, AnOracleNeedsAThreshold) {
   EXPECT_FALSE(std::filesystem::exists(dir.path() / "leaves.vtu"));
 }
 
+// A number out of its range gets the rule it breaks, not CLI11's bounds printed as doubles
+// ("not in range 0.000000 to 1797693134862315708..."); NaN is no number, though no comparison
+// with a bound rejects it.
+TEST(Cli, NumbersOutOfRangeStateTheRule) {
+  test::TempDir dir;
+  const std::string out = dir.path().string();
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"reference", "--paths", "0", "-o", out + "/r.vtp"}, "--paths: 0 is not positive: give more than 0"},
+      {{"solve", "--target-elements", "-5", "-o", out}, "--target-elements: -5 is not positive"},
+      {{"solve", "--oracle", "tp", "--eps", "nan", "-o", out}, "--eps: nan is not a number"},
+      {{"solve", "--threads", "-1", "--target-elements", "10", "-o", out}, "--threads: -1 is negative: give 0 or more"},
+  };
+  for (const auto& [arguments, message] : cases) {
+    auto r = test::run_hrad(arguments);
+    EXPECT_NE(r.exit_code, 0) << message;
+    EXPECT_THAT(r.err, HasSubstr(message));
+    EXPECT_THAT(r.err, Not(HasSubstr("17976931348623157")));
+  }
+  EXPECT_TRUE(std::filesystem::is_empty(dir.path()));
+}
+
 TEST(CliSolve, UnknownOracle) {
   auto r = test::run_hrad({"solve", "--oracle", "xyz", "--eps", "1"});
   EXPECT_NE(r.exit_code, 0);
