@@ -48,6 +48,11 @@ inline void add_scene_options(CLI::App* cmd, MgfOptions& mgf, SceneBuildOptions&
       ->check(non_negative_number);
 }
 
+// On stderr, where a figure has no camera to take (no <scene>.camera, none asked for): VTK's view
+// of the bounds looks from outside them along -z, so an interior such as a hospital ward shows
+// its unlit outside, a black picture with no word of why. `ask` says how to give a camera.
+void note_view_of_bounds(const std::string& what, const std::string& ask);
+
 // On stderr: how many faces were dropped, and where and why (the first max_dropped_listed).
 void warn_of_dropped_faces(const Scene& scene);
 

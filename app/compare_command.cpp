@@ -89,6 +89,8 @@ void run_compare(const CompareCommandOptions& o) {
   tbb::global_control parallelism(tbb::global_control::max_allowed_parallelism, threads);
   Scene scene = read_scene(o.scene, o.build, o.mgf);
   const std::vector<std::optional<Camera>> views = chosen_views(scene, o.views);
+  if (scene.views.empty())
+    note_view_of_bounds(o.scene, "put a <scene>.camera beside the scene (README, Scene conventions)");
   const std::string sha256 = scene_sha256(o.scene);
   RayCaster caster(scene);
 

@@ -1,3 +1,4 @@
+#include <iostream>
 #include <sstream>
 
 #include "app/commands.h"
@@ -43,6 +44,8 @@ void run_render(RenderCommandOptions o) {
     o.render.camera = Camera{eye, center - eye, up, o.fov > 0 ? o.fov : 40, {}};
   }
   auto leaves = read_leaves(o.input);
+  if (!o.render.camera && !stored_camera(leaves))
+    note_view_of_bounds(o.input, "give --eye, --center and --up, or solve the scene with a <scene>.camera beside it");
   if (o.render.field != "radiosity") field_range(leaves, o.render.field, false);  // fails before any X server
   const auto x_server = ensure_display();
   OffscreenRenderer renderer;
@@ -50,6 +53,13 @@ void run_render(RenderCommandOptions o) {
 }
 
 }  // namespace
+
+void note_view_of_bounds(const std::string& what, const std::string& ask) {
+  std::cerr << "hrad: note: " << what
+            << " has no camera: the view is of its bounds, from outside them along -z, where an interior shows "
+               "its unlit outside; "
+            << ask << "\n";
+}
 
 void add_render_command(CLI::App& app) {
   auto o = std::make_shared<RenderCommandOptions>();

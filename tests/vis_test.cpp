@@ -24,6 +24,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using testing::HasSubstr;
+using testing::Not;
 
 vtkSmartPointer<vtkImageData> read_png(const fs::path& path) {
   vtkNew<vtkPNGReader> reader;
@@ -155,6 +156,31 @@ TEST_F(Figures, AFieldThatDoesNotExistFailsClearly) {
   EXPECT_THAT(r.err, HasSubstr("no cell array 'no_such_field'"));
   EXPECT_THAT(r.err, HasSubstr("delta_density"));  // it says what there is
   EXPECT_FALSE(fs::exists(out));
+}
+
+// A scene without a camera is drawn from outside its bounds, where an interior is unlit: said on
+// stderr, so that a black picture comes with its reason. The Cornell box's own camera is not.
+TEST_F(Figures, AViewOfTheBoundsIsSaid) {
+  test::TempDir scene;
+  scene.write("room.mtl", "newmtl wall\nKd 0.5 0.5 0.5\nnewmtl lamp\nKd 0 0 0\nKe 1 1 1\n");
+  const fs::path obj = scene.write("room.obj",
+                                   "mtllib room.mtl\nusemtl wall\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n"
+                                   "usemtl lamp\nv 0 0 1\nv 0 1 1\nv 1 1 1\nv 1 0 1\nf 5 6 7 8\n");
+  const fs::path solved = scene.path() / "solved";
+  ASSERT_EQ(test::run_hrad({"solve", obj.string(), "--oracle", "tp", "--target-elements", "20", "-o", solved.string()})
+                .exit_code,
+            0);
+  auto r = test::run_hrad({"render", solved.string(), "-o", (scene.path() / "room.png").string()});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("has no camera: the view is of its bounds"));
+  EXPECT_TRUE(fs::exists(scene.path() / "room.png"));
+  auto given = test::run_hrad({"render", solved.string(), "--eye", "0.5", "0.5", "0.9", "--center", "0.5", "0.5", "0",
+                               "-o", (scene.path() / "given.png").string()});
+  EXPECT_EQ(given.exit_code, 0) << given.err;
+  EXPECT_THAT(given.err, Not(HasSubstr("has no camera")));
+  auto box = test::run_hrad({"render", leaves("mi").string(), "-o", (dir_->path() / "box.png").string()});
+  EXPECT_EQ(box.exit_code, 0) << box.err;
+  EXPECT_THAT(box.err, Not(HasSubstr("has no camera")));
 }
 
 TEST_F(Figures, NoDisplayAndNoXvfbIsAClearMessage) {
