@@ -49,9 +49,11 @@ ErrorMeasures measures(const Samples& s, int left_out = -1) {
   return m;
 }
 
-// The linear fits of the leaves' cell values, each leaf on its own face (or patch).
+// The linear fits of the leaves' cell values, each leaf on its own face (or patch) and under
+// its own cover (covered_by: absent from files of earlier versions, then none).
 std::vector<LinearLeaf> fit_leaves(vtkUnstructuredGrid* leaves, vtkDataArray* face, vtkDataArray* radiosity,
                                    double slack) {
+  vtkDataArray* covered_by = leaves->GetCellData()->GetArray("covered_by");
   std::vector<LeafValue> values(static_cast<size_t>(leaves->GetNumberOfCells()));
   for (vtkIdType c = 0; c < leaves->GetNumberOfCells(); ++c) {
     LeafValue& v = values[static_cast<size_t>(c)];
@@ -63,6 +65,7 @@ std::vector<LinearLeaf> fit_leaves(vtkUnstructuredGrid* leaves, vtkDataArray* fa
       v.corners.push_back({x[0], x[1], x[2]});
     }
     v.face = static_cast<int>(face->GetComponent(c, 0));
+    v.covered_by = covered_by ? static_cast<int>(covered_by->GetComponent(c, 0)) : -1;
     const double* b = radiosity->GetTuple3(c);
     v.radiosity = {b[0], b[1], b[2]};
   }

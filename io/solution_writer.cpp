@@ -40,12 +40,13 @@ class ElementArrays {
     radiosity_->SetComponentName(0, "R");
     radiosity_->SetComponentName(1, "G");
     radiosity_->SetComponentName(2, "B");
-    for (vtkIntArray* a :
-         {level_.Get(), patch_id_.Get(), face_id_.Get(), element_id_.Get(), parent_id_.Get(), n_links_.Get()})
+    for (vtkIntArray* a : {level_.Get(), patch_id_.Get(), face_id_.Get(), covered_by_.Get(), element_id_.Get(),
+                           parent_id_.Get(), n_links_.Get()})
       a->SetNumberOfTuples(cells);
     level_->SetName("level");
     patch_id_->SetName("patch_id");
     face_id_->SetName("face_id");
+    covered_by_->SetName("covered_by");
     element_id_->SetName("element_id");
     parent_id_->SetName("parent_id");
     n_links_->SetName("n_links");
@@ -63,6 +64,7 @@ class ElementArrays {
     level_->SetValue(c, el.level);
     patch_id_->SetValue(c, el.surface.patch);
     face_id_->SetValue(c, scene.patches[el.surface.patch].face);
+    covered_by_->SetValue(c, scene.patches[el.surface.patch].covered_by);
     element_id_->SetValue(c, e);
     parent_id_->SetValue(c, el.parent);
     n_links_->SetValue(c, n_links);
@@ -79,8 +81,8 @@ class ElementArrays {
 
   void add_to(vtkUnstructuredGrid* grid) {
     for (vtkAbstractArray* a : std::initializer_list<vtkAbstractArray*>{
-             radiosity_, luminance_, emission_, reflectance_, area_, level_, patch_id_, face_id_, element_id_,
-             parent_id_, n_links_, entropy_, mutual_information_, delta_, delta_density_, oracle_})
+             radiosity_, luminance_, emission_, reflectance_, area_, level_, patch_id_, face_id_, covered_by_,
+             element_id_, parent_id_, n_links_, entropy_, mutual_information_, delta_, delta_density_, oracle_})
       grid->GetCellData()->AddArray(a);
     if (stochastic_) grid->GetCellData()->AddArray(stderr_);
   }
@@ -92,7 +94,7 @@ class ElementArrays {
   vtkNew<vtkDoubleArray> mutual_information_ = make_array("mutual_information", 1, 0);
   vtkNew<vtkDoubleArray> delta_ = make_array("delta", 1, 0), delta_density_ = make_array("delta_density", 1, 0);
   vtkNew<vtkDoubleArray> oracle_ = make_array("oracle", 1, 0);
-  vtkNew<vtkIntArray> level_, patch_id_, face_id_, element_id_, parent_id_, n_links_;
+  vtkNew<vtkIntArray> level_, patch_id_, face_id_, covered_by_, element_id_, parent_id_, n_links_;
   bool stochastic_;  // hmcr: each element's standard error too
   vtkNew<vtkDoubleArray> stderr_ = make_array("radiosity_stderr", 3, 0);
 };
@@ -132,11 +134,16 @@ vtkSmartPointer<vtkUnstructuredGrid> elements_grid(const Scene& scene, const Sol
 // Whether two patches are one smooth surface for shading: same material, same plane (within a
 // degree and a millionth of the scene), so that radiosity may be averaged across their seam. The
 // patches of one face are (the two triangles of a quad bent out of plane, as the Cornell box's
-// left wall, meet at a crease of 0.3 degrees, 1 mm off each other's plane).
+// left wall, meet at a crease of 0.3 degrees, 1 mm off each other's plane), but for a piece
+// that another face covers (Patch::covered_by) and those around it: with a two-sided light
+// 1 cm under a ceiling (../shared's cube.mgf), the ceiling above it, lit by the light's back,
+// raised the points of its outline, and Gouraud read 198% against 13% flat.
 bool smooth_across(const Scene& scene, int p, int q) {
   if (p == q) return true;
   const Patch &a = scene.patches[p], &b = scene.patches[q];
-  if (a.material != b.material || dot(a.normal, b.normal) < std::cos(std::numbers::pi / 180)) return false;
+  if (a.material != b.material || a.covered_by != b.covered_by ||
+      dot(a.normal, b.normal) < std::cos(std::numbers::pi / 180))
+    return false;
   if (a.face == b.face) return true;
   const Vec3 size = scene.bounds.upper - scene.bounds.lower;
   return std::fabs(dot(a.normal, b.centroid - a.centroid)) <= 1e-6 * length(size);
@@ -284,6 +291,7 @@ vtkSmartPointer<vtkUnstructuredGrid> leaves_grid(const Scene& scene, const Solut
       value.corners.push_back({x[0], x[1], x[2]});
     }
     value.face = scene.patches[patch].face;
+    value.covered_by = scene.patches[patch].covered_by;
     value.radiosity = el.radiosity;
   }
   // A point's value is the area-weighted mean of what its leaves' linear fits give there: on

@@ -81,6 +81,13 @@ std::vector<Cut> trace(const Patch& q, const Frame& f, double tolerance) {
   return cuts;
 }
 
+// Whether point a lies inside convex polygon p (counter-clockwise), its outline included.
+bool contains(const std::vector<Point2>& p, const Point2& a) {
+  for (size_t i = 0; i < p.size(); ++i)
+    if (cross2(p[i], p[(i + 1) % p.size()], a) < 0) return false;
+  return p.size() >= 3;
+}
+
 // Length of the part of segment ab inside a convex piece.
 double length_inside(const Piece& piece, const Point2& a, const Point2& b) {
   double t0 = 0, t1 = 1;
@@ -120,7 +127,8 @@ bool split(const Piece& piece, const Cut& cut, double tolerance, Piece& left, Pi
       const double t = si / (si - sj);
       const Corner& p = piece[i];
       const Corner& q = piece[j];
-      const Corner c{{p.at.x + (q.at.x - p.at.x) * t, p.at.y + (q.at.y - p.at.y) * t}, p.point + (q.point - p.point) * t};
+      const Corner c{{p.at.x + (q.at.x - p.at.x) * t, p.at.y + (q.at.y - p.at.y) * t},
+                     p.point + (q.point - p.point) * t};
       left.push_back(c);
       right.push_back(c);
     }
@@ -128,8 +136,14 @@ bool split(const Piece& piece, const Cut& cut, double tolerance, Piece& left, Pi
   return left.size() >= 3 && right.size() >= 3;
 }
 
-// The pieces of patch p along every other patch's trace.
-std::vector<Piece> cut_patch(const Scene& scene, const RayCaster& caster, int p, double tolerance) {
+// A patch's pieces along every other patch's trace, and per piece the face of a patch lying in
+// the slab over it (Patch::covered_by), -1 for none.
+struct Pieces {
+  std::vector<Piece> pieces;
+  std::vector<int> covered_by;
+};
+
+Pieces cut_patch(const Scene& scene, const RayCaster& caster, int p, double tolerance) {
   const Patch& patch = scene.patches[static_cast<size_t>(p)];
   const Frame f = frame_of(patch);
   Piece whole;
@@ -140,10 +154,20 @@ std::vector<Piece> cut_patch(const Scene& scene, const RayCaster& caster, int p,
   for (const Vec3& v : patch.shape.vertices()) box.extend(v);
   const Vec3 center = midpoint(box.lower, box.upper);
   std::vector<Cut> cuts;
+  std::vector<std::pair<int, std::vector<Point2>>> lying_on;  // a face, and its patch's outline in the plane
   for (int q : caster.patches_near(center, box.diagonal() / 2 + tolerance)) {
     if (q == p || q == patch.twin) continue;
-    for (const Cut& c : trace(scene.patches[static_cast<size_t>(q)], f, tolerance))
+    const Patch& other = scene.patches[static_cast<size_t>(q)];
+    for (const Cut& c : trace(other, f, tolerance))
       if (length_inside(whole, c.a, c.b) > tolerance) cuts.push_back(c);
+    const auto corners = other.shape.vertices();
+    if (std::all_of(corners.begin(), corners.end(),
+                    [&](const Vec3& v) { return std::fabs(f.height(v)) <= tolerance; })) {
+      std::vector<Point2> outline;
+      for (const Vec3& v : corners) outline.push_back(f.project(v));
+      if (cross2(outline[0], outline[1], outline[2]) < 0) std::reverse(outline.begin(), outline.end());
+      lying_on.push_back({other.face, std::move(outline)});
+    }
   }
   std::stable_sort(cuts.begin(), cuts.end(), [](const Cut& x, const Cut& y) {
     return std::hypot(x.b.x - x.a.x, x.b.y - x.a.y) > std::hypot(y.b.x - y.a.x, y.b.y - y.a.y);
@@ -161,7 +185,17 @@ std::vector<Piece> cut_patch(const Scene& scene, const RayCaster& caster, int p,
     }
     pieces = std::move(next);
   }
-  return pieces;
+  Pieces result{pieces, std::vector<int>(pieces.size(), -1)};
+  for (size_t k = 0; k < pieces.size(); ++k) {
+    Point2 mean;  // inside the convex piece, and so inside or outside each outline as a whole
+    for (const Corner& c : pieces[k]) mean.x += c.at.x / pieces[k].size(), mean.y += c.at.y / pieces[k].size();
+    for (const auto& [face, outline] : lying_on)
+      if (contains(outline, mean)) {
+        result.covered_by[k] = face;
+        break;
+      }
+  }
+  return result;
 }
 
 // A convex piece as patch shapes: its corners where it turns, then a fan of quads (any four
@@ -233,18 +267,20 @@ void cut_at_contacts(Scene& scene, const ContactOptions& options) {
   // Per patch, the shapes of its pieces (one patch's twin takes its pieces, mirrored) and which
   // of them are hidden, seen from its own side.
   std::vector<std::vector<Polygon>> shapes(n);
+  std::vector<std::vector<int>> covered_by(n);  // per shape
   std::vector<std::vector<char>> hides(n);
   std::vector<char> cut(n, 0);
   parallel_for_index(n, [&](size_t i) {
     const Patch& patch = scene.patches[i];
     if (patch.twin >= 0 && static_cast<size_t>(patch.twin) < i) return;  // its twin's task
-    const std::vector<Piece> pieces = cut_patch(scene, caster, static_cast<int>(i), tolerance);
-    cut[i] = pieces.size() > 1;
+    const Pieces pieces = cut_patch(scene, caster, static_cast<int>(i), tolerance);
+    cut[i] = pieces.pieces.size() > 1;
     if (cut[i]) {
-      for (const Piece& piece : pieces)
-        for (const Polygon& s : shapes_of(piece)) shapes[i].push_back(s);
+      for (size_t k = 0; k < pieces.pieces.size(); ++k)
+        for (const Polygon& s : shapes_of(pieces.pieces[k]))
+          shapes[i].push_back(s), covered_by[i].push_back(pieces.covered_by[k]);
     } else {
-      shapes[i] = {patch.shape};
+      shapes[i] = {patch.shape}, covered_by[i] = {pieces.covered_by[0]};
     }
     auto hidden_pieces = [&](size_t side) {
       const Patch& own = scene.patches[side];
@@ -258,6 +294,7 @@ void cut_at_contacts(Scene& scene, const ContactOptions& options) {
     if (patch.twin >= 0) {
       const auto t = static_cast<size_t>(patch.twin);
       cut[t] = cut[i];
+      covered_by[t] = covered_by[i];
       for (const Polygon& s : shapes[i]) shapes[t].push_back(reversed(s));
       hidden_pieces(t);
     }
@@ -285,6 +322,7 @@ void cut_at_contacts(Scene& scene, const ContactOptions& options) {
       }
       Patch piece = old;
       if (cut[i]) static_cast<Surface&>(piece) = make_surface(shapes[i][k]);
+      piece.covered_by = covered_by[i][k];
       piece.patch = static_cast<int>(patches.size());
       piece.twin = -1;
       made[i].push_back(piece.patch);

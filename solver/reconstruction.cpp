@@ -48,12 +48,13 @@ bool touch(const LeafValue& a, const LeafValue& b, double slack) {
 
 std::vector<LinearLeaf> linear_fits(const std::vector<LeafValue>& leaves, double slack) {
   std::vector<Leaf> shape(leaves.size());
-  std::map<int, std::vector<int>> leaves_of_face;
+  std::map<std::pair<int, int>, std::vector<int>> leaves_of_face;  // by face and cover
   for (size_t k = 0; k < leaves.size(); ++k)
-    shape[k] = describe(leaves[k]), leaves_of_face[leaves[k].face].push_back(static_cast<int>(k));
+    shape[k] = describe(leaves[k]),
+    leaves_of_face[{leaves[k].face, leaves[k].covered_by}].push_back(static_cast<int>(k));
 
   std::vector<std::vector<int>> neighbours(leaves.size());
-  for (auto& [face, members] : leaves_of_face) {
+  for (auto& [surface, members] : leaves_of_face) {
     // Sorted along the face's longest axis, the leaves that may touch one follow it in a window
     // (along an axis the face is perpendicular to, the window would hold them all).
     Box extent;

@@ -25,6 +25,11 @@ struct Patch : Surface {
   int group = 0;  // index into Scene::groups (OBJ object or group name)
   int twin = -1;  // a two-sided surface is two patches back to back, each its own radiosity
   int face = -1;  // the input face it was made of (a face may become several patches)
+  // The input face lying on this patch within the contact tolerance (a light hung under a
+  // ceiling, a carpet on a floor), or -1 (solver/contacts.h). Radiosity is discontinuous along
+  // that face's outline, so a piece it covers is never smoothed with the uncovered pieces
+  // around it; where the face emits into the gap, the covered piece is modelled and far brighter.
+  int covered_by = -1;
 };
 
 struct Camera {

@@ -109,6 +109,24 @@ TEST(Contacts, AGapLitFromWithinIsKept) {
   EXPECT_EQ(s.contacts.hidden, 0);
   EXPECT_EQ(s.contacts.cut_patches, 1);
   EXPECT_EQ(s.emitter_count, 2);
+  // The ceiling's piece over the light is covered by the light's face, and only that piece; the
+  // light's two sides lie in the ceiling's slab, under the ceiling's face.
+  const int light_face = 6;
+  int over_light = 0, ceiling_pieces = 0;
+  for (const Patch& p : s.patches) {
+    if (p.face == light_face) {
+      EXPECT_NE(p.covered_by, -1);
+      EXPECT_EQ(s.patches[static_cast<size_t>(p.twin)].covered_by, p.covered_by);
+      continue;
+    }
+    const bool ceiling = p.normal.y < -0.5;
+    ceiling_pieces += ceiling;
+    const bool above = std::fabs(p.centroid.x - 0.5) < 0.1 && std::fabs(p.centroid.z - 0.5) < 0.1;
+    EXPECT_EQ(p.covered_by, ceiling && above ? light_face : -1) << "patch " << p.patch;
+    over_light += p.covered_by == light_face;
+  }
+  EXPECT_EQ(over_light, 1);
+  EXPECT_GT(ceiling_pieces, 4);
 }
 
 TEST(Contacts, ACarpetHidesTheFloorUnderItAndItsOwnUnderside) {
@@ -119,11 +137,11 @@ TEST(Contacts, ACarpetHidesTheFloorUnderItAndItsOwnUnderside) {
     const auto v = p.vertices();
     input.faces.push_back({{v.begin(), v.end()}, material, 0, "f", two_sided});
   };
-  face(rectangle(1, 0, 0, 2, 0, 2), 0, false);           // floor
+  face(rectangle(1, 0, 0, 2, 0, 2), 0, false);            // floor
   face(rectangle(1, 0.0005, 0.5, 1.5, 0.5, 1), 0, true);  // carpet, both sides, 0.5 mm up
   face(rectangle(1, 2, 0.5, 1.5, 0.5, 1.5, true), 1, false);
   const Scene s = build_scene(input);
-  EXPECT_EQ(s.contacts.hidden, 2);                       // the floor under it, its underside
+  EXPECT_EQ(s.contacts.hidden, 2);                      // the floor under it, its underside
   EXPECT_NEAR(s.contacts.hidden_area, 2 * 0.5, 1e-12);  // 1 x 0.5 each
   int carpet_sides = 0;
   for (const Patch& p : s.patches) carpet_sides += p.face == 1;

@@ -27,6 +27,7 @@
 #include "io/solution_writer.h"
 #include "solver/ray_caster.h"
 #include "solver/reconstruction.h"
+#include "solver/scene.h"
 #include "tests/support.h"
 
 namespace hrad {
@@ -484,6 +485,52 @@ SeamValues seam(bool same_material) {
     }
   }
   return v;
+}
+
+// A two-sided light 1 mm under the ceiling of a closed unit room lights the ceiling above it
+// tens of times as bright as the rest. Its outline is a contact: the points of the ceiling
+// around it take none of that piece's light (they took the mean of both sides: the 1 cm gap of
+// ../shared's cube.mgf read 198% in Gouraud against 13% flat).
+TEST(OutputShading, PointRadiosityDoesNotJoinAPieceUnderAnotherFace) {
+  SceneInput input;
+  input.name = "two-sided light";
+  input.materials = {{"grey", {0.5, 0.5, 0.5}, {}, ""}, {"light", {}, {10, 10, 10}, ""}};
+  for (const Polygon& wall : test::cube_faces(1)) {
+    const auto v = wall.vertices();
+    input.faces.push_back({{v.begin(), v.end()}, 0, 0, "wall", false});
+  }
+  const auto light = test::rectangle(1, 0.999, 0.4, 0.6, 0.4, 0.6, true).vertices();
+  input.faces.push_back({{light.begin(), light.end()}, 1, 0, "light", true});
+  const Scene scene = build_scene(input);
+  RayCaster caster(scene);
+  SolveOptions o;
+  o.oracle = "tp";
+  o.target_elements = 400;
+  const Solution s = solve(scene, caster, o);
+  auto grid = leaves_grid(scene, s);
+  auto* covered_by = grid->GetCellData()->GetArray("covered_by");
+  auto* cell_b = grid->GetCellData()->GetArray("radiosity");
+  auto* point_b = grid->GetPointData()->GetArray("radiosity");
+  ASSERT_NE(covered_by, nullptr);
+  double covered = 0, brightest_cell = 0, brightest_point = 0;  // on the ceiling, green
+  for (vtkIdType c = 0; c < grid->GetNumberOfCells(); ++c) {
+    const Patch& p = scene.patches[static_cast<size_t>(grid->GetCellData()->GetArray("patch_id")->GetComponent(c, 0))];
+    if (p.face != 6 && p.normal.y < -0.5) {  // the ceiling, facing down
+      EXPECT_EQ(covered_by->GetComponent(c, 0), p.covered_by);
+      if (p.covered_by == 6) {
+        covered = std::max(covered, cell_b->GetComponent(c, 1));
+        continue;
+      }
+      EXPECT_EQ(p.covered_by, -1);
+      brightest_cell = std::max(brightest_cell, cell_b->GetComponent(c, 1));
+      vtkIdType n;
+      const vtkIdType* ids;
+      grid->GetCellPoints(c, n, ids);
+      for (vtkIdType k = 0; k < n; ++k) brightest_point = std::max(brightest_point, point_b->GetComponent(ids[k], 1));
+    }
+  }
+  ASSERT_GT(covered, 10 * brightest_cell);           // the piece over the light is modelled, and bright
+  EXPECT_LT(brightest_point, 1.5 * brightest_cell);  // 2.5 times when joined
 }
 
 TEST(OutputShading, PointRadiosityJoinsCoplanarPatchesOfOneMaterialOnly) {

@@ -20,7 +20,7 @@ Vec3 centroid_of(const std::vector<Vec3>& corners) {
 // triangles, each leaf valued by `field` at its centroid.
 std::vector<LeafValue> mixed_face(const std::function<Rgb(const Vec3&)>& field) {
   std::vector<LeafValue> leaves;
-  auto add = [&](std::vector<Vec3> corners) { leaves.push_back({corners, 0, field(centroid_of(corners))}); };
+  auto add = [&](std::vector<Vec3> corners) { leaves.push_back({corners, 0, -1, field(centroid_of(corners))}); };
   for (int i = 0; i < 4; ++i)
     for (int j = 0; j < 4; ++j) {
       if (i == 1 && j == 1) {
@@ -68,13 +68,14 @@ TEST(Reconstruction, NeitherOtherFacesNorTheOtherSideEnter) {
   // side under the floor (same face, opposite normal) twice as bright: the floor stays flat.
   std::vector<LeafValue> leaves;
   for (int i = 0; i < 3; ++i) {
-    leaves.push_back({square(i, 0, 1), 0, Rgb{1, 1, 1}});
+    leaves.push_back({square(i, 0, 1), 0, -1, Rgb{1, 1, 1}});
     const std::vector<Vec3> front = square(i, 0, 1);
-    leaves.push_back({{front[3], front[2], front[1], front[0]}, 0, Rgb{2, 2, 2}});  // the underside
-    for (int h = 0; h < 3; ++h)                                                     // the wall y = 0, facing +y
+    leaves.push_back({{front[3], front[2], front[1], front[0]}, 0, -1, Rgb{2, 2, 2}});  // the underside
+    for (int h = 0; h < 3; ++h)                                                         // the wall y = 0, facing +y
       leaves.push_back(
           {{{double(i), 0, double(h)}, {double(i), 0, h + 1.0}, {i + 1.0, 0, h + 1.0}, {i + 1.0, 0, double(h)}},
            1,
+           -1,
            Rgb{1.0 + h, 1.0 + h, 1.0 + h}});
   }
   const std::vector<LinearLeaf> fits = linear_fits(leaves, 1e-9);
@@ -85,6 +86,21 @@ TEST(Reconstruction, NeitherOtherFacesNorTheOtherSideEnter) {
     else
       EXPECT_NEAR(fits[k].gradient[0].z, 1, 1e-9) << "wall leaf " << k;
   }
+}
+
+TEST(Reconstruction, APieceUnderAnotherFaceAndThoseAroundItAreApart) {
+  // The middle square of a 3 x 3 face lies under a light that emits into the gap (covered_by 7),
+  // fifty times as bright as the rest: neither side's fits see the other.
+  std::vector<LeafValue> leaves;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      const bool covered = i == 1 && j == 1;
+      leaves.push_back({square(i, j, 1), 0, covered ? 7 : -1, covered ? Rgb{50, 50, 50} : Rgb{1, 1, 1}});
+    }
+  const std::vector<LinearLeaf> fits = linear_fits(leaves, 1e-9);
+  for (size_t k = 0; k < leaves.size(); ++k) EXPECT_NEAR(length(fits[k].gradient[1]), 0, 1e-12) << "leaf " << k;
+  leaves[4].covered_by = -1;  // one surface: the step is seen
+  EXPECT_GT(length(linear_fits(leaves, 1e-9)[3].gradient[1]), 1);
 }
 
 }  // namespace
