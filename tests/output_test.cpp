@@ -499,7 +499,8 @@ TEST(OutputShading, PointRadiosityDoesNotJoinAPieceUnderAnotherFace) {
     const auto v = wall.vertices();
     input.faces.push_back({{v.begin(), v.end()}, 0, 0, "wall", false});
   }
-  const auto light = test::rectangle(1, 0.999, 0.4, 0.6, 0.4, 0.6, true).vertices();
+  const Polygon light_shape = test::rectangle(1, 0.999, 0.4, 0.6, 0.4, 0.6, true);
+  const auto light = light_shape.vertices();
   input.faces.push_back({{light.begin(), light.end()}, 1, 0, "light", true});
   const Scene scene = build_scene(input);
   RayCaster caster(scene);
