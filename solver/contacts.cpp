@@ -46,6 +46,13 @@ struct Cut {
   Point2 a, b;
 };
 
+// Whether patch q lies in the slab |height| <= tolerance about frame's plane.
+bool lies_in_slab(const Patch& q, const Frame& f, double tolerance) {
+  const auto corners = q.shape.vertices();
+  return std::all_of(corners.begin(), corners.end(),
+                     [&](const Vec3& p) { return std::fabs(f.height(p)) <= tolerance; });
+}
+
 // Where patch q crosses the slab |height| <= tolerance about frame's plane: the cuts it makes
 // there (its outline if it lies in the slab, else the segment across it), in the plane.
 std::vector<Cut> trace(const Patch& q, const Frame& f, double tolerance) {
@@ -55,10 +62,9 @@ std::vector<Cut> trace(const Patch& q, const Frame& f, double tolerance) {
     const double d = f.height(p);
     h.push_back(std::fabs(d) <= tolerance ? 0.0 : d);
   }
-  const bool in_plane = std::all_of(h.begin(), h.end(), [](double d) { return d == 0; });
   std::vector<Cut> cuts;
   const size_t n = corners.size();
-  if (in_plane) {
+  if (lies_in_slab(q, f, tolerance)) {
     for (size_t i = 0; i < n; ++i) cuts.push_back({f.project(corners[i]), f.project(corners[(i + 1) % n])});
     return cuts;
   }
@@ -160,11 +166,9 @@ Pieces cut_patch(const Scene& scene, const RayCaster& caster, int p, double tole
     const Patch& other = scene.patches[static_cast<size_t>(q)];
     for (const Cut& c : trace(other, f, tolerance))
       if (length_inside(whole, c.a, c.b) > tolerance) cuts.push_back(c);
-    const auto corners = other.shape.vertices();
-    if (std::all_of(corners.begin(), corners.end(),
-                    [&](const Vec3& v) { return std::fabs(f.height(v)) <= tolerance; })) {
+    if (lies_in_slab(other, f, tolerance)) {
       std::vector<Point2> outline;
-      for (const Vec3& v : corners) outline.push_back(f.project(v));
+      for (const Vec3& v : other.shape.vertices()) outline.push_back(f.project(v));
       if (cross2(outline[0], outline[1], outline[2]) < 0) std::reverse(outline.begin(), outline.end());
       lying_on.push_back({other.face, std::move(outline)});
     }
