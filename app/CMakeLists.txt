@@ -3,6 +3,7 @@ add_library(app
   info_command.cpp
   solve_command.cpp
   run_metadata.cpp
+  error_report.cpp
   render_command.cpp
   compare_command.cpp
   reference_command.cpp

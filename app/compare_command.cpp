@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "app/commands.h"
+#include "app/error_report.h"
 #include "app/run_control.h"
 #include "app/run_metadata.h"
 #include "io/atomic_file.h"
@@ -35,6 +36,7 @@ struct CompareCommandOptions {
   std::uint64_t rays = 268500;
   std::vector<std::string> views;  // empty: every view the scene has
   std::string deposit = "leaf";
+  std::string reference;  // a .vtp to measure each solution against; "" for none
   Limits limits;
 };
 
@@ -42,6 +44,7 @@ struct Entry {
   std::string oracle;
   SolveStats stats;
   vtkSmartPointer<vtkDataSet> leaves;
+  std::optional<SolutionError> error;  // with a reference
 };
 
 // The paper's Fig. 1 order: rows TP|TI, KS|IS, RS|MI, each classic oracle left of its
@@ -87,11 +90,13 @@ void run_compare(const CompareCommandOptions& o) {
   const auto x_server = ensure_display();  // before hours of solving, not after
   const int threads = o.threads > 0 ? o.threads : static_cast<int>(std::thread::hardware_concurrency());
   tbb::global_control parallelism(tbb::global_control::max_allowed_parallelism, threads);
+  const SceneIdentity identity = scene_identity(o.scene, o.mgf);
+  const ReferenceFile reference = o.reference.empty() ? ReferenceFile{} : read_reference_for(o.reference, identity);
   Scene scene = read_scene(o.scene, o.build, o.mgf);
   const std::vector<std::optional<Camera>> views = chosen_views(scene, o.views);
   if (scene.views.empty())
     note_view_of_bounds(o.scene, "put a <scene>.camera beside the scene (README, Scene conventions)");
-  const std::string sha256 = scene_sha256(o.scene);
+  const std::string& sha256 = identity.sha256;
   RayCaster caster(scene);
 
   std::vector<Entry> entries;
@@ -109,13 +114,16 @@ void run_compare(const CompareCommandOptions& o) {
     Solution s = solve(scene, caster, options);
     const fs::path file = oracle + ".vtu";
     VtuOptions vtu;
-    vtu.metadata =
-        run_metadata({o.scene, sha256, "point_to_polygon", threads, options, scene.camera(), scene.contacts}, s.stats);
+    vtu.metadata = run_metadata({o.scene, sha256, "point_to_polygon", threads, options, scene.camera(), scene.contacts,
+                                 identity.curve_divisions},
+                                s.stats);
     auto grid = leaves_grid(scene, s);
     add_metadata(grid->GetFieldData(), vtu);  // the camera too, for the figures
     write_grid(grid, dir / file, vtu);
     bundle.push_back({oracle, file});
-    entries.push_back({oracle, s.stats, grid});
+    std::optional<SolutionError> error;
+    if (!o.reference.empty()) error = error_against(grid, reference, o.reference);
+    entries.push_back({oracle, s.stats, grid, std::move(error)});
   }
   write_bundle_vtm(dir / "compare.vtm", bundle);
 
@@ -135,6 +143,7 @@ void run_compare(const CompareCommandOptions& o) {
       std::ostringstream label;
       label << upper(e.oracle) << "  " << e.stats.leaves << " leaves  " << std::fixed << std::setprecision(2)
             << e.stats.refine_seconds + e.stats.solve_seconds << " s";
+      if (e.error) label << "  RMS " << 100 * e.error->gouraud.rms << "%";  // the shaded panels' own
       r.label = label.str();
       o.limits.stop.check();  // a panel renders in well under a second
       panels.push_back(renderer.render(e.leaves, r));
@@ -159,18 +168,37 @@ void run_compare(const CompareCommandOptions& o) {
     }
   }
 
+  // With a reference, each solution's error (the reference's noise removed; the metric of
+  // `hrad error`) in rms per reconstruction and the linear one's bias.
+  const bool measured = !o.reference.empty();
   std::ostringstream csv, md;
-  csv << "oracle,leaves,links,rays,refine_seconds,solve_seconds,search_seconds,epsilon\n";
-  md << "| oracle | leaves | links | rays | refine s | solve s | search s | epsilon "
-        "|\n|---|---|---|---|---|---|---|---|\n";
+  csv << "oracle,leaves,links,rays,refine_seconds,solve_seconds,search_seconds,epsilon"
+      << (measured ? ",flat_rms,gouraud_rms,linear_rms,linear_bias,resolution" : "") << "\n";
+  md << "| oracle | leaves | links | rays | refine s | solve s | search s | epsilon |"
+     << (measured ? " flat RMS | Gouraud RMS | linear RMS | bias |" : "") << "\n|---|---|---|---|---|---|---|---|"
+     << (measured ? "---|---|---|---|" : "") << "\n";
   for (const Entry& e : entries) {
     const SolveStats& s = e.stats;
     csv << e.oracle << "," << s.leaves << "," << s.links << "," << s.rays << "," << s.refine_seconds << ","
-        << s.solve_seconds << "," << s.search_seconds << "," << s.eps << "\n";
+        << s.solve_seconds << "," << s.search_seconds << "," << s.eps;
     md << "| " << e.oracle << " | " << s.leaves << " | " << s.links << " | " << s.rays << " | " << std::fixed
        << std::setprecision(3) << s.refine_seconds << " | " << s.solve_seconds << " | " << s.search_seconds << " | "
-       << std::defaultfloat << s.eps << " |\n";
+       << std::defaultfloat << s.eps << " |";
+    if (e.error) {
+      const SolutionError& x = *e.error;
+      csv << "," << x.flat.rms << "," << x.gouraud.rms << "," << x.linear.rms << "," << x.linear.bias << ","
+          << x.linear.resolution;
+      md << std::fixed << std::setprecision(2);
+      for (double v : {x.flat.rms, x.gouraud.rms, x.linear.rms}) md << " " << 100 * v << "% |";
+      md << " " << std::showpos << 100 * x.linear.bias << "%" << std::noshowpos << " |" << std::defaultfloat;
+    }
+    csv << "\n";
+    md << "\n";
   }
+  if (measured)
+    md << "\nAgainst " << o.reference << " (" << entries.front().error->reflecting_points
+       << " reflecting points), its noise removed; it resolves an rms down to " << std::fixed << std::setprecision(2)
+       << 100 * entries.front().error->linear.resolution << "%.\n";
   write_atomically(dir / "compare.csv", [&](const fs::path& tmp) { std::ofstream(tmp) << csv.str(); });
   write_atomically(dir / "compare.md", [&](const fs::path& tmp) { std::ofstream(tmp) << md.str(); });
   std::cout << md.str();
@@ -212,6 +240,8 @@ void add_compare_command(CLI::App& app) {
   cmd->add_option("--seed", o->seed, "Random seed")->capture_default_str();
   cmd->add_option("--threads", o->threads, "Worker threads (0: all cores)")->capture_default_str();
   cmd->add_option("-o,--output", o->output, "Output directory")->capture_default_str();
+  cmd->add_option("--reference", o->reference,
+                  "A reference .vtp of the scene (hrad reference): the table and panels add each solution's error");
   cmd->callback([o] { run_compare(*o); });
 }
 

@@ -6,6 +6,7 @@
 #include <thread>
 
 #include "app/commands.h"
+#include "app/error_report.h"
 #include "app/run_control.h"
 #include "io/atomic_file.h"
 #include "io/reference_io.h"
@@ -38,13 +39,15 @@ void run_reference(const ReferenceCommandOptions& o) {
   double relative = 0;
   for (const ReferencePoint& p : points)
     if (luminance(p.radiosity) > 0) relative += luminance(p.standard_error) / luminance(p.radiosity) / points.size();
-  write_reference_vtp(points, o.output,
-                      {.metadata = {{"scene", o.scene},
-                                    {"scene_sha256", scene_sha256(o.scene)},
-                                    {"points", std::to_string(o.reference.points)},
-                                    {"paths", std::to_string(o.reference.paths)},
-                                    {"seed", std::to_string(o.reference.seed)},
-                                    {"hrad_version", HRAD_VERSION}}});
+  const SceneIdentity traced = scene_identity(o.scene, o.mgf);
+  VtuOptions file{.metadata = {{"scene", o.scene},
+                               {"scene_sha256", traced.sha256},
+                               {"points", std::to_string(o.reference.points)},
+                               {"paths", std::to_string(o.reference.paths)},
+                               {"seed", std::to_string(o.reference.seed)},
+                               {"hrad_version", HRAD_VERSION}}};
+  if (!traced.curve_divisions.empty()) file.metadata.push_back({"curve_divisions", traced.curve_divisions});
+  write_reference_vtp(points, o.output, file);
   std::cout << "points          " << points.size() << "\n"
             << "paths per point " << o.reference.paths << "\n"
             << "mean relative standard error " << relative << "\n"
@@ -72,8 +75,9 @@ void run_error(const ErrorCommandOptions& o) {
   reader->Update();
   if (reader->GetErrorCode() != 0 || reader->GetOutput()->GetNumberOfCells() == 0)
     throw std::runtime_error(solution.string() + ": not a leaves .vtu");
-  const std::vector<ReferencePoint> reference = read_reference_vtp(o.reference);
-  const SolutionError e = solution_error(reader->GetOutput(), reference);
+  const ReferenceFile file = read_reference_for(o.reference, solution_identity(reader->GetOutput()->GetFieldData()));
+  const std::vector<ReferencePoint>& reference = file.points;
+  const SolutionError e = error_against(reader->GetOutput(), file, o.reference);
   std::cout << "reference points " << e.points << " (" << e.located
             << " located in their face's leaves: " << e.reflecting_points << " reflecting, " << e.emitter_points
             << " on emitters, " << e.unreached_points << " that no light reaches; " << e.outside_points

@@ -48,6 +48,7 @@ std::vector<std::pair<std::string, std::string>> run_metadata(const RunDescripti
       {"I_v", str(s.continuous_mi)},
       {"I_v_standard_error", str(s.continuous_mi_error)},
       {"delta", str(s.delta)}};
+  if (!run.curve_divisions.empty()) m.push_back({"curve_divisions", run.curve_divisions});
   if (s.method == "hmcr") {
     m.push_back({"radiosity_rays", str(s.radiosity_rays)});
     m.push_back({"ray_budget", str(run.options.rays)});

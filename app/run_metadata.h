@@ -16,6 +16,7 @@ struct RunDescription {
   const SolveOptions& options;
   std::optional<Camera> camera;  // the scene's standard camera, for figures
   ContactReport contacts;        // how the scene was cut where geometry touches
+  std::string curve_divisions;   // an MGF scene's polygons per quarter circle; "" for other formats
 };
 
 std::vector<std::pair<std::string, std::string>> run_metadata(const RunDescription& run, const SolveStats& stats);

@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "app/commands.h"
+#include "app/error_report.h"
 #include "app/run_control.h"
 #include "app/run_metadata.h"
 #include "io/atomic_file.h"
@@ -28,6 +29,7 @@ struct SolveCommandOptions {
   int threads = 0;
   bool links = false, write_passes = false, ascii = false;
   std::string form_factor = "point_to_polygon";
+  std::string reference;  // a .vtp to measure the solution against; "" for none
   SolveOptions solve;
 };
 
@@ -41,17 +43,21 @@ void run_solve(const SolveCommandOptions& o) {
   const int threads = o.threads > 0 ? o.threads : static_cast<int>(std::thread::hardware_concurrency());
   tbb::global_control parallelism(tbb::global_control::max_allowed_parallelism, threads);
 
+  const SceneIdentity identity = scene_identity(o.scene, o.mgf);
+  // Before solving: a reference of another scene would be found out only after it.
+  const ReferenceFile reference = o.reference.empty() ? ReferenceFile{} : read_reference_for(o.reference, identity);
   Scene scene = read_scene(o.scene, o.build, o.mgf);
   warn_of_dropped_faces(scene);
-  const std::string sha256 = scene_sha256(o.scene);
+  const std::string& sha256 = identity.sha256;
   RayCaster caster(scene);
   const bool terminal = ::isatty(STDERR_FILENO);
   Progress progress;
   if (terminal) progress = [](const std::string& stage) { std::cerr << "\r\033[K" << stage << std::flush; };
   auto vtu_options = [&](const SolveStats& stats) {
     return VtuOptions{.ascii = o.ascii,
-                      .metadata = run_metadata(
-                          {o.scene, sha256, o.form_factor, threads, o.solve, scene.camera(), scene.contacts}, stats)};
+                      .metadata = run_metadata({o.scene, sha256, o.form_factor, threads, o.solve, scene.camera(),
+                                                scene.contacts, identity.curve_divisions},
+                                               stats)};
   };
 
   std::vector<CollectionEntry> passes;
@@ -69,7 +75,9 @@ void run_solve(const SolveCommandOptions& o) {
   Solution solution = solve(scene, caster, options, progress, on_pass);
   if (terminal) std::cerr << "\r\033[K";
 
-  const std::string summary = "scene           " + o.scene + "\n" + describe(solution.stats);
+  std::string summary = "scene           " + o.scene + "\n" + describe(solution.stats);
+  if (!o.reference.empty())
+    summary += describe_error(error_against(leaves_grid(scene, solution), reference, o.reference), o.reference);
   std::cout << summary;
   if (!solution.stats.converged)
     std::cerr << "hrad: warning: the solution did not converge within " << options.max_iterations
@@ -166,6 +174,8 @@ void add_solve_command(CLI::App& app) {
       ->check(non_negative_number)
       ->capture_default_str();
   cmd->add_option("-o,--output", o->output, "Output directory")->capture_default_str();
+  cmd->add_option("--reference", o->reference,
+                  "A reference .vtp of the scene (hrad reference): the summary adds the solution's error against it");
   cmd->add_flag("--links", o->links, "Also write the links as lines (links.vtu; can be large)");
   cmd->add_flag("--write-passes", o->write_passes, "Also write each refinement pass (passes.pvd, a time series)");
   cmd->add_flag("--ascii", o->ascii, "Write ASCII VTK files (for diffs) instead of compressed binary");

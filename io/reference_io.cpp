@@ -1,6 +1,7 @@
 #include "io/reference_io.h"
 
 #include <vtkCellArray.h>
+#include <vtkFieldData.h>
 #include <vtkIntArray.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
@@ -53,7 +54,7 @@ void write_reference_vtp(const std::vector<ReferencePoint>& points, const std::f
   });
 }
 
-std::vector<ReferencePoint> read_reference_vtp(const std::filesystem::path& path) {
+ReferenceFile read_reference_file(const std::filesystem::path& path) {
   if (!std::filesystem::exists(path)) throw std::runtime_error(path.string() + ": no such file");
   vtkNew<vtkXMLPolyDataReader> reader;
   const char* expected = ": not an hrad reference (.vtp with radiosity, stderr, patch_id, normal)";
@@ -67,7 +68,13 @@ std::vector<ReferencePoint> read_reference_vtp(const std::filesystem::path& path
   vtkDataArray *patch = pd->GetArray("patch_id"), *normal = pd->GetArray("normal"), *face = pd->GetArray("face_id");
   if (reader->GetErrorCode() != 0 || !radiosity || !standard_error || !patch || !normal)
     throw std::runtime_error(path.string() + expected);
-  std::vector<ReferencePoint> points(poly->GetNumberOfPoints());
+  ReferenceFile file;
+  vtkFieldData* metadata = poly->GetFieldData();
+  file.scene = metadata_value(metadata, "scene");
+  file.scene_sha256 = metadata_value(metadata, "scene_sha256");
+  file.curve_divisions = metadata_value(metadata, "curve_divisions");
+  std::vector<ReferencePoint>& points = file.points;
+  points.resize(poly->GetNumberOfPoints());
   for (vtkIdType k = 0; k < poly->GetNumberOfPoints(); ++k) {
     ReferencePoint& p = points[k];
     double x[3];
@@ -82,7 +89,11 @@ std::vector<ReferencePoint> read_reference_vtp(const std::filesystem::path& path
     p.patch = static_cast<int>(patch->GetComponent(k, 0));
     if (face) p.face = static_cast<int>(face->GetComponent(k, 0));  // older references have none
   }
-  return points;
+  return file;
+}
+
+std::vector<ReferencePoint> read_reference_vtp(const std::filesystem::path& path) {
+  return read_reference_file(path).points;
 }
 
 }  // namespace hrad

@@ -169,6 +169,11 @@ std::string scene_sha256(const std::string& path_or_name) {
   return sha256_hex_of_file(path_or_name);
 }
 
+bool is_mgf_scene(const std::string& path_or_name) {
+  if (const EmbeddedFile* f = embedded_scene(path_or_name)) return std::string_view(f->name).ends_with(".mgf");
+  return lower(fs::path(path_or_name).extension().string()) == ".mgf";
+}
+
 Scene read_scene(const std::string& path_or_name, const SceneBuildOptions& options, const MgfOptions& mgf) {
   fs::path path(path_or_name);
   const EmbeddedFile* embedded = embedded_scene(path);

@@ -24,6 +24,9 @@ Scene read_scene(const std::string& path_or_name, const SceneBuildOptions& optio
 // SHA-256 of the scene file (for an embedded scene, of its embedded .obj), hex.
 std::string scene_sha256(const std::string& path_or_name);
 
+// Whether the scene is read as MGF, whose curved surfaces --curve-divisions tessellates.
+bool is_mgf_scene(const std::string& path_or_name);
+
 // A camera file: "eye x y z", "direction x y z", "up x y z", "fov degrees" (vertical), one per
 // line; "view NAME" begins a named view, "scene-sha256 HEX" ties the views to one scene file.
 struct ViewsFile {

@@ -35,6 +35,11 @@ void add_metadata(vtkFieldData* field, const VtuOptions& options) {
   }
 }
 
+std::string metadata_value(vtkFieldData* field, const std::string& name) {
+  auto* value = field ? vtkStringArray::SafeDownCast(field->GetAbstractArray(name.c_str())) : nullptr;
+  return value && value->GetNumberOfValues() == 1 ? value->GetValue(0) : "";
+}
+
 void write_grid(vtkUnstructuredGrid* grid, const std::filesystem::path& path, const VtuOptions& options) {
   write_atomically(path, [&](const std::filesystem::path& tmp) {
     vtkNew<vtkXMLUnstructuredGridWriter> writer;

@@ -26,6 +26,8 @@ struct VtuOptions {
 // W/unit^2), area (unit^2), normal (3), patch_id and group_id. Throws naming the path on failure.
 vtkNew<vtkDoubleArray> make_array(const char* name, int components, vtkIdType tuples);
 void add_metadata(vtkFieldData* field, const VtuOptions& options);
+// The value add_metadata stored under name, or "" (files from versions that did not store it).
+std::string metadata_value(vtkFieldData* field, const std::string& name);
 // Writes grid to path through a temporary file; throws naming the path on failure.
 void write_grid(vtkUnstructuredGrid* grid, const std::filesystem::path& path, const VtuOptions& options);
 

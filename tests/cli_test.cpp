@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "io/reference_io.h"
 #include "tests/support.h"
 
 namespace hrad {
@@ -248,6 +249,95 @@ TEST(CliError, TakesASolvesFolderAndRefusesOtherFilesQuietly) {
     EXPECT_THAT(r.err, HasSubstr("hrad: error: " + message));
     EXPECT_THAT(r.err, testing::Not(HasSubstr("vtkXML"))) << arguments[0];
   }
+}
+
+namespace fs = std::filesystem;
+
+// The rms of one of hrad error's lines ("linear                 rms   0.0723  bias ...") or of a
+// summary's ("error linear    rms 0.0723  bias ..."), as printed.
+std::string printed_rms(const std::string& out, const std::string& line_start) {
+  const size_t line = out.find(line_start);
+  if (line == std::string::npos) return "";
+  std::istringstream in(out.substr(out.find("rms", line) + 3));
+  std::string rms;
+  in >> rms;
+  return rms;
+}
+
+// With --reference, a solve's summary ends with its error against it: the same figures as hrad
+// error's on the leaves it wrote.
+TEST(CliSolve, ReportsItsErrorAgainstAReference) {
+  test::TempDir dir;
+  const std::string solution = (dir.path() / "tp").string(), reference = (dir.path() / "reference.vtp").string();
+  ASSERT_EQ(test::run_hrad({"reference", "--points", "200", "--paths", "16", "-o", reference}).exit_code, 0);
+  auto r = test::run_hrad({"solve", "--oracle", "tp", "--target-elements", "300", "--threads", "2", "--reference",
+                           reference, "-o", solution});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("reference       " + reference + " ("));
+  auto error = test::run_hrad({"error", solution, reference});
+  ASSERT_EQ(error.exit_code, 0) << error.err;
+  for (const std::string kind : {"flat", "gouraud", "linear"}) {
+    const std::string from_solve = printed_rms(r.out, "error " + kind);
+    EXPECT_FALSE(from_solve.empty()) << kind;
+    EXPECT_EQ(from_solve, printed_rms(error.out, kind + "  ")) << kind;
+  }
+  std::ifstream summary(dir.path() / "tp" / "summary.txt");
+  std::stringstream text;
+  text << summary.rdbuf();
+  EXPECT_THAT(text.str(), HasSubstr("error linear    rms " + printed_rms(r.out, "error linear")));
+}
+
+// A reference says nothing of a solution of another scene, nor of the same MGF scene made of
+// other polygons: its points would lie in the wrong faces or in none, and its error read 0, as
+// if exact. It is refused, naming it; by solve and compare before any solving.
+TEST(CliError, RefusesAReferenceOfAnotherSceneOrTessellation) {
+  test::TempDir dir;
+  const std::string solution = (dir.path() / "tp").string(), office = (dir.path() / "office.vtp").string(),
+                    coarse = (dir.path() / "coarse.vtp").string();
+  ASSERT_EQ(test::run_hrad({"solve", "--oracle", "tp", "--target-elements", "200", "-o", solution}).exit_code, 0);
+  ASSERT_EQ(test::run_hrad({"reference", "office", "--points", "20", "--paths", "2", "-o", office}).exit_code, 0);
+  ASSERT_EQ(
+      test::run_hrad({"reference", "office", "--curve-divisions", "2", "--points", "20", "--paths", "2", "-o", coarse})
+          .exit_code,
+      0);
+  auto r = test::run_hrad({"error", solution, office});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_THAT(r.err, HasSubstr("hrad: error: " + office +
+                               ": a reference of office, but the solution is of cornell_box, another scene file"));
+  EXPECT_EQ(r.out, "");
+  // At once: a hundred million leaves would take hours.
+  const fs::path later = dir.path() / "later";
+  for (const std::vector<std::string>& arguments :
+       {std::vector<std::string>{"solve", "--oracle", "mi", "--target-elements", "100000000"},
+        std::vector<std::string>{"compare", "--oracles", "tp", "--target-elements", "100000000"}}) {
+    std::vector<std::string> with = arguments;
+    with.insert(with.end(), {"--reference", office, "-o", later.string()});
+    r = test::run_hrad(with);
+    EXPECT_EQ(r.exit_code, 1) << arguments[0];
+    EXPECT_THAT(r.err, HasSubstr(office + ": a reference of office, but the solution is of cornell_box"));
+  }
+  r = test::run_hrad({"solve", "office", "--method", "hmcr", "--oracle", "tp", "--target-elements", "100000000",
+                      "--reference", coarse, "-o", later.string()});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_THAT(r.err, HasSubstr(coarse + ": traced with --curve-divisions 2, but the solution is made with 4"));
+  EXPECT_TRUE(!fs::exists(later) || fs::is_empty(later));
+}
+
+// A reference that records no scene (from an earlier version) is taken as it is, unless none
+// of its points lies in the solution's leaves of its face.
+TEST(CliError, RefusesAReferenceWhosePointsLieOnNoFaceOfTheSolution) {
+  test::TempDir dir;
+  const std::string solution = (dir.path() / "tp").string();
+  ASSERT_EQ(test::run_hrad({"solve", "--oracle", "tp", "--target-elements", "200", "-o", solution}).exit_code, 0);
+  ReferencePoint far_away;
+  far_away.position = {1e6, 1e6, 1e6}, far_away.normal = {0, 0, 1}, far_away.patch = 0, far_away.face = 0;
+  far_away.radiosity = {1, 1, 1};
+  write_reference_vtp({far_away, far_away}, dir.path() / "old.vtp");
+  const std::string old = (dir.path() / "old.vtp").string();
+  auto r = test::run_hrad({"error", solution, old});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_THAT(r.err, HasSubstr(old + ": none of its 2 points lies in the solution's leaves of its face"));
+  EXPECT_EQ(r.out, "");
 }
 
 TEST(CliSolve, UnwritableOutputFailsBeforeSolving) {

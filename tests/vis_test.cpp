@@ -221,6 +221,40 @@ TEST(Compare, GridsTablesAndBundle) {
     EXPECT_TRUE(fs::exists(dir.path() / (std::string(oracle) + ".vtu")));
 }
 
+// With a reference, the table has each oracle's error: the same as hrad error's on its .vtu.
+TEST(Compare, WithAReferenceTablesEachOraclesError) {
+  test::TempDir dir;
+  const std::string reference = (dir.path() / "reference.vtp").string();
+  ASSERT_EQ(test::run_hrad({"reference", "--points", "200", "--paths", "16", "-o", reference}).exit_code, 0);
+  auto r = test::run_hrad({"compare", "--oracles", "tp,mi", "--target-elements", "200", "--panel", "64", "--threads",
+                           "2", "--reference", reference, "-o", dir.path().string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::ifstream csv(dir.path() / "compare.csv");
+  std::string header, line;
+  std::getline(csv, header);
+  EXPECT_THAT(header, testing::EndsWith(",flat_rms,gouraud_rms,linear_rms,linear_bias,resolution"));
+  int rows = 0;
+  while (std::getline(csv, line)) {
+    std::vector<std::string> cells;
+    std::istringstream in(line);
+    for (std::string cell; std::getline(in, cell, ',');) cells.push_back(cell);
+    ASSERT_EQ(cells.size(), 13u) << line;
+    auto error = test::run_hrad({"error", (dir.path() / (cells[0] + ".vtu")).string(), reference});
+    ASSERT_EQ(error.exit_code, 0) << error.err;
+    const size_t at = error.out.find("linear ");
+    ASSERT_NE(at, std::string::npos);
+    std::istringstream printed(error.out.substr(error.out.find("rms", at) + 3));
+    double linear = -1;
+    printed >> linear;
+    EXPECT_NEAR(std::stod(cells[10]), linear, 5.1e-5) << cells[0];
+    EXPECT_GT(std::stod(cells[10]), 0) << cells[0];
+    ++rows;
+  }
+  EXPECT_EQ(rows, 2);
+  EXPECT_THAT(r.out, HasSubstr("| flat RMS | Gouraud RMS | linear RMS | bias |"));
+  EXPECT_THAT(r.out, HasSubstr("Against " + reference));
+}
+
 TEST(Compare, ParaViewScriptDrawsTheBundle) {
   if (std::system("command -v pvbatch > /dev/null 2>&1 && dpkg-query -W -f='${Status}' python3-paraview 2>/dev/null |"
                   " grep -q 'install ok installed'") != 0)
