@@ -417,9 +417,9 @@ TEST_F(Output, DocumentationNamesEveryArrayWritten) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   collect(read_vtu(clustered / "links.vtu"));
   collect(read_vtu(clustered / "hierarchy" / "clusters.vtu"));
-  const fs::path hmcr = dir.path() / "hmcr";
-  r = test::run_hrad({"solve", "--method", "hmcr", "--oracle", "ks", "--eps", "0.05", "--rays", "20000", "--links",
-                      "-o", hmcr.string()});
+  const fs::path hmcr = dir.path() / "hmcr";  // of an MGF scene, whose tessellation is recorded
+  r = test::run_hrad({"solve", "office", "--method", "hmcr", "--oracle", "ks", "--eps", "0.05", "--rays", "20000",
+                      "--links", "-o", hmcr.string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   collect(read_vtu(hmcr / "leaves.vtu"));
   collect(read_vtu(hmcr / "links.vtu"));
