@@ -3,6 +3,7 @@
 #include <vtkUnstructuredGrid.h>
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
@@ -32,6 +33,7 @@ struct CompareCommandOptions {
   std::vector<std::string> oracles = {"tp", "ks", "rs", "ti", "is", "mi"};
   int target_elements = 5000, threads = 0, panel = 480;
   std::uint64_t seed = 1;
+  int seeds = 1;  // solves per oracle, with seeds seed, seed + 1, ...
   std::string method = "hr";
   std::uint64_t rays = 268500;
   std::vector<std::string> views;  // empty: every view the scene has
@@ -40,12 +42,33 @@ struct CompareCommandOptions {
   Limits limits;
 };
 
-struct Entry {
-  std::string oracle;
+// One solve of an oracle.
+struct Run {
+  std::uint64_t seed = 0;
   SolveStats stats;
-  vtkSmartPointer<vtkDataSet> leaves;
   std::optional<SolutionError> error;  // with a reference
 };
+
+struct Entry {
+  std::string oracle;
+  std::vector<Run> runs;               // one per seed, the first drawn and written
+  vtkSmartPointer<vtkDataSet> leaves;  // the first run's
+};
+
+// The mean of a figure over an oracle's runs, and its standard deviation between them.
+struct Spread {
+  double mean = 0, deviation = 0;
+};
+template <typename Figure>
+Spread spread(const std::vector<Run>& runs, Figure figure) {
+  double sum = 0, squares = 0;
+  for (const Run& r : runs) {
+    const double x = static_cast<double>(figure(r));
+    sum += x, squares += x * x;
+  }
+  const double n = static_cast<double>(runs.size()), mean = sum / n;
+  return {mean, n > 1 ? std::sqrt(std::max(0.0, (squares - n * mean * mean) / (n - 1))) : 0};
+}
 
 // The paper's Fig. 1 order: rows TP|TI, KS|IS, RS|MI, each classic oracle left of its
 // information-theory counterpart; oracles not asked for are left out, others follow.
@@ -102,28 +125,33 @@ void run_compare(const CompareCommandOptions& o) {
   std::vector<Entry> entries;
   std::vector<CollectionEntry> bundle;
   for (const std::string& oracle : paper_order(o.oracles)) {
-    SolveOptions options;
-    options.method = o.method;
-    options.rays = o.rays;
-    options.deposit = o.deposit;
-    options.oracle = oracle;
-    options.target_elements = o.target_elements;
-    options.seed = o.seed;
-    options.limits = o.limits;
-    std::cerr << "hrad compare: " << o.method << " " << oracle << "\n";
-    Solution s = solve(scene, caster, options);
-    const fs::path file = oracle + ".vtu";
-    VtuOptions vtu;
-    vtu.metadata = run_metadata({o.scene, sha256, "point_to_polygon", threads, options, scene.camera(), scene.contacts,
-                                 identity.curve_divisions},
-                                s.stats);
-    auto grid = leaves_grid(scene, s);
-    add_metadata(grid->GetFieldData(), vtu);  // the camera too, for the figures
-    write_grid(grid, dir / file, vtu);
-    bundle.push_back({oracle, file});
-    std::optional<SolutionError> error;
-    if (!o.reference.empty()) error = error_against(grid, reference, o.reference);
-    entries.push_back({oracle, s.stats, grid, std::move(error)});
+    Entry& entry = entries.emplace_back(Entry{oracle, {}, nullptr});
+    for (int k = 0; k < o.seeds; ++k) {
+      SolveOptions options;
+      options.method = o.method;
+      options.rays = o.rays;
+      options.deposit = o.deposit;
+      options.oracle = oracle;
+      options.target_elements = o.target_elements;
+      options.seed = o.seed + static_cast<std::uint64_t>(k);
+      options.limits = o.limits;
+      std::cerr << "hrad compare: " << o.method << " " << oracle
+                << (o.seeds > 1 ? " (seed " + std::to_string(options.seed) + ")" : "") << "\n";
+      Solution s = solve(scene, caster, options);
+      auto grid = leaves_grid(scene, s);
+      Run& run = entry.runs.emplace_back(Run{options.seed, s.stats, std::nullopt});
+      if (!o.reference.empty()) run.error = error_against(grid, reference, o.reference);
+      if (k > 0) continue;
+      const fs::path file = oracle + ".vtu";
+      VtuOptions vtu;
+      vtu.metadata = run_metadata({o.scene, sha256, "point_to_polygon", threads, options, scene.camera(),
+                                   scene.contacts, identity.curve_divisions},
+                                  s.stats);
+      add_metadata(grid->GetFieldData(), vtu);  // the camera too, for the figures
+      write_grid(grid, dir / file, vtu);
+      bundle.push_back({oracle, file});
+      entry.leaves = grid;
+    }
   }
   write_bundle_vtm(dir / "compare.vtm", bundle);
 
@@ -140,10 +168,11 @@ void run_compare(const CompareCommandOptions& o) {
     for (const Entry& e : entries) {
       RenderOptions r = base;
       r.width = r.height = o.panel;
+      const Run& drawn = e.runs.front();
       std::ostringstream label;
-      label << upper(e.oracle) << "  " << e.stats.leaves << " leaves  " << std::fixed << std::setprecision(2)
-            << e.stats.refine_seconds + e.stats.solve_seconds << " s";
-      if (e.error) label << "  RMS " << 100 * e.error->gouraud.rms << "%";  // the shaded panels' own
+      label << upper(e.oracle) << "  " << drawn.stats.leaves << " leaves  " << std::fixed << std::setprecision(2)
+            << drawn.stats.refine_seconds + drawn.stats.solve_seconds << " s";
+      if (drawn.error) label << "  RMS " << 100 * drawn.error->gouraud.rms << "%";  // the shaded panels' own
       r.label = label.str();
       o.limits.stop.check();  // a panel renders in well under a second
       panels.push_back(renderer.render(e.leaves, r));
@@ -169,36 +198,60 @@ void run_compare(const CompareCommandOptions& o) {
   }
 
   // With a reference, each solution's error (the reference's noise removed; the metric of
-  // `hrad error`) in rms per reconstruction and the linear one's bias.
+  // `hrad error`) in rms per reconstruction and the linear one's bias. The csv has a row per
+  // solve; the table per oracle, with several seeds their means and each error's standard
+  // deviation between the seeds: Monte Carlo noise can be larger than the oracles' differences.
   const bool measured = !o.reference.empty();
   std::ostringstream csv, md;
-  csv << "oracle,leaves,links,rays,refine_seconds,solve_seconds,search_seconds,epsilon"
+  csv << "oracle,seed,leaves,links,rays,refine_seconds,solve_seconds,search_seconds,epsilon"
       << (measured ? ",flat_rms,gouraud_rms,linear_rms,linear_bias,resolution" : "") << "\n";
+  for (const Entry& e : entries)
+    for (const Run& run : e.runs) {
+      const SolveStats& s = run.stats;
+      csv << e.oracle << "," << run.seed << "," << s.leaves << "," << s.links << "," << s.rays << ","
+          << s.refine_seconds << "," << s.solve_seconds << "," << s.search_seconds << "," << s.eps;
+      if (const auto& x = run.error)
+        csv << "," << x->flat.rms << "," << x->gouraud.rms << "," << x->linear.rms << "," << x->linear.bias << ","
+            << x->linear.resolution;
+      csv << "\n";
+    }
   md << "| oracle | leaves | links | rays | refine s | solve s | search s | epsilon |"
      << (measured ? " flat RMS | Gouraud RMS | linear RMS | bias |" : "") << "\n|---|---|---|---|---|---|---|---|"
      << (measured ? "---|---|---|---|" : "") << "\n";
   for (const Entry& e : entries) {
-    const SolveStats& s = e.stats;
-    csv << e.oracle << "," << s.leaves << "," << s.links << "," << s.rays << "," << s.refine_seconds << ","
-        << s.solve_seconds << "," << s.search_seconds << "," << s.eps;
-    md << "| " << e.oracle << " | " << s.leaves << " | " << s.links << " | " << s.rays << " | " << std::fixed
-       << std::setprecision(3) << s.refine_seconds << " | " << s.solve_seconds << " | " << s.search_seconds << " | "
-       << std::defaultfloat << s.eps << " |";
-    if (e.error) {
-      const SolutionError& x = *e.error;
-      csv << "," << x.flat.rms << "," << x.gouraud.rms << "," << x.linear.rms << "," << x.linear.bias << ","
-          << x.linear.resolution;
+    auto mean = [&](auto figure) { return spread(e.runs, figure).mean; };
+    md << "| " << e.oracle << std::fixed << std::setprecision(0) << " | "
+       << mean([](const Run& r) { return r.stats.leaves; }) << " | " << mean([](const Run& r) { return r.stats.links; })
+       << " | " << mean([](const Run& r) { return static_cast<double>(r.stats.rays); }) << std::setprecision(3) << " | "
+       << mean([](const Run& r) { return r.stats.refine_seconds; }) << " | "
+       << mean([](const Run& r) { return r.stats.solve_seconds; }) << " | "
+       << mean([](const Run& r) { return r.stats.search_seconds; }) << " | " << std::defaultfloat
+       << mean([](const Run& r) { return r.stats.eps; }) << " |";
+    if (measured) {
       md << std::fixed << std::setprecision(2);
-      for (double v : {x.flat.rms, x.gouraud.rms, x.linear.rms}) md << " " << 100 * v << "% |";
-      md << " " << std::showpos << 100 * x.linear.bias << "%" << std::noshowpos << " |" << std::defaultfloat;
+      auto percent = [&](auto figure, bool sign) {
+        const Spread x = spread(e.runs, [&](const Run& r) { return 100 * figure(*r.error); });
+        md << " " << (sign ? std::showpos : std::noshowpos) << x.mean << std::noshowpos;
+        if (o.seeds > 1) md << " ± " << x.deviation;
+        md << "% |";
+      };
+      percent([](const SolutionError& x) { return x.flat.rms; }, false);
+      percent([](const SolutionError& x) { return x.gouraud.rms; }, false);
+      percent([](const SolutionError& x) { return x.linear.rms; }, false);
+      percent([](const SolutionError& x) { return x.linear.bias; }, true);
+      md << std::defaultfloat;
     }
-    csv << "\n";
     md << "\n";
   }
-  if (measured)
-    md << "\nAgainst " << o.reference << " (" << entries.front().error->reflecting_points
+  if (o.seeds > 1)
+    md << "\nMeans over seeds " << o.seed << " to " << o.seed + static_cast<std::uint64_t>(o.seeds) - 1
+       << (measured ? "; each error with its standard deviation between them" : "") << ".\n";
+  if (measured) {
+    const SolutionError& first = *entries.front().runs.front().error;
+    md << (o.seeds > 1 ? "" : "\n") << "Against " << o.reference << " (" << first.reflecting_points
        << " reflecting points), its noise removed; it resolves an rms down to " << std::fixed << std::setprecision(2)
-       << 100 * entries.front().error->linear.resolution << "%.\n";
+       << 100 * first.linear.resolution << "%.\n";
+  }
   write_atomically(dir / "compare.csv", [&](const fs::path& tmp) { std::ofstream(tmp) << csv.str(); });
   write_atomically(dir / "compare.md", [&](const fs::path& tmp) { std::ofstream(tmp) << md.str(); });
   std::cout << md.str();
@@ -238,6 +291,11 @@ void add_compare_command(CLI::App& app) {
       ->check(CLI::Range(64, 4096))
       ->capture_default_str();
   cmd->add_option("--seed", o->seed, "Random seed")->capture_default_str();
+  cmd->add_option("--seeds", o->seeds,
+                  "Solves per oracle, with seeds --seed, --seed + 1, ...: the table gives their means, and with "
+                  "--reference each error's standard deviation between them; the figures show the first")
+      ->check(positive_number)
+      ->capture_default_str();
   cmd->add_option("--threads", o->threads, "Worker threads (0: all cores)")->capture_default_str();
   cmd->add_option("-o,--output", o->output, "Output directory")->capture_default_str();
   cmd->add_option("--reference", o->reference,

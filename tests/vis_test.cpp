@@ -211,7 +211,7 @@ TEST(Compare, GridsTablesAndBundle) {
   std::ifstream csv(dir.path() / "compare.csv");
   std::string header, line;
   std::getline(csv, header);
-  EXPECT_THAT(header, HasSubstr("oracle,leaves,links,rays"));
+  EXPECT_THAT(header, HasSubstr("oracle,seed,leaves,links,rays"));
   std::vector<std::string> order;
   while (std::getline(csv, line)) order.push_back(line.substr(0, line.find(',')));
   EXPECT_EQ(order, (std::vector<std::string>{"tp", "ti", "ks", "is"}));
@@ -221,38 +221,55 @@ TEST(Compare, GridsTablesAndBundle) {
     EXPECT_TRUE(fs::exists(dir.path() / (std::string(oracle) + ".vtu")));
 }
 
-// With a reference, the table has each oracle's error: the same as hrad error's on its .vtu.
-TEST(Compare, WithAReferenceTablesEachOraclesError) {
+// With a reference, the csv has each solve's error, the same as hrad error's on its .vtu, and
+// with several seeds a row for each; the table their means and spread.
+TEST(Compare, WithAReferenceTablesEachOraclesErrorPerSeed) {
   test::TempDir dir;
   const std::string reference = (dir.path() / "reference.vtp").string();
   ASSERT_EQ(test::run_hrad({"reference", "--points", "200", "--paths", "16", "-o", reference}).exit_code, 0);
   auto r = test::run_hrad({"compare", "--oracles", "tp,mi", "--target-elements", "200", "--panel", "64", "--threads",
-                           "2", "--reference", reference, "-o", dir.path().string()});
+                           "2", "--seeds", "2", "--reference", reference, "-o", dir.path().string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::ifstream csv(dir.path() / "compare.csv");
   std::string header, line;
   std::getline(csv, header);
-  EXPECT_THAT(header, testing::EndsWith(",flat_rms,gouraud_rms,linear_rms,linear_bias,resolution"));
-  int rows = 0;
+  EXPECT_EQ(header,
+            "oracle,seed,leaves,links,rays,refine_seconds,solve_seconds,search_seconds,epsilon,flat_rms,gouraud_rms,"
+            "linear_rms,linear_bias,resolution");
+  std::vector<std::pair<std::string, std::string>> runs;
+  std::map<std::string, std::vector<double>> linear;
   while (std::getline(csv, line)) {
     std::vector<std::string> cells;
     std::istringstream in(line);
     for (std::string cell; std::getline(in, cell, ',');) cells.push_back(cell);
-    ASSERT_EQ(cells.size(), 13u) << line;
+    ASSERT_EQ(cells.size(), 14u) << line;
+    runs.emplace_back(cells[0], cells[1]);
+    linear[cells[0]].push_back(std::stod(cells[11]));
+    if (cells[1] != "1") continue;  // the first seed's solution is the one written
     auto error = test::run_hrad({"error", (dir.path() / (cells[0] + ".vtu")).string(), reference});
     ASSERT_EQ(error.exit_code, 0) << error.err;
     const size_t at = error.out.find("linear ");
     ASSERT_NE(at, std::string::npos);
     std::istringstream printed(error.out.substr(error.out.find("rms", at) + 3));
-    double linear = -1;
-    printed >> linear;
-    EXPECT_NEAR(std::stod(cells[10]), linear, 5.1e-5) << cells[0];
-    EXPECT_GT(std::stod(cells[10]), 0) << cells[0];
-    ++rows;
+    double rms = -1;
+    printed >> rms;
+    EXPECT_NEAR(std::stod(cells[11]), rms, 5.1e-5) << cells[0];
   }
-  EXPECT_EQ(rows, 2);
+  EXPECT_EQ(runs,
+            (std::vector<std::pair<std::string, std::string>>{{"tp", "1"}, {"tp", "2"}, {"mi", "1"}, {"mi", "2"}}));
+  EXPECT_NE(linear["mi"][0], linear["mi"][1]);  // another seed, other lines
   EXPECT_THAT(r.out, HasSubstr("| flat RMS | Gouraud RMS | linear RMS | bias |"));
+  EXPECT_THAT(r.out, HasSubstr("Means over seeds 1 to 2"));
   EXPECT_THAT(r.out, HasSubstr("Against " + reference));
+  // The table's linear RMS of MI: the mean of its two solves, with their spread.
+  const size_t row = r.out.find("| mi |");
+  ASSERT_NE(row, std::string::npos);
+  std::vector<std::string> cells;
+  std::istringstream in(r.out.substr(row, r.out.find('\n', row) - row));
+  for (std::string cell; std::getline(in, cell, '|');) cells.push_back(cell);
+  ASSERT_GE(cells.size(), 12u);
+  EXPECT_THAT(cells[11], HasSubstr(" ± "));
+  EXPECT_NEAR(std::stod(cells[11]), 50 * (linear["mi"][0] + linear["mi"][1]), 0.0051);
 }
 
 TEST(Compare, ParaViewScriptDrawsTheBundle) {
