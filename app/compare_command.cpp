@@ -35,6 +35,7 @@ struct CompareCommandOptions {
   std::uint64_t seed = 1;
   int seeds = 1;  // solves per oracle, with seeds seed, seed + 1, ...
   std::string method = "hr";
+  bool clustering = false;
   std::uint64_t rays = 268500;
   std::vector<std::string> views;  // empty: every view the scene has
   std::string deposit = "leaf";
@@ -131,6 +132,7 @@ void run_compare(const CompareCommandOptions& o) {
       options.method = o.method;
       options.rays = o.rays;
       options.deposit = o.deposit;
+      options.clustering = o.clustering;
       options.oracle = oracle;
       options.target_elements = o.target_elements;
       options.seed = o.seed + static_cast<std::uint64_t>(k);
@@ -275,6 +277,10 @@ void add_compare_command(CLI::App& app) {
   cmd->add_option("--method", o->method, "hr: link hierarchical radiosity; hmcr: hierarchical Monte Carlo radiosity")
       ->check(CLI::IsMember(method_names()))
       ->capture_default_str();
+  // The same as solve's: link HR's message for a scene of many patches asks for it.
+  cmd->add_flag("--clustering,!--no-clustering", o->clustering,
+                "hr: refine through a cluster tree over the patches, from the root cluster linked to itself; hmcr: "
+                "descend each ray's pair from the root cluster's with itself");
   cmd->add_option("--rays", o->rays, "hmcr: radiosity rays per solution (the paper: 268,500)")
       ->check(positive_number)
       ->capture_default_str();

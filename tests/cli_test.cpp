@@ -392,6 +392,19 @@ TEST(CliMgf, LinkHrRefusesTheOfficeAtOnceSayingWhy) {
   EXPECT_FALSE(std::filesystem::exists(dir.path() / "leaves.vtu"));
 }
 
+// Link HR's refusal of a scene of many patches asks for --clustering, which compare takes too.
+TEST(CliMgf, CompareTakesTheClusteringThatLinkHrAsksFor) {
+  test::TempDir dir;
+  auto r = run_hrad({"compare", "office", "--oracles", "tp", "-o", dir.path().string()});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_THAT(r.err, HasSubstr("Use --clustering"));
+  r = run_hrad({"compare", "office", "--clustering", "--oracles", "tp", "--target-elements", "4000", "--panel", "64",
+                "--threads", "2", "-o", dir.path().string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, testing::ContainsRegex("\\| tp \\| [0-9]+ \\| [0-9]+ \\|"));
+  EXPECT_TRUE(std::filesystem::exists(dir.path() / "tp.vtu"));
+}
+
 TEST(CliMgf, CompareRefusesAnUnknownViewBeforeSolving) {
   test::TempDir dir;
   auto r = run_hrad({"compare", "office", "--method", "hmcr", "--view", "kitchen", "-o", dir.path().string()});
