@@ -56,6 +56,7 @@ void run_reference(const ReferenceCommandOptions& o) {
 
 struct ErrorCommandOptions {
   std::string solution, reference;
+  std::string points;  // a .vtp of the reference's points with the solution's values; "" for none
 };
 
 void print(const char* what, const ErrorMeasures& m) {
@@ -64,6 +65,7 @@ void print(const char* what, const ErrorMeasures& m) {
 }
 
 void run_error(const ErrorCommandOptions& o) {
+  if (!o.points.empty()) require_writable_directory(std::filesystem::absolute(o.points).parent_path());
   // A solve's output folder stands for its leaves.
   std::filesystem::path solution = o.solution;
   if (std::filesystem::is_directory(solution)) solution /= "leaves.vtu";
@@ -110,6 +112,15 @@ void run_error(const ErrorCommandOptions& o) {
       print(("face " + std::to_string(face) + " (" + std::to_string(e.points_by_face.at(face)) + " points)").c_str(),
             m);
   }
+  if (o.points.empty()) return;
+  vtkFieldData* metadata = reader->GetOutput()->GetFieldData();
+  write_point_errors_vtp(reference, e, o.points,
+                         {.metadata = {{"solution", solution.string()},
+                                       {"reference", o.reference},
+                                       {"scene", metadata_value(metadata, "scene")},
+                                       {"scene_sha256", metadata_value(metadata, "scene_sha256")},
+                                       {"hrad_version", HRAD_VERSION}}});
+  std::cout << "wrote           " << o.points << "\n";
 }
 
 }  // namespace
@@ -133,6 +144,9 @@ void add_reference_commands(CLI::App& app) {
   CLI::App* err = app.add_subcommand("error", "A solution's error against a reference");
   err->add_option("solution", e->solution, "Leaves .vtu, or hrad solve's output folder")->required();
   err->add_option("reference", e->reference, "Reference .vtp (hrad reference)")->required();
+  err->add_option("-o,--points", e->points,
+                  "Also write the reference's points with the solution's values and errors there (.vtp), to see in "
+                  "ParaView where the error sits");
   err->callback([e] { run_error(*e); });
 }
 

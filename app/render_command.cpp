@@ -1,3 +1,9 @@
+#include <vtkCellArray.h>
+#include <vtkDoubleArray.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkXMLPolyDataReader.h>
+
 #include <iostream>
 #include <sstream>
 
@@ -12,10 +18,40 @@ namespace {
 
 struct RenderCommandOptions {
   std::string input, output = "render.png", size = "800x800", range;
+  std::string points, point_field;  // hrad error's points (.vtp) to draw, and the array that colours them
   std::vector<double> eye, center, up;
   double fov = 0;
   RenderOptions render;
 };
+
+// The points of `hrad error -o` that enter its statistics (kind 0, reflecting), which carry the
+// named array: the others have no error to show.
+vtkSmartPointer<vtkPolyData> read_error_points(const std::string& path, const std::string& field) {
+  if (!std::filesystem::exists(path)) throw std::runtime_error(path + ": no such file");
+  vtkNew<vtkXMLPolyDataReader> reader;
+  const std::string expected = ": not the points of hrad error -o (a .vtp with the arrays kind and " + field + ")";
+  if (!reader->CanReadFile(path.c_str())) throw std::runtime_error(path + expected);
+  reader->SetFileName(path.c_str());
+  reader->Update();
+  vtkPolyData* all = reader->GetOutput();
+  vtkDataArray *kind = all->GetPointData()->GetArray("kind"), *value = all->GetPointData()->GetArray(field.c_str());
+  if (reader->GetErrorCode() != 0 || !kind || !value) throw std::runtime_error(path + expected);
+  vtkNew<vtkPoints> positions;
+  vtkNew<vtkCellArray> vertices;
+  vtkNew<vtkDoubleArray> kept;
+  kept->SetName(field.c_str());
+  for (vtkIdType k = 0; k < all->GetNumberOfPoints(); ++k) {
+    if (kind->GetComponent(k, 0) != 0) continue;
+    const vtkIdType id = positions->InsertNextPoint(all->GetPoint(k));
+    vertices->InsertNextCell(1, &id);
+    kept->InsertNextValue(value->GetComponent(k, 0));
+  }
+  auto points = vtkSmartPointer<vtkPolyData>::New();
+  points->SetPoints(positions);
+  points->SetVerts(vertices);
+  points->GetPointData()->AddArray(kept);
+  return points;
+}
 
 std::pair<int, int> parse_size(const std::string& text) {
   int w = 0, h = 0;
@@ -42,6 +78,11 @@ void run_render(RenderCommandOptions o) {
     const Vec3 eye{o.eye[0], o.eye[1], o.eye[2]}, center{o.center[0], o.center[1], o.center[2]};
     const Vec3 up = o.up.empty() ? Vec3{0, 1, 0} : Vec3{o.up[0], o.up[1], o.up[2]};
     o.render.camera = Camera{eye, center - eye, up, o.fov > 0 ? o.fov : 40, {}};
+  }
+  if (!o.points.empty()) {
+    // The error of the shading drawn, unless another is asked for.
+    o.render.point_field = o.point_field.empty() ? (o.render.flat ? "error_flat" : "error_gouraud") : o.point_field;
+    o.render.points = read_error_points(o.points, o.render.point_field);
   }
   auto leaves = read_leaves(o.input);
   if (!o.render.camera && !stored_camera(leaves))
@@ -81,6 +122,15 @@ void add_render_command(CLI::App& app) {
   cmd->add_option("--up", o->up, "Camera up vector x y z")->expected(3);
   cmd->add_option("--fov", o->fov, "Vertical field of view, degrees")->check(CLI::Range(1.0, 179.0));
   cmd->add_option("--label", o->render.label, "Text in the top left corner");
+  cmd->add_option("--points", o->points,
+                  "Draw the points of hrad error -o over the surfaces, coloured by their error: blue where the "
+                  "solution is below the reference, red above");
+  cmd->add_option("--point-field", o->point_field,
+                  "The points' array that colours them (default: error_gouraud, or error_flat with --flat; also "
+                  "error_linear)");
+  cmd->add_option("--point-range", o->render.point_range,
+                  "The |error| at which the points' colours saturate (default: the largest)")
+      ->check(positive_number);
   cmd->callback([o] { run_render(*o); });
 }
 

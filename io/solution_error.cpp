@@ -1,15 +1,23 @@
 #include "io/solution_error.h"
 
 #include <vtkCell.h>
+#include <vtkCellArray.h>
 #include <vtkCellData.h>
 #include <vtkDataArray.h>
+#include <vtkDoubleArray.h>
 #include <vtkGenericCell.h>
+#include <vtkIntArray.h>
 #include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkSmartPointer.h>
+#include <vtkXMLPolyDataWriter.h>
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
+#include "io/atomic_file.h"
 #include "solver/polygon.h"
 #include "solver/reconstruction.h"
 
@@ -126,8 +134,10 @@ SolutionError solution_error(vtkUnstructuredGrid* leaves, const std::vector<Refe
   double leaked = 0;
   vtkNew<vtkGenericCell> cell;
   std::vector<double> weights(64);
+  e.at_points.resize(reference.size());
   for (int point = 0; point < static_cast<int>(reference.size()); ++point) {
     const ReferencePoint& p = reference[static_cast<size_t>(point)];
+    PointReconstruction& at = e.at_points[static_cast<size_t>(point)];
     const int key = by_face ? p.face : p.patch;
     const auto it = cells_of.find(key);
     if (it == cells_of.end()) continue;
@@ -152,6 +162,7 @@ SolutionError solution_error(vtkUnstructuredGrid* leaves, const std::vector<Refe
     if (best < 0) continue;
     if (best_distance > outside * outside) {  // in a part of the face the solution does not model
       ++e.outside_points;
+      at.kind = PointKind::not_modelled;
       continue;
     }
     ++e.located;
@@ -163,21 +174,24 @@ SolutionError solution_error(vtkUnstructuredGrid* leaves, const std::vector<Refe
       const double* v = point_b->GetTuple3(cell->GetPointId(k));
       smooth_b += Rgb{v[0], v[1], v[2]} * best_weights[k];
     }
+    const double linear_b = luminance(evaluate(fits[static_cast<size_t>(best)], flat_b, p.position));
+    at = {PointKind::reflecting, luminance(flat_b), luminance(smooth_b), linear_b};
     // The reference's channels come from the same paths: their errors add linearly.
     const double se_luminance = luminance(p.standard_error);
     if (!is_black(
             Rgb{emission->GetComponent(best, 0), emission->GetComponent(best, 1), emission->GetComponent(best, 2)})) {
       add(emitters, luminance(flat_b), luminance(p.radiosity), se_luminance, point);
+      at.kind = PointKind::emitter;
       continue;
     }
     if (is_black(p.radiosity) && is_black(p.standard_error)) {
       ++e.unreached_points;
       leaked += luminance(smooth_b);
+      at.kind = PointKind::unreached;
       continue;
     }
     add(flat, luminance(flat_b), luminance(p.radiosity), se_luminance, point);
     add(gouraud, luminance(smooth_b), luminance(p.radiosity), se_luminance, point);
-    const double linear_b = luminance(evaluate(fits[static_cast<size_t>(best)], flat_b, p.position));
     add(linear, linear_b, luminance(p.radiosity), se_luminance, point);
     add(linear_face[key], linear_b, luminance(p.radiosity), se_luminance, point);
     add(flat_face[key], luminance(flat_b), luminance(p.radiosity), se_luminance, point);
@@ -204,7 +218,65 @@ SolutionError solution_error(vtkUnstructuredGrid* leaves, const std::vector<Refe
   double mean_reflected = 0;
   for (double r : flat.reference) mean_reflected += r / std::max<double>(1, e.reflecting_points);
   if (e.unreached_points > 0 && mean_reflected > 0) e.unreached_leak = leaked / e.unreached_points / mean_reflected;
+  e.reflecting_mean = mean_reflected;
   return e;
+}
+
+void write_point_errors_vtp(const std::vector<ReferencePoint>& reference, const SolutionError& error,
+                            const std::filesystem::path& path, const VtuOptions& options) {
+  if (error.at_points.size() != reference.size())
+    throw std::invalid_argument("write_point_errors_vtp: the error is of another reference");
+  const auto n = static_cast<vtkIdType>(reference.size());
+  vtkNew<vtkPolyData> poly;
+  vtkNew<vtkPoints> positions;
+  positions->SetDataTypeToDouble();
+  vtkNew<vtkCellArray> vertices;
+  vtkNew<vtkIntArray> kind, face;
+  kind->SetName("kind");
+  face->SetName("face_id");
+  const char* names[] = {"reference", "reference_stderr", "flat",          "gouraud",
+                         "linear",    "error_flat",       "error_gouraud", "error_linear"};
+  std::vector<vtkSmartPointer<vtkDoubleArray>> values;
+  for (const char* name : names) {
+    values.push_back(vtkSmartPointer<vtkDoubleArray>::New());
+    values.back()->SetName(name);
+    values.back()->SetNumberOfTuples(n);
+  }
+  const double per_mean = error.reflecting_mean > 0 ? 1 / error.reflecting_mean : NAN;
+  for (vtkIdType k = 0; k < n; ++k) {
+    const ReferencePoint& p = reference[static_cast<size_t>(k)];
+    const PointReconstruction& at = error.at_points[static_cast<size_t>(k)];
+    const vtkIdType id = positions->InsertNextPoint(p.position.x, p.position.y, p.position.z);
+    vertices->InsertNextCell(1, &id);
+    const double y = luminance(p.radiosity);
+    const double row[] = {y,
+                          luminance(p.standard_error),
+                          at.flat,
+                          at.gouraud,
+                          at.linear,
+                          (at.flat - y) * per_mean,
+                          (at.gouraud - y) * per_mean,
+                          (at.linear - y) * per_mean};
+    for (size_t a = 0; a < values.size(); ++a) values[a]->SetValue(k, row[a]);
+    kind->InsertNextValue(static_cast<int>(at.kind));
+    face->InsertNextValue(p.face);
+  }
+  poly->SetPoints(positions);
+  poly->SetVerts(vertices);
+  for (const auto& a : values) poly->GetPointData()->AddArray(a);
+  poly->GetPointData()->AddArray(kind);
+  poly->GetPointData()->AddArray(face);
+  add_metadata(poly->GetFieldData(), options);
+  write_atomically(path, [&](const std::filesystem::path& tmp) {
+    vtkNew<vtkXMLPolyDataWriter> writer;
+    writer->SetFileName(tmp.c_str());
+    writer->SetInputData(poly);
+    if (options.ascii)
+      writer->SetDataModeToAscii();
+    else
+      writer->SetCompressorTypeToZLib();
+    if (writer->Write() != 1) throw std::runtime_error(path.string() + ": cannot write VTK file");
+  });
 }
 
 }  // namespace hrad

@@ -4,9 +4,12 @@
 #include <vtkUnstructuredGrid.h>
 
 #include <array>
+#include <cmath>
+#include <filesystem>
 #include <map>
 #include <vector>
 
+#include "io/vtu_writer.h"
 #include "solver/reference.h"
 
 namespace hrad {
@@ -24,6 +27,19 @@ struct ErrorMeasures {
   int largest_point = -1;
   double largest_share = 0;
   double rms_without_largest = 0;
+};
+
+// What became of one reference point: where it lay, and what each reconstruction puts there.
+enum class PointKind : int {
+  reflecting = 0,    // in the statistics
+  emitter = 1,       // on an emitting leaf
+  unreached = 2,     // no path of the reference found light there
+  not_modelled = 3,  // in a part of its face that contacts left out
+  not_located = 4,   // in no leaf of its face (another scene, or a face the solution lacks)
+};
+struct PointReconstruction {
+  PointKind kind = PointKind::not_located;
+  double flat = NAN, gouraud = NAN, linear = NAN;  // luminance, NaN where not located
 };
 
 // The statistics are of reflected light: points on emitting patches (whose E is known exactly
@@ -49,10 +65,21 @@ struct SolutionError {
   // Points in parts of their face that the solution does not model (where contacts cut away
   // what no light reaches): not located, so not in any statistic.
   int outside_points = 0;
+  std::vector<PointReconstruction> at_points;  // per reference point, in its order
+  double reflecting_mean = 0;                  // of the reference's luminance at the reflecting points
 };
 
 // Each reference point is located in the leaves of its own face and side (by position within
 // the cell's plane polygon), never in a neighbouring face's.
 SolutionError solution_error(vtkUnstructuredGrid* leaves, const std::vector<ReferencePoint>& reference);
+
+// The reference's points with what the solution puts there, to see where its error sits (in
+// ParaView, over the leaves): point data `reference` and `reference_stderr` (luminance), `flat`,
+// `gouraud` and `linear` (the solution's luminance), `error_flat`, `error_gouraud` and
+// `error_linear` (the solution less the reference, over the reflecting points' mean reference
+// luminance: their rms, the reference's noise removed, is the reported rms), `kind`
+// (PointKind) and `face_id`. Throws naming the path on failure.
+void write_point_errors_vtp(const std::vector<ReferencePoint>& reference, const SolutionError& error,
+                            const std::filesystem::path& path, const VtuOptions& options = {});
 
 }  // namespace hrad

@@ -3,7 +3,12 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <vtkDataArray.h>
+#include <vtkPointData.h>
+#include <vtkPolyData.h>
+#include <vtkXMLPolyDataReader.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -323,6 +328,45 @@ TEST(CliError, RefusesAReferenceOfAnotherSceneOrTessellation) {
   EXPECT_TRUE(!fs::exists(later) || fs::is_empty(later));
 }
 
+// hrad error -o writes the reference's points with what the solution puts there: the rms of
+// their errors, the reference's noise removed, is the rms it prints.
+TEST(CliError, WritesWhereTheErrorSits) {
+  test::TempDir dir;
+  const std::string solution = (dir.path() / "tp").string(), reference = (dir.path() / "reference.vtp").string();
+  const std::string points = (dir.path() / "errors" / "points.vtp").string();
+  ASSERT_EQ(test::run_hrad({"solve", "--oracle", "tp", "--target-elements", "300", "-o", solution}).exit_code, 0);
+  ASSERT_EQ(test::run_hrad({"reference", "--points", "300", "--paths", "16", "-o", reference}).exit_code, 0);
+  auto r = test::run_hrad({"error", solution, reference, "-o", points});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  vtkNew<vtkXMLPolyDataReader> reader;
+  reader->SetFileName(points.c_str());
+  reader->Update();
+  vtkPolyData* read = reader->GetOutput();
+  ASSERT_EQ(read->GetNumberOfPoints(), 300);
+  vtkPointData* data = read->GetPointData();
+  for (const char* name : {"reference", "reference_stderr", "flat", "gouraud", "linear", "error_flat", "error_gouraud",
+                           "error_linear", "kind", "face_id"})
+    ASSERT_NE(data->GetArray(name), nullptr) << name;
+  for (const std::string kind : {"flat", "gouraud", "linear"}) {
+    vtkDataArray *error = data->GetArray(("error_" + kind).c_str()), *reference_y = data->GetArray("reference"),
+                 *noise = data->GetArray("reference_stderr"), *what = data->GetArray("kind");
+    double squares = 0, noise_squares = 0, mean = 0;
+    int reflecting = 0;
+    for (vtkIdType k = 0; k < read->GetNumberOfPoints(); ++k) {
+      if (what->GetComponent(k, 0) != 0) continue;
+      ++reflecting;
+      squares += std::pow(error->GetComponent(k, 0), 2);
+      noise_squares += std::pow(noise->GetComponent(k, 0), 2);
+      mean += reference_y->GetComponent(k, 0);
+    }
+    ASSERT_GT(reflecting, 250);
+    mean /= reflecting;
+    const double rms = std::sqrt(std::max(0.0, squares / reflecting - noise_squares / reflecting / (mean * mean)));
+    EXPECT_NEAR(rms, std::stod(printed_rms(r.out, kind + "  ")), 5.1e-5) << kind;
+  }
+  EXPECT_THAT(r.out, HasSubstr("wrote           " + points));
+}
+
 // A reference that records no scene (from an earlier version) is taken as it is, unless none
 // of its points lies in the solution's leaves of its face.
 TEST(CliError, RefusesAReferenceWhosePointsLieOnNoFaceOfTheSolution) {
@@ -385,9 +429,9 @@ TEST(CliMgf, LinkHrRefusesTheOfficeAtOnceSayingWhy) {
   auto r = run_hrad(
       {"solve", "office", "--method", "hr", "--oracle", "tp", "--target-elements", "19000", "-o", dir.path().string()});
   EXPECT_EQ(r.exit_code, 1);
-  // Counted, not built: about two million links between its 3,750 patches (cut at contacts).
+  // Counted, not built: more than half a million links between its 1,515 patches (cut at contacts).
   EXPECT_THAT(r.err, testing::ContainsRegex(
-                         "link HR would start from [0-9]{7} initial links between the scene's 3[0-9]{3} patches"));
+                         "link HR would start from [0-9]{6,7} initial links between the scene's 1[0-9]{3} patches"));
   EXPECT_THAT(r.err, HasSubstr("--method hmcr"));
   EXPECT_FALSE(std::filesystem::exists(dir.path() / "leaves.vtu"));
 }

@@ -431,6 +431,33 @@ TEST(MgfReader, TheEmbeddedOffice) {
     EXPECT_TRUE(caster.closest_hit({2.5, 1.5, 1.0}, d).has_value());
 }
 
+// The books of a row stand side by side: their rows used to be rotated so that each book's
+// depth lay along the row, and 0.22 m deep books 0.04 m apart filled each other, their faces
+// in one plane over one another. A face's light then stopped at the face above it, which the
+// path-traced reference does not see: those books read a third of their light.
+TEST(MgfReader, TheEmbeddedOfficesBooksDoNotOverlap) {
+  SceneBuildOptions as_given;
+  as_given.contacts.cut = false;
+  const Scene s = read_scene("office", as_given);
+  std::vector<const Patch*> books;
+  for (const Patch& p : s.patches)
+    if (s.groups[p.group] == "office/bookcase") books.push_back(&p);
+  ASSERT_GT(books.size(), 400u);                     // 70 books of 6 faces, and the case
+  auto inside = [](const Patch& p, const Vec3& x) {  // within p's convex outline, in its plane
+    const auto v = p.shape.vertices();
+    for (size_t k = 0; k < v.size(); ++k)
+      if (dot(cross(v[(k + 1) % v.size()] - v[k], x - v[k]), p.normal) <= 1e-12) return false;
+    return true;
+  };
+  int overlapping = 0;
+  for (const Patch* p : books)
+    for (const Patch* q : books)
+      if (p != q && dot(p->normal, q->normal) > 1 - 1e-9 &&
+          std::fabs(dot(p->normal, q->centroid - p->centroid)) < 1e-9 && inside(*p, q->centroid))
+        ++overlapping;
+  EXPECT_EQ(overlapping, 0);
+}
+
 }  // namespace
 }  // namespace hrad
 

@@ -8,6 +8,7 @@
 #include <vtkActor2DCollection.h>
 #include <vtkCamera.h>
 #include <vtkCellData.h>
+#include <vtkColorTransferFunction.h>
 #include <vtkDataSetSurfaceFilter.h>
 #include <vtkFieldData.h>
 #include <vtkImageAppend.h>
@@ -90,6 +91,24 @@ std::string unit_of(const std::string& field) {
       {"oracle", "value / epsilon"},  {"level", "depth"}, {"n_links", "links"}};
   const auto it = units.find(field);
   return it == units.end() ? "" : it->second;
+}
+
+// A labelled colour bar beside the view, which gives it the room.
+void add_colour_bar(vtkRenderer* view, vtkRenderer* beside, vtkScalarsToColors* table, const std::string& title,
+                    int height) {
+  vtkNew<vtkScalarBarActor> bar;
+  bar->SetLookupTable(table);
+  bar->SetTitle(title.c_str());
+  bar->SetNumberOfLabels(5);
+  bar->SetPosition(0.05, 0.08);
+  bar->SetWidth(0.6);
+  bar->SetHeight(0.8);
+  bar->UnconstrainedFontSizeOn();
+  bar->GetTitleTextProperty()->SetFontSize(std::max(10, height / 40));
+  bar->GetLabelTextProperty()->SetFontSize(std::max(9, height / 50));
+  beside->AddActor2D(bar);
+  view->SetViewport(0, 0, 0.82, 1);
+  beside->SetViewport(0.82, 0, 1, 1);
 }
 
 std::string array_names(vtkDataSet* data) {
@@ -253,21 +272,40 @@ vtkSmartPointer<vtkImageData> OffscreenRenderer::render(vtkDataSet* leaves, cons
     mapper->UseLookupTableScalarRangeOn();
     mapper->ScalarVisibilityOn();
     if (o.scalar_bar) {
-      vtkNew<vtkScalarBarActor> bar;
-      bar->SetLookupTable(table);
       const std::string unit = unit_of(o.field);
-      bar->SetTitle((o.field + (unit.empty() ? "" : " (" + unit + ")") + (o.log_scale ? ", log" : "")).c_str());
-      bar->SetNumberOfLabels(5);
-      bar->SetPosition(0.05, 0.08);
-      bar->SetWidth(0.6);
-      bar->SetHeight(0.8);
-      bar->UnconstrainedFontSizeOn();
-      bar->GetTitleTextProperty()->SetFontSize(std::max(10, o.height / 40));
-      bar->GetLabelTextProperty()->SetFontSize(std::max(9, o.height / 50));
-      bar_renderer->AddActor2D(bar);
-      renderer->SetViewport(0, 0, 0.82, 1);
-      bar_renderer->SetViewport(0.82, 0, 1, 1);
+      add_colour_bar(renderer, bar_renderer, table,
+                     o.field + (unit.empty() ? "" : " (" + unit + ")") + (o.log_scale ? ", log" : ""), o.height);
     }
+  }
+  if (o.points) {
+    vtkDataArray* values = o.points->GetPointData()->GetArray(o.point_field.c_str());
+    if (!values || values->GetNumberOfComponents() != 1)
+      throw std::runtime_error("the points have no scalar array '" + o.point_field + "'");
+    double reach = 0;
+    for (vtkIdType k = 0; k < values->GetNumberOfTuples(); ++k)
+      if (std::isfinite(values->GetComponent(k, 0))) reach = std::max(reach, std::fabs(values->GetComponent(k, 0)));
+    reach = o.point_range.value_or(reach > 0 ? reach : 1);
+    // Moreland's cool-warm map: a sign reads at once, and white is no error.
+    vtkNew<vtkColorTransferFunction> diverging;
+    diverging->SetColorSpaceToDiverging();
+    diverging->AddRGBPoint(-reach, 0.230, 0.299, 0.754);
+    diverging->AddRGBPoint(0, 0.865, 0.865, 0.865);
+    diverging->AddRGBPoint(reach, 0.706, 0.016, 0.150);
+    vtkNew<vtkPolyDataMapper> point_mapper;
+    point_mapper->SetInputData(o.points);
+    point_mapper->SetLookupTable(diverging);
+    point_mapper->SetScalarModeToUsePointFieldData();
+    point_mapper->SelectColorArray(o.point_field.c_str());
+    point_mapper->SetScalarRange(-reach, reach);
+    point_mapper->ScalarVisibilityOn();
+    vtkNew<vtkActor> dots;
+    dots->SetMapper(point_mapper);
+    dots->GetProperty()->LightingOff();
+    dots->GetProperty()->SetPointSize(std::max(4, o.height / 90));
+    dots->GetProperty()->RenderPointsAsSpheresOn();
+    renderer->AddActor(dots);
+    if (o.scalar_bar && bar_renderer->GetActors2D()->GetNumberOfItems() == 0)
+      add_colour_bar(renderer, bar_renderer, diverging, o.point_field, o.height);
   }
   if (o.edges) {
     actor->GetProperty()->EdgeVisibilityOn();

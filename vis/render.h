@@ -4,6 +4,7 @@
 
 #include <vtkDataSet.h>
 #include <vtkImageData.h>
+#include <vtkPolyData.h>
 #include <vtkRenderWindow.h>
 #include <vtkSmartPointer.h>
 
@@ -28,6 +29,12 @@ struct RenderOptions {
   std::optional<std::pair<double, double>> range;  // heat maps: default the field's range
   std::optional<Camera> camera;                    // default: the file's camera, else a view of its bounds
   std::string label;                               // drawn in the top left corner
+  // Points drawn over the surfaces as dots, coloured by a signed point array of theirs (the
+  // errors of `hrad error -o`): blue below 0, white at 0, red above, saturated at
+  // +-point_range (default: the largest |value|), with its colour bar.
+  vtkSmartPointer<vtkPolyData> points;
+  std::string point_field;
+  std::optional<double> point_range;
 };
 
 // The automatic exposure: maps the area-weighted mean radiance B/pi (luminance) of the
