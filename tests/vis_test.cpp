@@ -149,6 +149,37 @@ TEST_F(Figures, MatchStoredBaselines) {
   }
 }
 
+// hrad error's points drawn over the solution, in the diverging map: the Cornell box has no
+// blue of its own, so blue pixels are points where the solution reads below the reference.
+TEST_F(Figures, ThePointsOfAnErrorShowWhereItSits) {
+  const fs::path reference = dir_->path() / "points_reference.vtp", points = dir_->path() / "points.vtp";
+  ASSERT_EQ(test::run_hrad({"reference", "--points", "400", "--paths", "8", "-o", reference.string()}).exit_code, 0);
+  auto r = test::run_hrad({"error", leaves("mi").string(), reference.string(), "-o", points.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto bluish = [](vtkImageData* image) {
+    int dims[3], count = 0;
+    image->GetDimensions(dims);
+    for (int y = 0; y < dims[1]; ++y)
+      for (int x = 0; x < dims[0]; ++x) {
+        const double red = image->GetScalarComponentAsDouble(x, y, 0, 0),
+                     blue = image->GetScalarComponentAsDouble(x, y, 0, 2);
+        count += blue > red + 60;
+      }
+    return count;
+  };
+  const auto plain = read_png(render("mi", {"--size", "300x300"}, "plain.png"));
+  const auto marked = read_png(
+      render("mi", {"--size", "300x300", "--points", points.string(), "--point-range", "0.05"}, "marked.png"));
+  EXPECT_EQ(bluish(plain), 0);
+  EXPECT_GT(bluish(marked), 50);
+  // An array the points lack is named, before any rendering.
+  r = test::run_hrad({"render", leaves("mi").string(), "--points", points.string(), "--point-field", "error_nothing",
+                      "-o", (dir_->path() / "none.png").string()});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_THAT(r.err, HasSubstr(points.string() + ": not the points of hrad error -o"));
+  EXPECT_FALSE(fs::exists(dir_->path() / "none.png"));
+}
+
 TEST_F(Figures, AFieldThatDoesNotExistFailsClearly) {
   const fs::path out = dir_->path() / "none.png";
   auto r = test::run_hrad({"render", leaves("mi").string(), "--field", "no_such_field", "-o", out.string()});
