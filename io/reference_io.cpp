@@ -7,11 +7,8 @@
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
 #include <vtkXMLPolyDataReader.h>
-#include <vtkXMLPolyDataWriter.h>
 
 #include <stdexcept>
-
-#include "io/atomic_file.h"
 
 namespace hrad {
 
@@ -42,16 +39,7 @@ void write_reference_vtp(const std::vector<ReferencePoint>& points, const std::f
   for (vtkAbstractArray* a : std::initializer_list<vtkAbstractArray*>{radiosity, standard_error, patch, face, normal})
     poly->GetPointData()->AddArray(a);
   add_metadata(poly->GetFieldData(), options);
-  write_atomically(path, [&](const std::filesystem::path& tmp) {
-    vtkNew<vtkXMLPolyDataWriter> writer;
-    writer->SetFileName(tmp.c_str());
-    writer->SetInputData(poly);
-    if (options.ascii)
-      writer->SetDataModeToAscii();
-    else
-      writer->SetCompressorTypeToZLib();
-    if (writer->Write() != 1) throw std::runtime_error(path.string() + ": cannot write VTK file");
-  });
+  write_poly_data(poly, path, options);
 }
 
 ReferenceFile read_reference_file(const std::filesystem::path& path) {

@@ -11,13 +11,11 @@
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
 #include <vtkSmartPointer.h>
-#include <vtkXMLPolyDataWriter.h>
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
-#include "io/atomic_file.h"
 #include "solver/polygon.h"
 #include "solver/reconstruction.h"
 
@@ -267,16 +265,7 @@ void write_point_errors_vtp(const std::vector<ReferencePoint>& reference, const 
   poly->GetPointData()->AddArray(kind);
   poly->GetPointData()->AddArray(face);
   add_metadata(poly->GetFieldData(), options);
-  write_atomically(path, [&](const std::filesystem::path& tmp) {
-    vtkNew<vtkXMLPolyDataWriter> writer;
-    writer->SetFileName(tmp.c_str());
-    writer->SetInputData(poly);
-    if (options.ascii)
-      writer->SetDataModeToAscii();
-    else
-      writer->SetCompressorTypeToZLib();
-    if (writer->Write() != 1) throw std::runtime_error(path.string() + ": cannot write VTK file");
-  });
+  write_poly_data(poly, path, options);
 }
 
 }  // namespace hrad

@@ -6,8 +6,10 @@
 #include <vtkIntArray.h>
 #include <vtkNew.h>
 #include <vtkPoints.h>
+#include <vtkPolyData.h>
 #include <vtkStringArray.h>
 #include <vtkUnstructuredGrid.h>
+#include <vtkXMLPolyDataWriter.h>
 #include <vtkXMLUnstructuredGridWriter.h>
 
 #include <map>
@@ -55,6 +57,19 @@ void write_grid(vtkUnstructuredGrid* grid, const std::filesystem::path& path, co
     }
     if (writer->Write() != 1 || writer->GetErrorCode() != 0)
       throw std::runtime_error(path.string() + ": cannot write VTK file");
+  });
+}
+
+void write_poly_data(vtkPolyData* poly, const std::filesystem::path& path, const VtuOptions& options) {
+  write_atomically(path, [&](const std::filesystem::path& tmp) {
+    vtkNew<vtkXMLPolyDataWriter> writer;
+    writer->SetFileName(tmp.c_str());
+    writer->SetInputData(poly);
+    if (options.ascii)
+      writer->SetDataModeToAscii();
+    else
+      writer->SetCompressorTypeToZLib();
+    if (writer->Write() != 1) throw std::runtime_error(path.string() + ": cannot write VTK file");
   });
 }
 

@@ -12,6 +12,7 @@
 #include "solver/scene.h"
 
 class vtkFieldData;
+class vtkPolyData;
 class vtkUnstructuredGrid;
 
 namespace hrad {
@@ -30,6 +31,8 @@ void add_metadata(vtkFieldData* field, const VtuOptions& options);
 std::string metadata_value(vtkFieldData* field, const std::string& name);
 // Writes grid to path through a temporary file; throws naming the path on failure.
 void write_grid(vtkUnstructuredGrid* grid, const std::filesystem::path& path, const VtuOptions& options);
+// The same for points (.vtp): the reference, and the error at its points.
+void write_poly_data(vtkPolyData* poly, const std::filesystem::path& path, const VtuOptions& options);
 
 void write_patches_vtu(const Scene& scene, const std::filesystem::path& path, const VtuOptions& options = {});
 
