@@ -1,9 +1,3 @@
-#include <vtkCellArray.h>
-#include <vtkDoubleArray.h>
-#include <vtkPointData.h>
-#include <vtkPoints.h>
-#include <vtkXMLPolyDataReader.h>
-
 #include <iostream>
 #include <sstream>
 
@@ -23,35 +17,6 @@ struct RenderCommandOptions {
   double fov = 0;
   RenderOptions render;
 };
-
-// The points of `hrad error -o` that enter its statistics (kind 0, reflecting), which carry the
-// named array: the others have no error to show.
-vtkSmartPointer<vtkPolyData> read_error_points(const std::string& path, const std::string& field) {
-  if (!std::filesystem::exists(path)) throw std::runtime_error(path + ": no such file");
-  vtkNew<vtkXMLPolyDataReader> reader;
-  const std::string expected = ": not the points of hrad error -o (a .vtp with the arrays kind and " + field + ")";
-  if (!reader->CanReadFile(path.c_str())) throw std::runtime_error(path + expected);
-  reader->SetFileName(path.c_str());
-  reader->Update();
-  vtkPolyData* all = reader->GetOutput();
-  vtkDataArray *kind = all->GetPointData()->GetArray("kind"), *value = all->GetPointData()->GetArray(field.c_str());
-  if (reader->GetErrorCode() != 0 || !kind || !value) throw std::runtime_error(path + expected);
-  vtkNew<vtkPoints> positions;
-  vtkNew<vtkCellArray> vertices;
-  vtkNew<vtkDoubleArray> kept;
-  kept->SetName(field.c_str());
-  for (vtkIdType k = 0; k < all->GetNumberOfPoints(); ++k) {
-    if (kind->GetComponent(k, 0) != 0) continue;
-    const vtkIdType id = positions->InsertNextPoint(all->GetPoint(k));
-    vertices->InsertNextCell(1, &id);
-    kept->InsertNextValue(value->GetComponent(k, 0));
-  }
-  auto points = vtkSmartPointer<vtkPolyData>::New();
-  points->SetPoints(positions);
-  points->SetVerts(vertices);
-  points->GetPointData()->AddArray(kept);
-  return points;
-}
 
 std::pair<int, int> parse_size(const std::string& text) {
   int w = 0, h = 0;

@@ -7,9 +7,11 @@
 #include <vtkActor.h>
 #include <vtkActor2DCollection.h>
 #include <vtkCamera.h>
+#include <vtkCellArray.h>
 #include <vtkCellData.h>
 #include <vtkColorTransferFunction.h>
 #include <vtkDataSetSurfaceFilter.h>
+#include <vtkDoubleArray.h>
 #include <vtkFieldData.h>
 #include <vtkImageAppend.h>
 #include <vtkImageData.h>
@@ -18,6 +20,7 @@
 #include <vtkMultiBlockDataSet.h>
 #include <vtkPNGWriter.h>
 #include <vtkPointData.h>
+#include <vtkPoints.h>
 #include <vtkPolyData.h>
 #include <vtkPolyDataMapper.h>
 #include <vtkProperty.h>
@@ -32,6 +35,7 @@
 #include <vtkUnstructuredGrid.h>
 #include <vtkWindowToImageFilter.h>
 #include <vtkXMLMultiBlockDataReader.h>
+#include <vtkXMLPolyDataReader.h>
 #include <vtkXMLUnstructuredGridReader.h>
 
 #include <algorithm>
@@ -408,6 +412,34 @@ vtkSmartPointer<vtkDataSet> read_leaves(const std::filesystem::path& given) {
   reader->Update();
   if (reader->GetErrorCode() != 0 || reader->GetOutput()->GetNumberOfCells() == 0) throw std::runtime_error(expected);
   return vtkSmartPointer<vtkDataSet>(reader->GetOutput());
+}
+
+vtkSmartPointer<vtkPolyData> read_error_points(const std::filesystem::path& given, const std::string& field) {
+  const std::string path = given.string();
+  if (!std::filesystem::exists(given)) throw std::runtime_error(path + ": no such file");
+  vtkNew<vtkXMLPolyDataReader> reader;
+  const std::string expected = ": not the points of hrad error -o (a .vtp with the arrays kind and " + field + ")";
+  if (!reader->CanReadFile(path.c_str())) throw std::runtime_error(path + expected);
+  reader->SetFileName(path.c_str());
+  reader->Update();
+  vtkPolyData* all = reader->GetOutput();
+  vtkDataArray *kind = all->GetPointData()->GetArray("kind"), *value = all->GetPointData()->GetArray(field.c_str());
+  if (reader->GetErrorCode() != 0 || !kind || !value) throw std::runtime_error(path + expected);
+  vtkNew<vtkPoints> positions;
+  vtkNew<vtkCellArray> vertices;
+  vtkNew<vtkDoubleArray> kept;
+  kept->SetName(field.c_str());
+  for (vtkIdType k = 0; k < all->GetNumberOfPoints(); ++k) {
+    if (kind->GetComponent(k, 0) != 0) continue;
+    const vtkIdType id = positions->InsertNextPoint(all->GetPoint(k));
+    vertices->InsertNextCell(1, &id);
+    kept->InsertNextValue(value->GetComponent(k, 0));
+  }
+  auto points = vtkSmartPointer<vtkPolyData>::New();
+  points->SetPoints(positions);
+  points->SetVerts(vertices);
+  points->GetPointData()->AddArray(kept);
+  return points;
 }
 
 std::vector<std::pair<std::string, vtkSmartPointer<vtkDataSet>>> read_bundle(const std::filesystem::path& path) {

@@ -69,6 +69,9 @@ void write_png(vtkImageData* image, const std::filesystem::path& path);
 // Reads the leaves of a .vtu, or of the first block of a .vtm; a folder stands for the
 // leaves.vtu in it (hrad solve's output).
 vtkSmartPointer<vtkDataSet> read_leaves(const std::filesystem::path& path);
+// The points of `hrad error -o` that enter its statistics (kind 0, reflecting) with the named
+// array, for RenderOptions::points: the others have no error to show. Throws naming the file.
+vtkSmartPointer<vtkPolyData> read_error_points(const std::filesystem::path& path, const std::string& field);
 // The blocks of a .vtm bundle with their names, in order.
 std::vector<std::pair<std::string, vtkSmartPointer<vtkDataSet>>> read_bundle(const std::filesystem::path& path);
 
