@@ -106,6 +106,16 @@ void run_error(const ErrorCommandOptions& o) {
   print("emitters, flat", e.emitters);
   std::cout << std::left << std::setw(22) << "unreached, leaked" << std::right << " " << std::setprecision(4)
             << e.unreached_leak << " of the reflecting mean\n";
+  std::cout << "the faces that hold most of the squared error:\n";
+  for (const auto& [name, kind] : {std::pair{"flat", Reconstruction::flat},
+                                   {"gouraud", Reconstruction::gouraud},
+                                   {"linear", Reconstruction::linear}}) {
+    std::cout << std::left << std::setw(22) << name << std::right;
+    for (const FaceShare& f : largest_faces(reference, e, kind, 5))
+      std::cout << " face " << f.face << " (" << f.points << " points) " << std::setprecision(1) << 100 * f.share
+                << "%;";
+    std::cout << "\n";
+  }
   for (const auto& [name, by_face] : {std::pair{"gouraud", &e.gouraud_by_face}, {"linear", &e.linear_by_face}}) {
     std::cout << "per face (its own mean), " << name << ":\n";
     for (const auto& [face, m] : *by_face)

@@ -220,6 +220,28 @@ SolutionError solution_error(vtkUnstructuredGrid* leaves, const std::vector<Refe
   return e;
 }
 
+std::vector<FaceShare> largest_faces(const std::vector<ReferencePoint>& reference, const SolutionError& error,
+                                     Reconstruction reconstruction, std::size_t count) {
+  std::map<int, FaceShare> by_face;
+  double total = 0;
+  for (std::size_t k = 0; k < error.at_points.size() && k < reference.size(); ++k) {
+    const PointReconstruction& at = error.at_points[k];
+    if (at.kind != PointKind::reflecting) continue;
+    const double value = reconstruction == Reconstruction::flat      ? at.flat
+                         : reconstruction == Reconstruction::gouraud ? at.gouraud
+                                                                     : at.linear;
+    const double d = value - luminance(reference[k].radiosity);
+    FaceShare& f = by_face[reference[k].face];
+    f.face = reference[k].face, ++f.points, f.share += d * d, total += d * d;
+  }
+  std::vector<FaceShare> faces;
+  for (auto& [face, f] : by_face) faces.push_back({f.face, f.points, total > 0 ? f.share / total : 0});
+  std::stable_sort(faces.begin(), faces.end(),
+                   [](const FaceShare& a, const FaceShare& b) { return a.share > b.share; });
+  if (faces.size() > count) faces.resize(count);
+  return faces;
+}
+
 void write_point_errors_vtp(const std::vector<ReferencePoint>& reference, const SolutionError& error,
                             const std::filesystem::path& path, const VtuOptions& options) {
   if (error.at_points.size() != reference.size())

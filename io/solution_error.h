@@ -73,6 +73,17 @@ struct SolutionError {
 // the cell's plane polygon), never in a neighbouring face's.
 SolutionError solution_error(vtkUnstructuredGrid* leaves, const std::vector<ReferencePoint>& reference);
 
+// The faces that hold most of a reconstruction's summed squared error at the reflecting points,
+// largest first, at most `count`: a face, its points, and its share of the sum. A global rms
+// hides whether its error is spread or sits on a few faces (one point by a lamp's bulb).
+struct FaceShare {
+  int face = -1, points = 0;
+  double share = 0;
+};
+enum class Reconstruction { flat, gouraud, linear };
+std::vector<FaceShare> largest_faces(const std::vector<ReferencePoint>& reference, const SolutionError& error,
+                                     Reconstruction reconstruction, std::size_t count);
+
 // The reference's points with what the solution puts there, to see where its error sits (in
 // ParaView, over the leaves): point data `reference` and `reference_stderr` (luminance), `flat`,
 // `gouraud` and `linear` (the solution's luminance), `error_flat`, `error_gouraud` and

@@ -8,9 +8,11 @@
 #include <vtkPolyData.h>
 #include <vtkXMLPolyDataReader.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <numeric>
 #include <sstream>
 
 #include "io/reference_io.h"
@@ -365,6 +367,24 @@ TEST(CliError, WritesWhereTheErrorSits) {
     EXPECT_NEAR(rms, std::stod(printed_rms(r.out, kind + "  ")), 5.1e-5) << kind;
   }
   EXPECT_THAT(r.out, HasSubstr("wrote           " + points));
+  // The faces holding most of each reconstruction's squared error: at most five, their shares
+  // in decreasing order and within the whole.
+  const size_t faces = r.out.find("the faces that hold most of the squared error:\n");
+  ASSERT_NE(faces, std::string::npos);
+  std::istringstream lines(r.out.substr(faces));
+  std::string line;
+  std::getline(lines, line);
+  for (const char* kind : {"flat", "gouraud", "linear"}) {
+    ASSERT_TRUE(std::getline(lines, line));
+    EXPECT_EQ(line.rfind(kind, 0), 0u) << line;
+    std::vector<double> shares;
+    for (size_t at = line.find("points) "); at != std::string::npos; at = line.find("points) ", at + 1))
+      shares.push_back(std::stod(line.substr(at + 8)));
+    ASSERT_FALSE(shares.empty()) << line;
+    EXPECT_LE(shares.size(), 5u);
+    EXPECT_TRUE(std::is_sorted(shares.rbegin(), shares.rend())) << line;
+    EXPECT_LE(std::accumulate(shares.begin(), shares.end(), 0.0), 100.3) << line;
+  }
 }
 
 // A reference that records no scene (from an earlier version) is taken as it is, unless none
