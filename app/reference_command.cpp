@@ -111,7 +111,7 @@ void run_error(const ErrorCommandOptions& o) {
                                    {"gouraud", Reconstruction::gouraud},
                                    {"linear", Reconstruction::linear}}) {
     std::cout << std::left << std::setw(22) << name << std::right;
-    for (const FaceShare& f : largest_faces(reference, e, kind, 5))
+    for (const FaceShare& f : largest_faces(e, kind, 5))
       std::cout << " face " << f.face << " (" << f.points << " points) " << std::setprecision(1) << 100 * f.share
                 << "%;";
     std::cout << "\n";

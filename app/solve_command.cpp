@@ -75,9 +75,10 @@ void run_solve(const SolveCommandOptions& o) {
   Solution solution = solve(scene, caster, options, progress, on_pass);
   if (terminal) std::cerr << "\r\033[K";
 
+  // Made once: the error is measured on the leaves that are written.
+  const auto leaves = leaves_grid(scene, solution);
   std::string summary = "scene           " + o.scene + "\n" + describe(solution.stats);
-  if (!o.reference.empty())
-    summary += describe_error(error_against(leaves_grid(scene, solution), reference, o.reference), o.reference);
+  if (!o.reference.empty()) summary += describe_error(error_against(leaves, reference, o.reference), o.reference);
   std::cout << summary;
   if (!solution.stats.converged)
     std::cerr << "hrad: warning: the solution did not converge within " << options.max_iterations
@@ -86,7 +87,8 @@ void run_solve(const SolveCommandOptions& o) {
   std::vector<fs::path> written = {dir / "leaves.vtu", dir / "hierarchy.vtm"};
   const StopToken& stop = options.limits.stop;  // between files, each written whole or not at all
   stop.check();
-  write_leaves_vtu(scene, solution, written[0], vtu);
+  add_metadata(leaves->GetFieldData(), vtu);
+  write_grid(leaves, written[0], vtu);
   stop.check();
   write_hierarchy_vtm(scene, solution, written[1], vtu);
   stop.check();

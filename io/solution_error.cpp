@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <tuple>
 
 #include "solver/polygon.h"
 #include "solver/reconstruction.h"
@@ -27,6 +28,13 @@ struct Samples {
   std::vector<double> solution, reference, noise_variance;
   std::vector<int> point;  // index of each sample's reference point
 };
+
+double summed_squares(const Samples& s) {
+  double sum = 0;
+  for (size_t k = 0; k < s.reference.size(); ++k)
+    sum += (s.solution[k] - s.reference[k]) * (s.solution[k] - s.reference[k]);
+  return sum;
+}
 
 // The measures of all samples but `left_out` (none if -1).
 ErrorMeasures measures(const Samples& s, int left_out = -1) {
@@ -209,6 +217,12 @@ SolutionError solution_error(vtkUnstructuredGrid* leaves, const std::vector<Refe
     e.gouraud_by_face[face] = measures(gouraud_face.at(face));
     e.linear_by_face[face] = measures(linear_face.at(face));
     e.points_by_face[face] = static_cast<int>(samples.reference.size());
+    for (auto [by_face, of_face, whole] : {std::tuple{&e.flat_by_face, &samples, &flat},
+                                           {&e.gouraud_by_face, &gouraud_face.at(face), &gouraud},
+                                           {&e.linear_by_face, &linear_face.at(face), &linear}}) {
+      const double all = summed_squares(*whole);
+      (*by_face)[face].share_of_squares = all > 0 ? summed_squares(*of_face) / all : 0;
+    }
   }
   e.reflecting_points = static_cast<int>(flat.reference.size());
   e.emitters = measures(emitters);
@@ -220,22 +234,12 @@ SolutionError solution_error(vtkUnstructuredGrid* leaves, const std::vector<Refe
   return e;
 }
 
-std::vector<FaceShare> largest_faces(const std::vector<ReferencePoint>& reference, const SolutionError& error,
-                                     Reconstruction reconstruction, std::size_t count) {
-  std::map<int, FaceShare> by_face;
-  double total = 0;
-  for (std::size_t k = 0; k < error.at_points.size() && k < reference.size(); ++k) {
-    const PointReconstruction& at = error.at_points[k];
-    if (at.kind != PointKind::reflecting) continue;
-    const double value = reconstruction == Reconstruction::flat      ? at.flat
-                         : reconstruction == Reconstruction::gouraud ? at.gouraud
-                                                                     : at.linear;
-    const double d = value - luminance(reference[k].radiosity);
-    FaceShare& f = by_face[reference[k].face];
-    f.face = reference[k].face, ++f.points, f.share += d * d, total += d * d;
-  }
+std::vector<FaceShare> largest_faces(const SolutionError& error, Reconstruction reconstruction, std::size_t count) {
+  const std::map<int, ErrorMeasures>& by_face = reconstruction == Reconstruction::flat      ? error.flat_by_face
+                                                : reconstruction == Reconstruction::gouraud ? error.gouraud_by_face
+                                                                                            : error.linear_by_face;
   std::vector<FaceShare> faces;
-  for (auto& [face, f] : by_face) faces.push_back({f.face, f.points, total > 0 ? f.share / total : 0});
+  for (const auto& [face, m] : by_face) faces.push_back({face, error.points_by_face.at(face), m.share_of_squares});
   std::stable_sort(faces.begin(), faces.end(),
                    [](const FaceShare& a, const FaceShare& b) { return a.share > b.share; });
   if (faces.size() > count) faces.resize(count);

@@ -27,6 +27,8 @@ struct ErrorMeasures {
   int largest_point = -1;
   double largest_share = 0;
   double rms_without_largest = 0;
+  // Per face: its part of the summed squared error over every face (1 for the whole).
+  double share_of_squares = 1;
 };
 
 // What became of one reference point: where it lay, and what each reconstruction puts there.
@@ -73,16 +75,16 @@ struct SolutionError {
 // the cell's plane polygon), never in a neighbouring face's.
 SolutionError solution_error(vtkUnstructuredGrid* leaves, const std::vector<ReferencePoint>& reference);
 
-// The faces that hold most of a reconstruction's summed squared error at the reflecting points,
-// largest first, at most `count`: a face, its points, and its share of the sum. A global rms
-// hides whether its error is spread or sits on a few faces (one point by a lamp's bulb).
+// The faces that hold most of a reconstruction's summed squared error at the reflecting points
+// (ErrorMeasures::share_of_squares), largest first, at most `count`: a face, its points, and its
+// share. A global rms hides whether its error is spread or sits on a few faces (one point by a
+// lamp's bulb).
 struct FaceShare {
   int face = -1, points = 0;
   double share = 0;
 };
 enum class Reconstruction { flat, gouraud, linear };
-std::vector<FaceShare> largest_faces(const std::vector<ReferencePoint>& reference, const SolutionError& error,
-                                     Reconstruction reconstruction, std::size_t count);
+std::vector<FaceShare> largest_faces(const SolutionError& error, Reconstruction reconstruction, std::size_t count);
 
 // The reference's points with what the solution puts there, to see where its error sits (in
 // ParaView, over the leaves): point data `reference` and `reference_stderr` (luminance), `flat`,
