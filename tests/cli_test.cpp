@@ -12,6 +12,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <numeric>
 #include <sstream>
 
@@ -349,15 +350,19 @@ TEST(CliError, WritesWhereTheErrorSits) {
   for (const char* name : {"reference", "reference_stderr", "flat", "gouraud", "linear", "error_flat", "error_gouraud",
                            "error_linear", "kind", "face_id"})
     ASSERT_NE(data->GetArray(name), nullptr) << name;
+  std::map<std::string, double> largest_share;  // of a face's squares in the whole, from the file
   for (const std::string kind : {"flat", "gouraud", "linear"}) {
     vtkDataArray *error = data->GetArray(("error_" + kind).c_str()), *reference_y = data->GetArray("reference"),
-                 *noise = data->GetArray("reference_stderr"), *what = data->GetArray("kind");
+                 *noise = data->GetArray("reference_stderr"), *what = data->GetArray("kind"),
+                 *face = data->GetArray("face_id");
     double squares = 0, noise_squares = 0, mean = 0;
+    std::map<int, double> squares_by_face;
     int reflecting = 0;
     for (vtkIdType k = 0; k < read->GetNumberOfPoints(); ++k) {
       if (what->GetComponent(k, 0) != 0) continue;
       ++reflecting;
       squares += std::pow(error->GetComponent(k, 0), 2);
+      squares_by_face[static_cast<int>(face->GetComponent(k, 0))] += std::pow(error->GetComponent(k, 0), 2);
       noise_squares += std::pow(noise->GetComponent(k, 0), 2);
       mean += reference_y->GetComponent(k, 0);
     }
@@ -365,6 +370,9 @@ TEST(CliError, WritesWhereTheErrorSits) {
     mean /= reflecting;
     const double rms = std::sqrt(std::max(0.0, squares / reflecting - noise_squares / reflecting / (mean * mean)));
     EXPECT_NEAR(rms, std::stod(printed_rms(r.out, kind + "  ")), 5.1e-5) << kind;
+    for (const auto& [f, face_squares] : squares_by_face)
+      largest_share[kind] = std::max(largest_share[kind], 100 * face_squares / squares);
+    EXPECT_GT(largest_share[kind], 100.0 / static_cast<double>(squares_by_face.size())) << kind;
   }
   EXPECT_THAT(r.out, HasSubstr("wrote           " + points));
   // The faces holding most of each reconstruction's squared error: at most five, their shares
@@ -384,6 +392,7 @@ TEST(CliError, WritesWhereTheErrorSits) {
     EXPECT_LE(shares.size(), 5u);
     EXPECT_TRUE(std::is_sorted(shares.rbegin(), shares.rend())) << line;
     EXPECT_LE(std::accumulate(shares.begin(), shares.end(), 0.0), 100.3) << line;
+    EXPECT_NEAR(shares.front(), largest_share[kind], 0.051) << line;  // printed to 0.1%
   }
 }
 
