@@ -329,23 +329,31 @@ void set_transport(Link& link, const LinkSamples& samples, const Surface& receiv
 }
 
 namespace {
-LinksByElement group_by(const Hierarchy& h, const std::vector<Link>& links, int Link::*end) {
+LinksByElement group_by(const Hierarchy& h, const std::vector<Link>& links, int Link::*end, bool carrying) {
+  auto taken = [&](const Link& l) { return !carrying || l.visibility > 0; };
   LinksByElement g;
   g.offset.assign(h.elements.size() + 1, 0);
-  for (const Link& l : links) ++g.offset[l.*end + 1];
+  for (const Link& l : links) g.offset[l.*end + 1] += taken(l);
   for (size_t e = 0; e < h.elements.size(); ++e) g.offset[e + 1] += g.offset[e];
-  g.order.resize(links.size());
+  g.order.resize(g.offset.back());
   std::vector<int> next(g.offset.begin(), g.offset.end() - 1);
-  for (size_t k = 0; k < links.size(); ++k) g.order[next[links[k].*end]++] = static_cast<int>(k);
+  for (size_t k = 0; k < links.size(); ++k)
+    if (taken(links[k])) g.order[next[links[k].*end]++] = static_cast<int>(k);
   return g;
 }
 }  // namespace
 
 LinksByElement group_by_receiver(const Hierarchy& h, const std::vector<Link>& links) {
-  return group_by(h, links, &Link::receiver);
+  return group_by(h, links, &Link::receiver, false);
 }
 LinksByElement group_by_source(const Hierarchy& h, const std::vector<Link>& links) {
-  return group_by(h, links, &Link::source);
+  return group_by(h, links, &Link::source, false);
+}
+LinksByElement group_carrying_by_receiver(const Hierarchy& h, const std::vector<Link>& links) {
+  return group_by(h, links, &Link::receiver, true);
+}
+LinksByElement group_carrying_by_source(const Hierarchy& h, const std::vector<Link>& links) {
+  return group_by(h, links, &Link::source, true);
 }
 
 }  // namespace hrad

@@ -108,5 +108,11 @@ struct LinksByElement {
 };
 LinksByElement group_by_receiver(const Hierarchy& h, const std::vector<Link>& links);
 LinksByElement group_by_source(const Hierarchy& h, const std::vector<Link>& links);
+// The same of the links that carry light, for solving: a link whose lines all stopped, after
+// their second look (visibility 0), carries none, yet it cost the row corrections a factor for
+// every leaf below either end and the gathering a term (TI at 20,000 leaves: 12% of its links,
+// 16% of those factors). The solution keeps them, for its fields.
+LinksByElement group_carrying_by_receiver(const Hierarchy& h, const std::vector<Link>& links);
+LinksByElement group_carrying_by_source(const Hierarchy& h, const std::vector<Link>& links);
 
 }  // namespace hrad

@@ -141,8 +141,9 @@ RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, const L
     }
     order_leaves(h, rows.leaves, rows.leaves_first, leaf_count);
     assign_in_parallel(rows.sent_first, links.size() + 1, std::size_t{0});  // first touched on every thread
-    for (std::size_t l = 0; l < links.size(); ++l)
-      rows.sent_first[l + 1] = rows.sent_first[l] + leaf_count[links[l].source];
+    for (std::size_t l = 0; l < links.size(); ++l)                          // a hidden link carries nothing: no weights
+      rows.sent_first[l + 1] =
+          rows.sent_first[l] + (seen(links[l]) == Seen::not_at_all ? 0 : leaf_count[links[l].source]);
     // These arrays grow with leaves x the links above them, beyond the estimate per leaf and link.
     how.limits.check(h.elements.size(), rows.leaves.size(), links.size(),
                      (pairs + rows.sent_first.back()) * sizeof(float));
@@ -277,6 +278,10 @@ RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, const L
           }
           const int index = by_source.order[k];
           const Link& l = links[index];
+          // Hidden, it delivers nothing (its receiver's leaves take 0 from it), so nothing sent
+          // along it counts in x's column. Counted from x's own lines, it had a share in keeping
+          // the column to 1 without being sent.
+          if (seen(l) == Seen::not_at_all) continue;
           const Known& above_x = known[l.receiver];
           double& reaching = scratch.value[sent_at.size()];
           if (above_x.value >= 0 && (above_x.seen == Seen::partly || above_x.seen == seen(l)))
@@ -292,7 +297,7 @@ RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, const L
         }
       }
       cast(scratch);
-      for (std::size_t k = 0; k < pairs; ++k) {
+      for (std::size_t k = 0; k < sent_at.size(); ++k) {
         column[leaf] += scratch.visible(k);
         rows.sent[sent_at[k]] = static_cast<float>(scratch.visible(k) * surface.area);  // power per unit B
       }
