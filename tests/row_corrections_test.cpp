@@ -6,9 +6,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
 
 #include "io/scene_reader.h"
 #include "solver/form_factor.h"
+#include "solver/hr/rows.h"
+#include "solver/link.h"
 #include "solver/random.h"
 #include "solver/ray_caster.h"
 #include "solver/sampling.h"
@@ -209,6 +212,66 @@ TEST(RowCorrections, TheFloorsLeavesGatherWhatAFinalGatherOfTheSolutionSees) {
   const double rms = std::sqrt(squares / area) / (gathered / area);
   std::printf("measured: the floor's leaves are %.2f%% RMS from a final gather\n", 100 * rms);
   EXPECT_LT(rms, 0.035);
+}
+
+// A link whose lines all stopped carries nothing: solving leaves it out (group_carrying_by_*),
+// and then neither its receiver's leaves nor its source's get a factor for it, while every
+// other link's receiving factors are what they were with it in.
+TEST(RowCorrections, TheLinksThatCarryNothingGetNoFactors) {
+  const Scene scene = test::cornell_box();
+  const RayCaster caster(scene);
+  SolveOptions o;
+  o.oracle = "tp";
+  o.target_elements = 2000;
+  const Solution s = solve(scene, caster, o);
+  const Hierarchy& h = s.hierarchy;
+  const std::vector<Link>& links = s.links;
+  const auto hidden = [&](int l) { return links[l].visibility <= 0; };
+  const LinksByElement carrying = group_carrying_by_receiver(h, links), all = group_by_receiver(h, links);
+  const LinksByElement carrying_sources = group_carrying_by_source(h, links);
+  int hidden_links = 0;
+  for (int l = 0; l < static_cast<int>(links.size()); ++l) hidden_links += hidden(l);
+  ASSERT_GT(hidden_links, 0);  // the blocks hide some
+  EXPECT_EQ(carrying.order.size(), links.size() - hidden_links);
+  EXPECT_EQ(carrying_sources.order.size(), links.size() - hidden_links);
+  EXPECT_TRUE(std::none_of(carrying.order.begin(), carrying.order.end(), hidden));
+  EXPECT_TRUE(std::none_of(carrying_sources.order.begin(), carrying_sources.order.end(), hidden));
+
+  const RowCorrection how{.caster = &caster};
+  const RowScales without = row_scales(h, links, carrying, carrying_sources, how);
+  const RowScales with = row_scales(h, links, all, group_by_source(h, links), how);
+  EXPECT_LT(without.received.size(), with.received.size());
+  for (int l = 0; l < static_cast<int>(links.size()); ++l) {
+    if (!hidden(l)) continue;
+    EXPECT_EQ(without.sent_first[l + 1], without.sent_first[l]) << l;  // whatever the grouping
+    EXPECT_EQ(with.sent_first[l + 1], with.sent_first[l]) << l;
+  }
+  // Per leaf, its ancestors' links root first, each one's in the grouping's order.
+  auto received_by_link = [&](const RowScales& rows, const LinksByElement& by, int leaf) {
+    std::vector<int> ancestors;
+    for (int a = h.elements[leaf].parent; a >= 0; a = h.elements[a].parent) ancestors.push_back(a);
+    std::map<int, float> of_link;
+    std::size_t slot = rows.received_first[leaf];
+    for (auto a = ancestors.rbegin(); a != ancestors.rend(); ++a)
+      for (int k = by.offset[*a]; k < by.offset[*a + 1]; ++k) of_link[by.order[k]] = rows.received[slot++];
+    return of_link;
+  };
+  int compared = 0;
+  for (int leaf = 0; leaf < static_cast<int>(h.elements.size()); ++leaf) {
+    if (!h.elements[leaf].is_leaf()) continue;
+    const std::map<int, float> kept = received_by_link(without, carrying, leaf);
+    for (const auto& [l, value] : received_by_link(with, all, leaf)) {
+      if (hidden(l)) {
+        EXPECT_EQ(value, 0.0f);
+        EXPECT_FALSE(kept.contains(l));
+      } else {
+        ASSERT_TRUE(kept.contains(l));
+        EXPECT_EQ(kept.at(l), value) << "leaf " << leaf << ", link " << l;
+        ++compared;
+      }
+    }
+  }
+  EXPECT_GT(compared, 10000);
 }
 
 }  // namespace
