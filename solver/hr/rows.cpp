@@ -141,7 +141,8 @@ RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, const L
     }
     order_leaves(h, rows.leaves, rows.leaves_first, leaf_count);
     assign_in_parallel(rows.sent_first, links.size() + 1, std::size_t{0});  // first touched on every thread
-    for (std::size_t l = 0; l < links.size(); ++l)                          // a hidden link carries nothing: no weights
+    // A hidden link carries nothing: its source's leaves have no weights in it.
+    for (std::size_t l = 0; l < links.size(); ++l)
       rows.sent_first[l + 1] =
           rows.sent_first[l] + (seen(links[l]) == Seen::not_at_all ? 0 : leaf_count[links[l].source]);
     // These arrays grow with leaves x the links above them, beyond the estimate per leaf and link.
