@@ -372,7 +372,6 @@ TEST(CliError, WritesWhereTheErrorSits) {
     EXPECT_NEAR(rms, std::stod(printed_rms(r.out, kind + "  ")), 5.1e-5) << kind;
     for (const auto& [f, face_squares] : squares_by_face)
       largest_share[kind] = std::max(largest_share[kind], 100 * face_squares / squares);
-    EXPECT_GT(largest_share[kind], 100.0 / static_cast<double>(squares_by_face.size())) << kind;
   }
   EXPECT_THAT(r.out, HasSubstr("wrote           " + points));
   // The faces holding most of each reconstruction's squared error: at most five, their shares

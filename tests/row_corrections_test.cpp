@@ -246,6 +246,9 @@ TEST(RowCorrections, TheLinksThatCarryNothingGetNoFactors) {
     EXPECT_EQ(without.sent_first[l + 1], without.sent_first[l]) << l;  // whatever the grouping
     EXPECT_EQ(with.sent_first[l + 1], with.sent_first[l]) << l;
   }
+  // Handed the hidden links too, the sending pass passes them by: every weight is the same.
+  ASSERT_EQ(without.sent.size(), with.sent.size());
+  EXPECT_TRUE(std::equal(without.sent.begin(), without.sent.end(), with.sent.begin()));
   // Per leaf, its ancestors' links root first, each one's in the grouping's order.
   auto received_by_link = [&](const RowScales& rows, const LinksByElement& by, int leaf) {
     std::vector<int> ancestors;
