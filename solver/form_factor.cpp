@@ -61,7 +61,8 @@ double point_to_polygon(const Vec3& x, const Vec3& nx, const Surface& polygon) {
     const LaneMask on_line = c_length == 0;  // x on the edge's line: the edge subtends no area
     const Lanes divisor = on_line ? Lanes{1, 1} : c_length;
     const Lanes gamma = angle_of(divisor, ax * bx + ay * by + az * bz);
-    const Lanes t = on_line ? Lanes{0, 0} : gamma * (nx.x * cx + nx.y * cy + nx.z * cz) / divisor;
+    // The division apart from gamma's, so that the two run side by side.
+    const Lanes t = on_line ? Lanes{0, 0} : gamma * ((nx.x * cx + nx.y * cy + nx.z * cz) / divisor);
     term[k] = t[0], term[k + 1] = t[1];
   }
   double sum = 0;
@@ -71,31 +72,12 @@ double point_to_polygon(const Vec3& x, const Vec3& nx, const Surface& polygon) {
 
 namespace {
 
-// The mean of f over a quad by the 2 x 2 Gauss rule on its bilinear map, weighted by the map's
-// Jacobian: exact for cubics in each parameter.
+// The mean of f over a surface by its rule (Surface::mean_node).
 template <typename Integrand>
-double gauss_mean_over_quad(const Polygon& quad, const Vec3& normal, Integrand f) {
-  constexpr double low = 0.5 - 0.5 / std::numbers::sqrt3, high = 0.5 + 0.5 / std::numbers::sqrt3;
-  const auto& v = quad.vertex;
-  const Vec3 along_u0 = v[1] - v[0], along_u1 = v[2] - v[3], along_v0 = v[3] - v[0], along_v1 = v[2] - v[1];
-  double sum = 0, weight = 0;
-  for (const double a : {low, high})
-    for (const double b : {low, high}) {
-      const Vec3 du = along_u0 * (1 - b) + along_u1 * b, dv = along_v0 * (1 - a) + along_v1 * a;
-      const double jacobian = std::fabs(dot(cross(du, dv), normal));
-      sum += jacobian * f(v[0] + along_u0 * a + dv * b), weight += jacobian;
-    }
-  return sum / weight;
-}
-
-// The mean of f over a triangle by the three-point rule inside it: exact for quadratics.
-template <typename Integrand>
-double mean_over_triangle(const Polygon& triangle, Integrand f) {
-  const auto& v = triangle.vertex;
-  const Vec3 sum = v[0] + v[1] + v[2];
+double mean_by_rule(const Surface& s, Integrand f) {
   double mean = 0;
-  for (int k = 0; k < 3; ++k) mean += f((sum + v[k] * 3) / 6);  // 2/3 of v[k], 1/6 of the others
-  return mean / 3;
+  for (int k = 0; k < s.shape.count; ++k) mean += s.mean_weight[k] * f(s.mean_node[k]);
+  return mean;
 }
 
 }  // namespace
@@ -111,8 +93,7 @@ double inner_integral(const Vec3& x, const Vec3& nx, double x_radius, const Surf
   if (apart2 * tolerance > 4 * source_radius2)
     return source.area * cos_x * cos_s * per_distance * per_distance / std::numbers::pi;
   if (source.shape.count == 4 && apart2 * apart2 * tolerance > 16 * source_radius2 * source_radius2)
-    return source.area * gauss_mean_over_quad(source.shape, source.normal,
-                                              [&](const Vec3& y) { return point_kernel(x, nx, y, source.normal); });
+    return source.area * mean_by_rule(source, [&](const Vec3& y) { return point_kernel(x, nx, y, source.normal); });
   return point_to_polygon(x, nx, source);
 }
 
@@ -222,8 +203,7 @@ UnoccludedFormFactor unoccluded_form_factor(const Surface& receiver, const Surfa
       return inner_integral(x, receiver.normal, 0, source, to_source, length(to_source), tolerance);
     };
     result.evaluations = receiver.shape.count;
-    result.value = receiver.shape.count == 4 ? gauss_mean_over_quad(receiver.shape, receiver.normal, at)
-                                             : mean_over_triangle(receiver.shape, at);
+    result.value = mean_by_rule(receiver, at);
     return result;
   }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 namespace hrad {
 
@@ -18,11 +19,36 @@ Vec3 newell_normal(std::span<const Vec3> polygon) {
   return n;
 }
 
+namespace {
+
+void set_mean_rule(Surface& s) {
+  const auto& v = s.shape.vertex;
+  if (s.shape.count == 3) {
+    const Vec3 sum = v[0] + v[1] + v[2];
+    for (int k = 0; k < 3; ++k) s.mean_node[k] = (sum + v[k] * 3) / 6, s.mean_weight[k] = 1.0 / 3;  // 2/3 of v[k]
+    return;
+  }
+  constexpr double low = 0.5 - 0.5 / std::numbers::sqrt3, high = 0.5 + 0.5 / std::numbers::sqrt3;
+  const Vec3 along_u0 = v[1] - v[0], along_u1 = v[2] - v[3], along_v0 = v[3] - v[0], along_v1 = v[2] - v[1];
+  double weight = 0;
+  int k = 0;
+  for (const double a : {low, high})
+    for (const double b : {low, high}) {
+      const Vec3 du = along_u0 * (1 - b) + along_u1 * b, dv = along_v0 * (1 - a) + along_v1 * a;
+      s.mean_weight[k] = std::fabs(dot(cross(du, dv), s.normal)), weight += s.mean_weight[k];
+      s.mean_node[k++] = v[0] + along_u0 * a + dv * b;
+    }
+  for (double& w : s.mean_weight) w /= weight;
+}
+
+}  // namespace
+
 Surface make_surface(const Polygon& shape, int patch) {
   Surface s{shape, unit_normal(shape), centroid(shape), area(shape), patch};
   double r2 = 0;
   for (const Vec3& v : shape.vertices()) r2 = std::max(r2, dot(v - s.centroid, v - s.centroid));
   s.radius = std::sqrt(r2);
+  set_mean_rule(s);
   return s;
 }
 

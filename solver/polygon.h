@@ -25,6 +25,13 @@ struct Surface {
   double area = 0;
   int patch = -1;     // the scene patch it lies on; visibility ignores hits on it
   double radius = 0;  // from the centroid to the farthest vertex
+  // The mean of a smooth f over the surface is about sum_k mean_weight[k] f(mean_node[k]), over
+  // shape.count nodes: over a quad, the 2 x 2 Gauss points of its bilinear map weighted by its
+  // Jacobian (exact for cubics in each parameter); over a triangle, the three points inside it
+  // (exact for quadratics). Made here, not at each use: the row corrections take millions of
+  // means over the same elements (TI at 20,000 leaves: 2.8 M over sources).
+  std::array<Vec3, 4> mean_node{};
+  std::array<double, 4> mean_weight{};
 };
 
 Surface make_surface(const Polygon& shape, int patch = -1);

@@ -48,13 +48,15 @@ constexpr Vec3 midpoint(const Vec3& a, const Vec3& b) { return (a + b) * 0.5; }
 inline bool is_finite(const Vec3& a) { return std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z); }
 
 // atan t for |t| <= tan(15 deg), by its alternating series: the first term left out, t^17 / 17,
-// is 1.1e-11 at most. T is a double or a vector of them (lanes.h).
+// is 1.1e-11 at most. T is a double or a vector of them (lanes.h). Summed in pairs of terms
+// (Estrin's scheme), not one after the other (Horner's): three multiplications deep instead of
+// eight, as point_to_polygon waits on one series per edge.
 template <typename T>
 T atan_series(T t) {
-  const T t2 = t * t;
-  return t * (1 + t2 * (-1.0 / 3 +
-                        t2 * (1.0 / 5 + t2 * (-1.0 / 7 +
-                                              t2 * (1.0 / 9 + t2 * (-1.0 / 11 + t2 * (1.0 / 13 - t2 * (1.0 / 15))))))));
+  const T t2 = t * t, t4 = t2 * t2, t8 = t4 * t4;
+  const T first = (1 + t2 * (-1.0 / 3)) + t4 * (1.0 / 5 + t2 * (-1.0 / 7));
+  const T last = (1.0 / 9 + t2 * (-1.0 / 11)) + t4 * (1.0 / 13 + t2 * (-1.0 / 15));
+  return t * (first + t8 * last);
 }
 
 // atan2(y, x) for y >= 0, to within 2e-11: the form factors' inner integrals take one per edge
