@@ -177,6 +177,61 @@ TEST(UnoccludedFormFactor, ASourceAFewSizesAwayTakesGaussPoints) {
   }
 }
 
+// A source seen at a grazing angle, or from near its plane, but wholly in front of the point and
+// above its horizon, takes a rule where its bounds, tightened by the grazing factor, allow:
+// over random quads (skewed too) and points, within 0.6 of the tolerance in the measurement
+// that led to it; asserted within 0.75, and some of them by a rule. Then a wall's element at a
+// floor's level seen from the floor far away, as a Cornell box's floor leaves see the walls.
+TEST(InnerIntegral, AGrazingSourceWhollyAboveTheHorizonTakesARule) {
+  RandomStream rng(5);
+  auto uniform = [&] { return 2 * rng.next() - 1; };
+  auto unit = [&] {
+    const Vec3 v{uniform(), uniform(), uniform()};
+    return v / length(v);
+  };
+  const double tolerance = 3e-2;
+  double worst = 0;
+  int admitted = 0, by_rule = 0;
+  for (int i = 0; i < 300000; ++i) {
+    const Vec3 a = unit();
+    Vec3 b = unit();
+    b = normalize(b - a * dot(a, b));
+    const double skew = 0.3 * uniform();
+    const Surface s = make_surface(
+        make_quad(a * -0.5 + b * -0.5, a * (0.5 + skew) + b * -0.5, a * 0.5 + b * (0.5 - skew), a * -0.5 + b * 0.5));
+    Vec3 towards = unit();
+    if (dot(towards, s.normal) <= 0) towards = towards * -1.0;
+    if (i % 3 == 0) towards = normalize(towards - s.normal * (dot(towards, s.normal) * (1 - 0.2 * rng.next())));
+    const double r = rng.next();
+    const Vec3 x = towards * (s.radius * (1.5 + 40 * r * r));
+    const Vec3 between = s.centroid - x;
+    const double distance = length(between), reach = s.radius / distance;
+    const Vec3 across = normalize(unit() - towards * dot(towards, unit()));
+    const double lift = 1.5 * rng.next() * reach;
+    const Vec3 nx = i % 3 == 1 ? unit() : normalize(across * std::sqrt(1 - lift * lift) + towards * lift);
+    const double cos_x = dot(nx, between) / distance, cos_s = -dot(s.normal, between) / distance;
+    if (!(cos_x <= reach || cos_s <= reach) || !(cos_x > 0 && cos_s > 0)) continue;
+    if (!std::all_of(s.shape.vertex.begin(), s.shape.vertex.end(), [&](const Vec3& v) { return dot(nx, v - x) >= 0; }))
+      continue;
+    const double exact = point_to_polygon(x, nx, s);
+    if (!(exact > 0)) continue;
+    const double value = inner_integral(x, nx, 0, s, between, distance, tolerance);
+    ++admitted, by_rule += value != exact;
+    worst = std::max(worst, std::fabs(value / exact - 1) / tolerance);
+  }
+  std::printf("measured: %d grazing points, %d by a rule, within %.2f of the tolerance\n", admitted, by_rule, worst);
+  EXPECT_GT(by_rule, admitted / 5);
+  EXPECT_LT(worst, 0.75);
+
+  const Surface wall = make_surface(rectangle(0, 0, 0, 10, 0, 10));  // x = 0, its lowest edge at the floor's level
+  const Vec3 floor_point{400, 0, 5}, up{0, 1, 0};
+  ASSERT_GT(dot(wall.normal, floor_point - wall.centroid), 0);  // it faces the point
+  const double exact = point_to_polygon(floor_point, up, wall);
+  const double value = inner_integral(floor_point, up, wall, tolerance);
+  EXPECT_NE(value, exact);
+  EXPECT_NEAR(value, exact, 5e-3 * exact);
+}
+
 // A small receiver tilted to a large source's plane and just above it (9 mm, where its own
 // radius is 24 mm and the source's nearest point 320 mm away): F(x, S_j) is proportional to the
 // height, which varies across the receiver by a half of itself, so one sample is not enough
