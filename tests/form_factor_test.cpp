@@ -178,10 +178,13 @@ TEST(UnoccludedFormFactor, ASourceAFewSizesAwayTakesGaussPoints) {
 }
 
 // A source seen at a grazing angle, or from near its plane, but wholly in front of the point and
-// above its horizon, takes a rule where its bounds, tightened by the grazing factor, allow:
-// over random quads (skewed too) and points, within 0.6 of the tolerance in the measurement
-// that led to it; asserted within 0.75, and some of them by a rule. Then a wall's element at a
-// floor's level seen from the floor far away, as a Cornell box's floor leaves see the walls.
+// above its horizon, takes a rule where its bounds, tightened by the grazing factor, allow.
+// Over random quads (skewed too), at distances of 1.5 to 41.5 radii, with normals whose cosine
+// to the source is up to 1.5 times the grazing test's bound: within 0.73 of the tolerance, the
+// worst where the point is near the source's plane as well, and a Gauss rule's (the centroid's
+// reached 0.95 just beyond the grazing test before); without the grazing factor, 1.79. Asserted
+// within the tolerance, and some of them by a rule. Then a wall's element at a floor's level seen from the floor far
+// away, as a Cornell box's floor leaves see the walls.
 TEST(InnerIntegral, AGrazingSourceWhollyAboveTheHorizonTakesARule) {
   RandomStream rng(5);
   auto uniform = [&] { return 2 * rng.next() - 1; };
@@ -206,9 +209,10 @@ TEST(InnerIntegral, AGrazingSourceWhollyAboveTheHorizonTakesARule) {
     const Vec3 x = towards * (s.radius * (1.5 + 40 * r * r));
     const Vec3 between = s.centroid - x;
     const double distance = length(between), reach = s.radius / distance;
-    const Vec3 across = normalize(unit() - towards * dot(towards, unit()));
-    const double lift = 1.5 * rng.next() * reach;
-    const Vec3 nx = i % 3 == 1 ? unit() : normalize(across * std::sqrt(1 - lift * lift) + towards * lift);
+    const Vec3 any = unit();
+    const Vec3 across = normalize(any - towards * dot(towards, any));  // at right angles to towards
+    const double lift = 1.5 * rng.next() * reach;  // cos_x, up to 1.5 times the grazing test's bound
+    const Vec3 nx = i % 3 == 1 ? unit() : normalize(across * std::sqrt(1 - lift * lift) - towards * lift);
     const double cos_x = dot(nx, between) / distance, cos_s = -dot(s.normal, between) / distance;
     if (!(cos_x <= reach || cos_s <= reach) || !(cos_x > 0 && cos_s > 0)) continue;
     if (!std::all_of(s.shape.vertex.begin(), s.shape.vertex.end(), [&](const Vec3& v) { return dot(nx, v - x) >= 0; }))
@@ -221,7 +225,7 @@ TEST(InnerIntegral, AGrazingSourceWhollyAboveTheHorizonTakesARule) {
   }
   std::printf("measured: %d grazing points, %d by a rule, within %.2f of the tolerance\n", admitted, by_rule, worst);
   EXPECT_GT(by_rule, admitted / 5);
-  EXPECT_LT(worst, 0.75);
+  EXPECT_LT(worst, 1.0);
 
   const Surface wall = make_surface(rectangle(0, 0, 0, 10, 0, 10));  // x = 0, its lowest edge at the floor's level
   const Vec3 floor_point{400, 0, 5}, up{0, 1, 0};
