@@ -330,8 +330,7 @@ void set_transport(Link& link, const LinkSamples& samples, const Surface& receiv
 
 namespace {
 LinksByElement group_by(const Hierarchy& h, const std::vector<Link>& links, int Link::*end, bool carrying) {
-  // Hidden as the row corrections take it (rows.cpp, seen): a NaN visibility is not.
-  auto taken = [&](const Link& l) { return !carrying || !(l.visibility <= 0); };
+  auto taken = [&](const Link& l) { return !carrying || carries_light(l); };
   LinksByElement g;
   g.offset.assign(h.elements.size() + 1, 0);
   for (const Link& l : links) g.offset[l.*end + 1] += taken(l);

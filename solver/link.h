@@ -102,6 +102,10 @@ double cheap_form_factor(const Surface& receiver, const Surface& source);
 void set_transport(Link& link, const LinkSamples& samples, const Surface& receiver, const Surface& source,
                    double total_area, FormFactorMethod method, double quadrature_tolerance);
 
+// Whether a link carries light: one whose lines all stopped, after their second look, has
+// visibility 0 and carries none. A NaN visibility counts as carrying, so that it shows.
+inline bool carries_light(const Link& l) { return !(l.visibility <= 0); }
+
 // Links grouped by an end: the links of element e are order[offset[e] .. offset[e + 1]).
 struct LinksByElement {
   std::vector<int> order, offset;

@@ -46,7 +46,7 @@ void order_leaves(const Hierarchy& h, std::vector<int>& leaves, std::vector<int>
 // Whether a link's lines found its source seen from its receiver.
 enum class Seen { not_at_all, partly, wholly };
 Seen seen(const Link& l) {
-  return l.visibility <= 0 ? Seen::not_at_all : l.visibility >= 1 ? Seen::wholly : Seen::partly;
+  return !carries_light(l) ? Seen::not_at_all : l.visibility >= 1 ? Seen::wholly : Seen::partly;
 }
 
 // A leaf's points for its correction lines, by their count: they depend on the leaf alone, so
@@ -174,7 +174,7 @@ RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, const L
     };
     auto visible_or_unoccluded = [&](const Link& l, int x, int other, auto lines_per_unit, LinePoints& points,
                                      Pair pair) {
-      if (l.visibility <= 0) return 0.0;
+      if (!carries_light(l)) return 0.0;
       const Surface &from = h.elements[x].surface, &to = h.elements[other].surface;
       const double unoccluded = unoccluded_form_factor(from, to, how.tolerance, 6, solver_evaluations).value;
       if (!how.caster || how.lines <= 0 || l.visibility >= 1) return l.visibility * unoccluded;
