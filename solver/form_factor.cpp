@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <vector>
 
@@ -115,6 +116,51 @@ double inner_integral(const Vec3& x, const Vec3& nx, const Surface& source, doub
   const double distance = length(between);
   return distance > 0 ? inner_integral(x, nx, 0, source, between, distance, tolerance)
                       : point_to_polygon(x, nx, source);
+}
+
+PlaneAxes plane_axes(const Surface& s) {
+  const Vec3 u = normalize(s.shape.vertex[1] - s.shape.vertex[0]);
+  return {u, cross(s.normal, u)};
+}
+
+Monomials quadratic_form_factor(const Surface& e, const Surface& source, const PlaneAxes& axes) {
+  // With x = c + (X u + Y v) and r = x - y: the kernel's factor n_E . (y - x) does not vary
+  // in E's plane, its factor n_S . r is linear, and 1 / |r|^4 = q^-2 (1 + e)^-2 with
+  // e = (2 r0 . delta + |delta|^2) / q, expanded to second order in delta.
+  Monomials c{};
+  const double a1 = dot(source.normal, axes.u), a2 = dot(source.normal, axes.v);
+  for (int k = 0; k < source.shape.count; ++k) {
+    const Vec3 r0 = e.centroid - source.mean_node[k];
+    const double q = dot(r0, r0), per_q = 1 / q;
+    const double along = -dot(e.normal, r0), height = dot(source.normal, r0);
+    const double b1 = dot(r0, axes.u) * per_q, b2 = dot(r0, axes.v) * per_q;
+    const double factor = source.mean_weight[k] * source.area * along * per_q * per_q / std::numbers::pi;
+    c[0] += factor * height;
+    c[1] += factor * (a1 - 4 * height * b1);
+    c[2] += factor * (a2 - 4 * height * b2);
+    c[3] += factor * (height * (12 * b1 * b1 - 2 * per_q) - 4 * a1 * b1);
+    c[4] += factor * (24 * height * b1 * b2 - 4 * (a1 * b2 + a2 * b1));
+    c[5] += factor * (height * (12 * b2 * b2 - 2 * per_q) - 4 * a2 * b2);
+  }
+  return c;
+}
+
+bool smooth_across(const Surface& e, const Surface& source, double tolerance) {
+  double e_height = std::numeric_limits<double>::infinity(), source_height = e_height;
+  for (const Vec3& v : e.shape.vertices()) e_height = std::min(e_height, dot(source.normal, v - source.centroid));
+  for (const Vec3& w : source.shape.vertices()) source_height = std::min(source_height, dot(e.normal, w - e.centroid));
+  if (!(e_height > 0 && source_height > 0)) return false;
+  const Vec3 between = source.centroid - e.centroid;
+  const double distance = length(between), r = e.radius;
+  const double size = r / distance;
+  if (!(size * size * (size + r / e_height) < 0.3 * tolerance)) return false;
+  const Vec3 d = between / distance;
+  const double cos_x = dot(e.normal, d), cos_s = -dot(source.normal, d);
+  const double reach = std::max(source.radius, r) / distance, apart = distance - r;
+  const double grazing = cos_x <= reach || cos_s <= reach ? std::fabs(dot(e.normal, source.normal)) * cos_s / cos_x : 0;
+  const double apart2 = apart * apart, source_radius2 = source.radius * source.radius;
+  return source.shape.count == 4 ? apart2 * apart2 * tolerance > 16 * source_radius2 * source_radius2 * (1 + grazing)
+                                 : apart2 * tolerance > 2 * source_radius2 * (2 + grazing);
 }
 
 namespace {

@@ -1,6 +1,7 @@
 #pragma once
 // Form factors (paper eq. 2). F(x,y) has units 1/area; element form factors are unitless.
 
+#include <array>
 #include <cstdint>
 
 #include "polygon.h"
@@ -29,6 +30,33 @@ double inner_integral(const Vec3& x, const Vec3& nx, double x_radius, const Surf
                       double distance, double tolerance);
 // The same at a point alone.
 double inner_integral(const Vec3& x, const Vec3& nx, const Surface& source, double tolerance);
+
+// Two unit axes of a surface's plane, for coordinates (X, Y) of a point's offset from a centre.
+struct PlaneAxes {
+  Vec3 u, v;
+};
+PlaneAxes plane_axes(const Surface& s);
+
+// The monomials of a quadratic in the plane, 1, X, Y, X^2, X Y, Y^2, of an offset in it.
+using Monomials = std::array<double, 6>;
+inline Monomials monomials(const Vec3& offset, const PlaneAxes& axes) {
+  const double x = dot(offset, axes.u), y = dot(offset, axes.v);
+  return {1, x, y, x * x, x * y, y * y};
+}
+
+// F(x, S_j) for the points x of an element E, as a quadratic in the monomials of x - E's
+// centroid: Taylor's expansion to second order about the centroid of the kernel at the nodes of
+// S_j's mean rule. Where smooth_across holds, its error is at most about 1% of the mean F(E,
+// S_j) (measured in form_factor_test.cpp), as small as the midpoint rule's on E's leaves.
+Monomials quadratic_form_factor(const Surface& e, const Surface& source, const PlaneAxes& axes);
+
+// Whether F(x, S_j) is a quadratic across E within the tolerance: each lies wholly in front
+// of the other, so the kernel has no kink, and E is small next to the distance and to its
+// height above S_j's plane. The third-order terms of Taylor's expansion are of relative size
+// (r_E / d)^3 and, since the kernel is proportional to x's height h above S_j's plane (and,
+// as x moves in E's plane, to nothing else but 1 / r^4), (r_E / h) (r_E / d)^2: their sum is
+// held within 0.3 of the tolerance. And S_j's rule is held within it as inner_integral's is.
+bool smooth_across(const Surface& e, const Surface& source, double tolerance);
 
 struct UnoccludedFormFactor {
   double value = 0;     // F_ij without visibility

@@ -227,7 +227,7 @@ TEST(RowCorrections, TheLinksThatCarryNothingGetNoFactors) {
   const Hierarchy& h = s.hierarchy;
   const std::vector<Link>& links = s.links;
   const auto hidden = [&](int l) { return links[l].visibility <= 0; };
-  const LinksByElement carrying = group_carrying_by_receiver(h, links), all = group_by_receiver(h, links);
+  LinksByElement carrying = group_carrying_by_receiver(h, links), all = group_by_receiver(h, links);
   const LinksByElement carrying_sources = group_carrying_by_source(h, links);
   int hidden_links = 0;
   for (int l = 0; l < static_cast<int>(links.size()); ++l) hidden_links += hidden(l);
@@ -237,7 +237,9 @@ TEST(RowCorrections, TheLinksThatCarryNothingGetNoFactors) {
   EXPECT_TRUE(std::none_of(carrying.order.begin(), carrying.order.end(), hidden));
   EXPECT_TRUE(std::none_of(carrying_sources.order.begin(), carrying_sources.order.end(), hidden));
 
-  const RowCorrection how{.caster = &caster};
+  // Every link with factors per leaf, not from a quadratic (RowScales::smooth_from), so that
+  // each has its place in `received`.
+  const RowCorrection how{.smooth = false, .caster = &caster};
   const RowScales without = row_scales(h, links, carrying, carrying_sources, how);
   const RowScales with = row_scales(h, links, all, group_by_source(h, links), how);
   EXPECT_LT(without.received.size(), with.received.size());

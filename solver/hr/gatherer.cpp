@@ -26,7 +26,11 @@ Gatherer::Gatherer(const Scene& scene, Hierarchy& h, const std::vector<Link>& li
       cluster_sent_(h.elements.size()),
       leaf_light_(leaf_light) {
   for (size_t e = 0; e < h.elements.size(); ++e) sent_[e] = cluster_sent_[e] = h.elements[e].radiosity;
-  if (rows.per_link()) carried_.resize(links.size());
+  if (rows.per_link()) {
+    carried_.resize(links.size());
+    moments_.resize(h.elements.size());
+    smooth_irradiance_.resize(h.elements.size());
+  }
   pull_cluster_radiosity(clusters_, h_);
   if (cluster_links.empty()) return;
   const std::size_t n = cluster_links.size();
@@ -83,13 +87,48 @@ Rgb Gatherer::absorbed() const {
   return sum;
 }
 
+namespace {
+// The offset of a's centroid from b's in b's patch's axes.
+std::pair<double, double> offset(const Surface& a, const Surface& b, const PlaneAxes& axes) {
+  const Vec3 d = a.centroid - b.centroid;
+  return {dot(d, axes.u), dot(d, axes.v)};
+}
+}  // namespace
+
+void Gatherer::pull_moments() {
+  // Children are made after their parents, so each element's are complete before it moves
+  // them to its parent's centroid.
+  const int n = static_cast<int>(h_.elements.size());
+  for (int e = 0; e < n; ++e) moments_[e] = RgbQuadratic{};
+  for (int e = n - 1; e >= 0; --e) {
+    const Element& el = h_.elements[e];
+    RgbQuadratic& m = moments_[e];
+    if (el.is_leaf()) m[0] = el.radiosity * (el.surface.area * rows_.column_scale[e]);
+    if (el.parent < 0) continue;
+    const auto [x, y] = offset(el.surface, h_.elements[el.parent].surface, rows_.axes[el.surface.patch]);
+    RgbQuadratic& p = moments_[el.parent];
+    p[0] += m[0];
+    p[1] += m[1] + m[0] * x;
+    p[2] += m[2] + m[0] * y;
+    p[3] += m[3] + m[1] * (2 * x) + m[0] * (x * x);
+    p[4] += m[4] + m[1] * y + m[2] * x + m[0] * (x * y);
+    p[5] += m[5] + m[2] * (2 * y) + m[0] * (y * y);
+  }
+}
+
 void Gatherer::send_along_links() {
+  pull_moments();
   parallel_for_index(links_.size(), [&](size_t l) {
     const int source = links_[l].source;
-    const int* leaf = rows_.leaves.data() + rows_.leaves_first[source];
     Rgb sum;
-    for (std::size_t k = rows_.sent_first[l]; k < rows_.sent_first[l + 1]; ++k)
-      sum += h_.elements[*leaf++].radiosity * rows_.sent[k];
+    if (rows_.sent_quadratic[l]) {
+      const float* q = rows_.sent.data() + rows_.sent_first[l];
+      for (int j = 0; j < 6; ++j) sum += moments_[source][j] * q[j];
+    } else {
+      const int* leaf = rows_.leaves.data() + rows_.leaves_first[source];
+      for (std::size_t k = rows_.sent_first[l]; k < rows_.sent_first[l + 1]; ++k)
+        sum += h_.elements[*leaf++].radiosity * rows_.sent[k];
+    }
     carried_[l] = {static_cast<float>(sum.r), static_cast<float>(sum.g), static_cast<float>(sum.b)};
   });
 }
@@ -102,6 +141,14 @@ void Gatherer::gather() {
       sum += carried(l) * links_[l].form_factor;
     }
     h_.elements[e].gathered = sum;
+    if (!rows_.per_link()) return;
+    RgbQuadratic& field = smooth_irradiance_[e];
+    field = RgbQuadratic{};
+    const float* q = rows_.received_quadratic.data() + rows_.received_quadratic_first[e];
+    for (int k = rows_.smooth_from[e]; k < by_receiver_.offset[e + 1]; ++k, q += 6) {
+      const Rgb c = carried(by_receiver_.order[k]);
+      for (int j = 0; j < 6; ++j) field[j] += c * q[j];
+    }
   });
 }
 
@@ -137,8 +184,13 @@ std::pair<double, double> Gatherer::push_pull(int e, std::vector<int>& path) {
       const float* received = rows_.received.data() + rows_.received_first[e];
       for (int level = 0; level < el.level; ++level) {
         const int ancestor = path[level];
-        for (int k = by_receiver_.offset[ancestor]; k < by_receiver_.offset[ancestor + 1]; ++k)
+        for (int k = by_receiver_.offset[ancestor]; k < rows_.smooth_from[ancestor]; ++k)
           el.irradiance += carried(by_receiver_.order[k]) * *received++;
+      }
+      if (el.parent >= 0) {
+        const auto [x, y] = offset(el.surface, h_.elements[el.parent].surface, rows_.axes[el.surface.patch]);
+        const RgbQuadratic& f = smooth_irradiance_[el.parent];
+        el.irradiance += f[0] + f[1] * x + f[2] * y + f[3] * (x * x) + f[4] * (x * y) + f[5] * (y * y);
       }
     } else {
       for (int level = 0; level < el.level; ++level)
@@ -159,6 +211,16 @@ std::pair<double, double> Gatherer::push_pull(int e, std::vector<int>& path) {
     return {std::max({std::fabs(d.r), std::fabs(d.g), std::fabs(d.b)}), max_channel(b)};
   }
   el.irradiance = el.level > 0 ? h_.elements[el.parent].irradiance + el.gathered : el.gathered;
+  if (rows_.per_link() && el.parent >= 0) {
+    // The parent's quadratic about this element's centroid, added to its own.
+    const auto [x, y] = offset(el.surface, h_.elements[el.parent].surface, rows_.axes[el.surface.patch]);
+    const RgbQuadratic& p = smooth_irradiance_[el.parent];
+    RgbQuadratic& f = smooth_irradiance_[e];
+    f[0] += p[0] + p[1] * x + p[2] * y + p[3] * (x * x) + p[4] * (x * y) + p[5] * (y * y);
+    f[1] += p[1] + p[3] * (2 * x) + p[4] * y;
+    f[2] += p[2] + p[4] * x + p[5] * (2 * y);
+    f[3] += p[3], f[4] += p[4], f[5] += p[5];
+  }
   next_sent_[e] = Rgb{};
   Rgb b, sent_to_clusters;
   double change = 0, largest = 0, area = 0;

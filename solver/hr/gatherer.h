@@ -5,6 +5,7 @@
 // leaf gathers along its ancestors' links itself, with its own form factors. Links with a cluster
 // end gather too, each patch of a cluster end taking and giving its share (cluster.h).
 
+#include <array>
 #include <utility>
 #include <vector>
 
@@ -32,6 +33,9 @@ class Gatherer {
  private:
   // With correction: the radiosity each link carries, from its source's leaves.
   void send_along_links();
+  // Per element, sum over its leaves x of A_x B_x (column scale) times the monomials of x's
+  // offset from it: what a link smooth at its source carries, with the link's quadratic.
+  void pull_moments();
   Rgb carried(int link) const {
     if (!rows_.per_link()) return sent_[links_[link].source];
     const CarriedRgb& c = carried_[link];
@@ -57,6 +61,12 @@ class Gatherer {
     float r = 0, g = 0, b = 0;
   };
   std::vector<CarriedRgb> carried_;
+  // A quadratic or the moments of one, per channel (RowScales's smooth links).
+  using RgbQuadratic = std::array<Rgb, 6>;
+  std::vector<RgbQuadratic> moments_;
+  // Per element, the irradiance along its smooth links as a quadratic across it, that of its
+  // ancestors' added once push_pull reaches it.
+  std::vector<RgbQuadratic> smooth_irradiance_;
   ClusterTree& clusters_;
   const std::vector<ClusterLink>& cluster_links_;
   std::vector<Rgb> from_clusters_;  // per leaf: what it gathers along links with a cluster end

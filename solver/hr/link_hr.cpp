@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <limits>
 #include <numeric>
+#include <utility>
 
 #include "solver/fields.h"
 #include "solver/hr/gatherer.h"
@@ -21,7 +22,7 @@ void solve_links(const Scene& scene, const RayCaster& caster, Solution& s, const
                  Correction correction) {
   const auto t = Clock::now();
   SolveStats& st = s.stats;
-  const LinksByElement by_receiver = group_carrying_by_receiver(s.hierarchy, s.links);
+  LinksByElement by_receiver = group_carrying_by_receiver(s.hierarchy, s.links);  // reordered by the corrections
   const auto corrections_start = Clock::now();  // the gathering needs by_receiver either way
   RowCorrection how{.correct = correction == Correction::full,
                     .tolerance = options.quadrature_tolerance,
@@ -42,11 +43,11 @@ void solve_links(const Scene& scene, const RayCaster& caster, Solution& s, const
   CorrectionCost cost;
   const RowScales rows = [&] {
     // Only the corrections read the links by source, and not while gathering.
-    const LinksByElement by_source =
+    LinksByElement by_source =
         correction == Correction::none ? LinksByElement{} : group_carrying_by_source(s.hierarchy, s.links);
     return correction == Correction::patch_sources
                ? patch_source_scales(s.hierarchy, s.links, by_receiver, by_source)
-               : row_scales(s.hierarchy, s.links, by_receiver, by_source, how, &cost);
+               : row_scales(s.hierarchy, s.links, by_receiver, std::move(by_source), how, &cost);
   }();
   st.rays += cost.rays;
   st.correction_rays += cost.rays;

@@ -43,6 +43,14 @@ void order_leaves(const Hierarchy& h, std::vector<int>& leaves, std::vector<int>
   count = leaf_counts(h);
 }
 
+// A quadratic (its coefficients) at a point (its monomials).
+template <typename Real>
+double value_of(const Real* quadratic, const Monomials& m) {
+  double sum = 0;
+  for (int j = 0; j < 6; ++j) sum += quadratic[j] * m[j];
+  return sum;
+}
+
 // Whether a link's lines found its source seen from its receiver.
 enum class Seen { not_at_all, partly, wholly };
 Seen seen(const Link& l) {
@@ -108,8 +116,8 @@ LineShares line_shares(const Hierarchy& h, const std::vector<Link>& links, const
 
 }  // namespace
 
-RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, const LinksByElement& by_receiver,
-                     const LinksByElement& by_source, const RowCorrection& how, CorrectionCost* cost) {
+RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, LinksByElement& by_receiver,
+                     LinksByElement by_source, const RowCorrection& how, CorrectionCost* cost) {
   const bool correct = how.correct;
   const int n = static_cast<int>(h.elements.size());
   RowScales rows;
@@ -131,25 +139,71 @@ RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, const L
   std::vector<int> leaf_count;
   std::vector<double> column;  // per leaf: the share of its light that reaches its links' receivers
   if (correct) {
+    order_leaves(h, rows.leaves, rows.leaves_first, leaf_count);
+    // The links smooth at an end, each element's after its others in by_receiver and by_source
+    // (smooth_from, sending_smooth_from).
+    rows.smooth_from.assign(n, 0);
+    std::vector<int> sending_smooth_from(n);
+    rows.sent_quadratic.assign(links.size(), 0);
+    for (int p = 0; p < h.patch_count; ++p) rows.axes.push_back(plane_axes(h.elements[p].surface));
+    parallel_over(n, [&](int e) {
+      const Element& el = h.elements[e];
+      auto smooth_to = [&](int other, const Link& l) {
+        return how.smooth && !el.is_leaf() && seen(l) == Seen::wholly &&
+               smooth_across(el.surface, h.elements[other].surface, how.tolerance);
+      };
+      int* first = by_receiver.order.data() + by_receiver.offset[e];
+      int* last = by_receiver.order.data() + by_receiver.offset[e + 1];
+      rows.smooth_from[e] = static_cast<int>(
+          std::stable_partition(first, last, [&](int l) { return !smooth_to(links[l].source, links[l]); }) -
+          by_receiver.order.data());
+      first = by_source.order.data() + by_source.offset[e];
+      last = by_source.order.data() + by_source.offset[e + 1];
+      int* smooth = std::stable_partition(first, last, [&](int l) { return !smooth_to(links[l].receiver, links[l]); });
+      sending_smooth_from[e] = static_cast<int>(smooth - by_source.order.data());
+      for (int* l = smooth; l != last; ++l) rows.sent_quadratic[*l] = 1;
+    });
     above.assign(n, 0);
     rows.received_first.assign(n, 0);
+    rows.received_quadratic_first.assign(n + 1, 0);
     std::size_t pairs = 0;
     for (int e = 0; e < n; ++e) {
       const int parent = h.elements[e].parent;
-      if (parent >= 0) above[e] = above[parent] + (by_receiver.offset[parent + 1] - by_receiver.offset[parent]);
+      if (parent >= 0) above[e] = above[parent] + (rows.smooth_from[parent] - by_receiver.offset[parent]);
       if (h.elements[e].is_leaf()) rows.received_first[e] = pairs, pairs += above[e];
+      rows.received_quadratic_first[e + 1] =
+          rows.received_quadratic_first[e] + 6 * (by_receiver.offset[e + 1] - rows.smooth_from[e]);
     }
-    order_leaves(h, rows.leaves, rows.leaves_first, leaf_count);
     assign_in_parallel(rows.sent_first, links.size() + 1, std::size_t{0});  // first touched on every thread
     // A hidden link carries nothing: its source's leaves have no weights in it.
     for (std::size_t l = 0; l < links.size(); ++l)
-      rows.sent_first[l + 1] =
-          rows.sent_first[l] + (seen(links[l]) == Seen::not_at_all ? 0 : leaf_count[links[l].source]);
+      rows.sent_first[l + 1] = rows.sent_first[l] + (seen(links[l]) == Seen::not_at_all ? 0
+                                                     : rows.sent_quadratic[l]        ? 6
+                                                                                     : leaf_count[links[l].source]);
     // These arrays grow with leaves x the links above them, beyond the estimate per leaf and link.
     how.limits.check(h.elements.size(), rows.leaves.size(), links.size(),
-                     (pairs + rows.sent_first.back()) * sizeof(float));
+                     (pairs + rows.sent_first.back() + rows.received_quadratic_first.back()) * sizeof(float));
     assign_in_parallel(rows.received, pairs, 0.0f);
     assign_in_parallel(rows.sent, rows.sent_first.back(), 0.0f);
+    rows.received_quadratic.resize(rows.received_quadratic_first.back());
+    // The quadratics; a leaf's column takes those of its ancestors' smooth sending links, summed
+    // per element.
+    std::vector<Monomials> sending_quadratic(n, Monomials{});
+    parallel_over(n, [&](int e) {
+      const Surface& surface = h.elements[e].surface;
+      const PlaneAxes& axes = rows.axes[surface.patch];
+      float* into = rows.received_quadratic.data() + rows.received_quadratic_first[e];
+      for (int k = rows.smooth_from[e]; k < by_receiver.offset[e + 1]; ++k, into += 6) {
+        const Monomials q = quadratic_form_factor(surface, h.elements[links[by_receiver.order[k]].source].surface, axes);
+        std::copy(q.begin(), q.end(), into);
+      }
+      for (int k = sending_smooth_from[e]; k < by_source.offset[e + 1]; ++k) {
+        const int l = by_source.order[k];
+        const Monomials q = quadratic_form_factor(surface, h.elements[links[l].receiver].surface, axes);
+        std::copy(q.begin(), q.end(), rows.sent.begin() + rows.sent_first[l]);
+        for (int j = 0; j < 6; ++j) sending_quadratic[e][j] += rows.sent[rows.sent_first[l] + j];
+      }
+    });
     std::atomic<std::uint64_t> rays = 0;
     std::vector<double> brightness(n);  // luminance, apart from the elements for the cache's sake
     parallel_over(n, [&](int e) { brightness[e] = luminance(h.elements[e].radiosity); });
@@ -242,8 +296,8 @@ RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, const L
       std::vector<Known>& known = known_per_thread.local();  // per element as a source
       auto ancestors_links = [&](auto body) {
         for (int a = h.elements[leaf].parent, end = static_cast<int>(above[leaf]); a >= 0; a = h.elements[a].parent) {
-          end -= by_receiver.offset[a + 1] - by_receiver.offset[a];
-          const int last = by_receiver.offset[a + 1];
+          end -= rows.smooth_from[a] - by_receiver.offset[a];
+          const int last = rows.smooth_from[a];
           for (int k = by_receiver.offset[a], slot = end; k < last; ++k, ++slot) {
             if (k + ahead < last) __builtin_prefetch(&links[by_receiver.order[k + ahead]]);
             body(links[by_receiver.order[k]], slot);
@@ -264,6 +318,22 @@ RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, const L
         received[slot] = static_cast<float>(scratch.visible(slot));
         known[l.source] = {received[slot], seen(l)};
       });
+      // The smooth links' factors serve the sending correction below; the column takes the
+      // ancestors' smooth sending links.
+      const PlaneAxes& axes = rows.axes[surface.patch];
+      auto smooth_links = [&](auto body) {
+        for (int a = h.elements[leaf].parent; a >= 0; a = h.elements[a].parent) {
+          const Monomials m = monomials(surface.centroid - h.elements[a].surface.centroid, axes);
+          const float* q = rows.received_quadratic.data() + rows.received_quadratic_first[a];
+          for (int k = rows.smooth_from[a]; k < by_receiver.offset[a + 1]; ++k, q += 6)
+            body(links[by_receiver.order[k]], q, m);
+        }
+      };
+      smooth_links([&](const Link& l, const float* q, const Monomials& m) {
+        known[l.source] = {static_cast<float>(value_of(q, m)), Seen::wholly};
+      });
+      for (int a = h.elements[leaf].parent; a >= 0; a = h.elements[a].parent)
+        column[leaf] += value_of(sending_quadratic[a].data(), monomials(surface.centroid - h.elements[a].surface.centroid, axes));
 
       const int position = rows.leaves_first[leaf];
       std::size_t pairs = 0;
@@ -272,7 +342,7 @@ RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, const L
       std::vector<std::size_t>& sent_at = sent_at_per_thread.local();
       sent_at.clear();
       for (int a = leaf; a >= 0; a = h.elements[a].parent) {
-        for (int k = by_source.offset[a], last = by_source.offset[a + 1]; k < last; ++k) {
+        for (int k = by_source.offset[a], last = sending_smooth_from[a]; k < last; ++k) {
           if (k + ahead < last) {
             __builtin_prefetch(&links[by_source.order[k + ahead]]);
             __builtin_prefetch(&rows.sent_first[by_source.order[k + ahead]]);
@@ -303,12 +373,14 @@ RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, const L
         rows.sent[sent_at[k]] = static_cast<float>(scratch.visible(k) * surface.area);  // power per unit B
       }
       ancestors_links([&](const Link& l, int) { known[l.source].value = -1; });
+      smooth_links([&](const Link& l, const float*, const Monomials&) { known[l.source].value = -1; });
     });
     if (cost) cost->rays = rays;
   }
 
   std::atomic<int> clamped = 0;
-  std::vector<double> send_scale(correct ? n : 0, 1);
+  std::vector<double>& send_scale = rows.column_scale;
+  send_scale.assign(correct ? n : 0, 1);
   parallel_over(n, [&](int leaf) {
     const Element& el = h.elements[leaf];
     if (!el.is_leaf()) return;
@@ -364,29 +436,47 @@ RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, const L
   // each link delivers exactly what is sent along it: the two ends' estimates of F_RS differ
   // by their quadrature and visibility errors, and a closed Cornell box created 0.4-1.8% of
   // its power from the difference.
-  UninitializedVector<double> delivered;
-  assign_in_parallel(delivered, links.size(), 0.0);
+  // Receiver by receiver, so that what its links deliver is summed over its leaves in their
+  // order, in a few values per thread, not in an array over all links. A smooth link delivers
+  // its quadratic times the sums of the receiver's leaves' areas times their monomials.
+  tbb::enumerable_thread_specific<std::vector<double>> delivered_per_thread;
   parallel_over(n, [&](int e) {
     const Element& el = h.elements[e];
-    const int from = by_receiver.offset[e], to = by_receiver.offset[e + 1];
+    const int from = by_receiver.offset[e], to = by_receiver.offset[e + 1], smooth = rows.smooth_from[e];
     if (from == to) return;
+    std::vector<double>& delivered = delivered_per_thread.local();
+    delivered.assign(to - from, 0);
     if (el.is_leaf()) {
       for (int k = from; k < to; ++k)
-        delivered[by_receiver.order[k]] =
+        delivered[k - from] =
             el.surface.area * links[by_receiver.order[k]].form_factor * rows.receive[rows.first[e] + el.level];
-      return;
+    } else {
+      Monomials area_moments{};
+      const PlaneAxes& axes = rows.axes[el.surface.patch];
+      for (int i = 0; i < leaf_count[e]; ++i) {
+        const int leaf = rows.leaves[rows.leaves_first[e] + i];
+        const Surface& surface = h.elements[leaf].surface;
+        const float* received = rows.received.data() + rows.received_first[leaf] + above[e];
+        for (int k = 0; k < smooth - from; ++k) delivered[k] += surface.area * received[k];
+        if (smooth == to) continue;
+        const Monomials m = monomials(surface.centroid - el.surface.centroid, axes);
+        for (int j = 0; j < 6; ++j) area_moments[j] += surface.area * m[j];
+      }
+      const float* q = rows.received_quadratic.data() + rows.received_quadratic_first[e];
+      for (int k = smooth; k < to; ++k, q += 6) delivered[k - from] = value_of(q, area_moments);
     }
-    for (int i = 0; i < leaf_count[e]; ++i) {
-      const int leaf = rows.leaves[rows.leaves_first[e] + i];
-      const float* received = rows.received.data() + rows.received_first[leaf] + above[e];
-      for (int k = from; k < to; ++k) delivered[by_receiver.order[k]] += h.elements[leaf].surface.area * *received++;
+    for (int k = from; k < to; ++k) {
+      const int l = by_receiver.order[k];
+      const double per_delivered = delivered[k - from] > 0 ? 1 / delivered[k - from] : 0;
+      float* sent = rows.sent.data() + rows.sent_first[l];
+      float* end = rows.sent.data() + rows.sent_first[l + 1];
+      if (rows.sent_quadratic[l]) {
+        for (; sent != end; ++sent) *sent = static_cast<float>(*sent * per_delivered);
+        continue;
+      }
+      const int* leaves = rows.leaves.data() + rows.leaves_first[links[l].source];
+      for (; sent != end; ++sent) *sent = static_cast<float>(*sent * send_scale[*leaves++] * per_delivered);
     }
-  });
-  parallel_over(links.size(), [&](std::size_t l) {
-    const int* leaves = rows.leaves.data() + rows.leaves_first[links[l].source];
-    const double per_delivered = delivered[l] > 0 ? 1 / delivered[l] : 0;
-    for (std::size_t k = rows.sent_first[l]; k < rows.sent_first[l + 1]; ++k)
-      rows.sent[k] = static_cast<float>(rows.sent[k] * send_scale[*leaves++] * per_delivered);
   });
   return rows;
 }
@@ -405,9 +495,9 @@ std::vector<double> cluster_columns(const Hierarchy& h, const ClusterTree& t, co
   return column;
 }
 
-RowScales patch_source_scales(const Hierarchy& h, const std::vector<Link>& links, const LinksByElement& by_receiver,
+RowScales patch_source_scales(const Hierarchy& h, const std::vector<Link>& links, LinksByElement& by_receiver,
                               const LinksByElement& by_source) {
-  RowScales rows = row_scales(h, links, by_receiver, by_source, RowCorrection{.correct = false});
+  RowScales rows = row_scales(h, links, by_receiver, LinksByElement{}, RowCorrection{.correct = false});
   std::vector<double> sent(h.patch_count, 0);  // sum of A_a F_a,patch / A_patch
   for (int p = 0; p < h.patch_count; ++p)
     for (int k = by_source.offset[p]; k < by_source.offset[p + 1]; ++k) {

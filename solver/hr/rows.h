@@ -58,14 +58,33 @@ struct RowScales {
   std::vector<double> send;     // on the leaf's radiosity in what that ancestor sends, by area
 
   // With correction, per leaf: F(leaf, S_j) times the link's visible fraction for each link of
-  // its ancestors, root first and each ancestor's links in by_receiver order, from received_first[leaf].
+  // its ancestors that has factors per leaf (below), root first and each ancestor's links in
+  // by_receiver order, from received_first[leaf].
   std::vector<std::size_t> received_first;
   UninitializedVector<float> received;
   // With correction, per link: the weight of each leaf of its source (in the order of leaves,
-  // from leaves_first[source]) in the radiosity the link carries, from sent_first[link].
+  // from leaves_first[source]) in the radiosity the link carries, from sent_first[link]; or
+  // for a link smooth at its source, the 6 coefficients of its quadratic, over what it delivers.
   std::vector<int> leaves, leaves_first;
   UninitializedVector<std::size_t> sent_first;
   UninitializedVector<float> sent;
+
+  // Links smooth at an end (smooth_across: wholly visible, and F(x, other end) a quadratic
+  // across that end, an interior element) take their leaves' form factors from the quadratic,
+  // in the monomials of the leaf's centroid's offset from that end's (form_factor.h), instead
+  // of one per leaf: TI at the fixed epsilon of 20,000 leaves, 6.9 M of 14.4 M receiving
+  // pairs and 10.0 M of 19.3 M sending ones. Axes per patch.
+  // Receiving: by_receiver has each element's smooth links after the others, from
+  // smooth_from[e]; their quadratics, 6 coefficients each, in received_quadratic from
+  // received_quadratic_first[e].
+  std::vector<int> smooth_from;
+  std::vector<std::size_t> received_quadratic_first;
+  std::vector<float> received_quadratic;
+  // Sending: per link, whether sent holds its quadratic; per leaf, the factor that keeps its
+  // column to 1 (the stored weights have it already).
+  std::vector<std::uint8_t> sent_quadratic;
+  std::vector<double> column_scale;
+  std::vector<PlaneAxes> axes;
 
   // With correction and clustering, per element: the factor on a leaf's radiosity in what links
   // with a cluster end carry from it (1 for an interior element); empty without clustering.
@@ -81,6 +100,7 @@ struct RowScales {
 struct RowCorrection {
   bool correct = true;      // false: only rows above 1 are scaled, and by_source is not read
   double tolerance = 1e-2;  // of the unoccluded form factors' cubature
+  bool smooth = true;       // quadratics for the links smooth at an end (RowScales)
   // With a caster: lines from each leaf for each partly visible link of its ancestry, and for
   // each partly visible link its leaves are a coarse source of, in proportion to the link's
   // share of the leaf's row or column, enough for the lines' standard deviation in the row (in
@@ -107,14 +127,16 @@ struct CorrectionCost {
 std::vector<double> cluster_columns(const Hierarchy& h, const ClusterTree& t, const std::vector<ClusterLink>& links,
                                     const ClusterLeafLight& light);
 
-RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, const LinksByElement& by_receiver,
-                     const LinksByElement& by_source, const RowCorrection& how, CorrectionCost* cost = nullptr);
+// With correction and how.smooth, each element's links in by_receiver are reordered, its smooth
+// ones last (RowScales::smooth_from).
+RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, LinksByElement& by_receiver,
+                     LinksByElement by_source, const RowCorrection& how, CorrectionCost* cost = nullptr);
 
 // The sending correction for a mesh whose leaves gather from whole patches (the uniform
 // baseline), at the cost of one pass over the links: the receivers of a patch's links tile what
 // it sees, so a leaf's light reaches F(leaf, receivers) = its own row, by reciprocity. It is one
 // factor per leaf (the per-link one would cost leaves x links).
-RowScales patch_source_scales(const Hierarchy& h, const std::vector<Link>& links, const LinksByElement& by_receiver,
+RowScales patch_source_scales(const Hierarchy& h, const std::vector<Link>& links, LinksByElement& by_receiver,
                               const LinksByElement& by_source);
 
 }  // namespace hrad
