@@ -146,14 +146,14 @@ Monomials quadratic_form_factor(const Surface& e, const Surface& source, const P
 }
 
 bool smooth_across(const Surface& e, const Surface& source, double tolerance) {
+  const Vec3 between = source.centroid - e.centroid;
+  const double distance = length(between), r = e.radius;
+  const double size = r / distance, bound = 0.3 * tolerance;
+  if (!(size * size * size < bound)) return false;  // most that are not smooth, at the cost of a root
   double e_height = std::numeric_limits<double>::infinity(), source_height = e_height;
   for (const Vec3& v : e.shape.vertices()) e_height = std::min(e_height, dot(source.normal, v - source.centroid));
   for (const Vec3& w : source.shape.vertices()) source_height = std::min(source_height, dot(e.normal, w - e.centroid));
-  if (!(e_height > 0 && source_height > 0)) return false;
-  const Vec3 between = source.centroid - e.centroid;
-  const double distance = length(between), r = e.radius;
-  const double size = r / distance;
-  if (!(size * size * (size + r / e_height) < 0.3 * tolerance)) return false;
+  if (!(e_height > 0 && source_height > 0 && size * size * (size + r / e_height) < bound)) return false;
   const Vec3 d = between / distance;
   const double cos_x = dot(e.normal, d), cos_s = -dot(source.normal, d);
   const double reach = std::max(source.radius, r) / distance, apart = distance - r;

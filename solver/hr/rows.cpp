@@ -146,22 +146,31 @@ RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, LinksBy
     std::vector<int> sending_smooth_from(n);
     rows.sent_quadratic.assign(links.size(), 0);
     for (int p = 0; p < h.patch_count; ++p) rows.axes.push_back(plane_axes(h.elements[p].surface));
+    tbb::enumerable_thread_specific<std::vector<int>> smooth_per_thread;
     parallel_over(n, [&](int e) {
       const Element& el = h.elements[e];
-      auto smooth_to = [&](int other, const Link& l) {
-        return how.smooth && !el.is_leaf() && seen(l) == Seen::wholly &&
-               smooth_across(el.surface, h.elements[other].surface, how.tolerance);
+      // Moves e's smooth links in `by` after its others; returns where they start.
+      auto smooth_last = [&](LinksByElement& by, auto other) {
+        int* first = by.order.data() + by.offset[e];
+        int* last = by.order.data() + by.offset[e + 1];
+        if (!how.smooth || el.is_leaf()) return static_cast<int>(last - by.order.data());
+        std::vector<int>& smooth = smooth_per_thread.local();
+        smooth.clear();
+        int* kept = first;
+        for (int* k = first; k != last; ++k) {
+          const Link& l = links[*k];
+          if (seen(l) == Seen::wholly && smooth_across(el.surface, h.elements[other(l)].surface, how.tolerance))
+            smooth.push_back(*k);
+          else
+            *kept++ = *k;
+        }
+        std::copy(smooth.begin(), smooth.end(), kept);
+        return static_cast<int>(kept - by.order.data());
       };
-      int* first = by_receiver.order.data() + by_receiver.offset[e];
-      int* last = by_receiver.order.data() + by_receiver.offset[e + 1];
-      rows.smooth_from[e] = static_cast<int>(
-          std::stable_partition(first, last, [&](int l) { return !smooth_to(links[l].source, links[l]); }) -
-          by_receiver.order.data());
-      first = by_source.order.data() + by_source.offset[e];
-      last = by_source.order.data() + by_source.offset[e + 1];
-      int* smooth = std::stable_partition(first, last, [&](int l) { return !smooth_to(links[l].receiver, links[l]); });
-      sending_smooth_from[e] = static_cast<int>(smooth - by_source.order.data());
-      for (int* l = smooth; l != last; ++l) rows.sent_quadratic[*l] = 1;
+      rows.smooth_from[e] = smooth_last(by_receiver, [](const Link& l) { return l.source; });
+      sending_smooth_from[e] = smooth_last(by_source, [](const Link& l) { return l.receiver; });
+      for (int k = sending_smooth_from[e]; k < by_source.offset[e + 1]; ++k)
+        rows.sent_quadratic[by_source.order[k]] = 1;
     });
     above.assign(n, 0);
     rows.received_first.assign(n, 0);
@@ -178,8 +187,8 @@ RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, LinksBy
     // A hidden link carries nothing: its source's leaves have no weights in it.
     for (std::size_t l = 0; l < links.size(); ++l)
       rows.sent_first[l + 1] = rows.sent_first[l] + (seen(links[l]) == Seen::not_at_all ? 0
-                                                     : rows.sent_quadratic[l]        ? 6
-                                                                                     : leaf_count[links[l].source]);
+                                                     : rows.sent_quadratic[l]           ? 6
+                                                                                        : leaf_count[links[l].source]);
     // These arrays grow with leaves x the links above them, beyond the estimate per leaf and link.
     how.limits.check(h.elements.size(), rows.leaves.size(), links.size(),
                      (pairs + rows.sent_first.back() + rows.received_quadratic_first.back()) * sizeof(float));
@@ -194,7 +203,8 @@ RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, LinksBy
       const PlaneAxes& axes = rows.axes[surface.patch];
       float* into = rows.received_quadratic.data() + rows.received_quadratic_first[e];
       for (int k = rows.smooth_from[e]; k < by_receiver.offset[e + 1]; ++k, into += 6) {
-        const Monomials q = quadratic_form_factor(surface, h.elements[links[by_receiver.order[k]].source].surface, axes);
+        const Monomials q =
+            quadratic_form_factor(surface, h.elements[links[by_receiver.order[k]].source].surface, axes);
         std::copy(q.begin(), q.end(), into);
       }
       for (int k = sending_smooth_from[e]; k < by_source.offset[e + 1]; ++k) {
@@ -318,22 +328,14 @@ RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, LinksBy
         received[slot] = static_cast<float>(scratch.visible(slot));
         known[l.source] = {received[slot], seen(l)};
       });
-      // The smooth links' factors serve the sending correction below; the column takes the
-      // ancestors' smooth sending links.
+      // The column takes the quadratics of the ancestors' smooth sending links. Where x's
+      // factor to a source of a smooth receiving link serves the sending correction too, it is
+      // not known here, and is integrated anew: that took 2% less time than evaluating the
+      // quadratic for every such pair.
       const PlaneAxes& axes = rows.axes[surface.patch];
-      auto smooth_links = [&](auto body) {
-        for (int a = h.elements[leaf].parent; a >= 0; a = h.elements[a].parent) {
-          const Monomials m = monomials(surface.centroid - h.elements[a].surface.centroid, axes);
-          const float* q = rows.received_quadratic.data() + rows.received_quadratic_first[a];
-          for (int k = rows.smooth_from[a]; k < by_receiver.offset[a + 1]; ++k, q += 6)
-            body(links[by_receiver.order[k]], q, m);
-        }
-      };
-      smooth_links([&](const Link& l, const float* q, const Monomials& m) {
-        known[l.source] = {static_cast<float>(value_of(q, m)), Seen::wholly};
-      });
       for (int a = h.elements[leaf].parent; a >= 0; a = h.elements[a].parent)
-        column[leaf] += value_of(sending_quadratic[a].data(), monomials(surface.centroid - h.elements[a].surface.centroid, axes));
+        column[leaf] +=
+            value_of(sending_quadratic[a].data(), monomials(surface.centroid - h.elements[a].surface.centroid, axes));
 
       const int position = rows.leaves_first[leaf];
       std::size_t pairs = 0;
@@ -373,7 +375,6 @@ RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, LinksBy
         rows.sent[sent_at[k]] = static_cast<float>(scratch.visible(k) * surface.area);  // power per unit B
       }
       ancestors_links([&](const Link& l, int) { known[l.source].value = -1; });
-      smooth_links([&](const Link& l, const float*, const Monomials&) { known[l.source].value = -1; });
     });
     if (cost) cost->rays = rays;
   }
