@@ -39,6 +39,7 @@ std::vector<std::pair<std::string, std::string>> run_metadata(const RunDescripti
       {"row_correction", s.rows_corrected ? "yes" : "no"},
       {"correction_noise", str(run.options.correction_noise)},
       {"correction_lines", str(run.options.correction_lines)},
+      {"smooth_links", run.options.smooth_links ? "yes" : "no"},
       {"correction_rays", str(s.correction_rays)},
       {"contacts", describe(run.contacts)},
       {"emitted_power", vec(Vec3{s.emitted.r, s.emitted.g, s.emitted.b})},

@@ -168,6 +168,9 @@ void add_solve_command(CLI::App& app) {
                   "fractions, no lines)")
       ->check(non_negative_number)
       ->capture_default_str();
+  cmd->add_flag("!--no-smooth-links", o->solve.smooth_links,
+                "Give the row corrections one factor per leaf for every link, also where the form factor is a "
+                "quadratic across the link's end");
   cmd->add_option("--information-samples", o->solve.information_samples, "Rays for the estimate of I_v")
       ->check(non_negative_number)
       ->capture_default_str();

@@ -39,6 +39,9 @@ struct SolveOptions {
   // in each; at most correction_lines per link (0: the links' visible fractions, no lines).
   double correction_noise = 1e-2;
   int correction_lines = 64;
+  // hr: the corrections take the leaves' factors of links smooth at an end from a quadratic
+  // across it (rows.h); false: one factor per leaf for every link.
+  bool smooth_links = true;
   // hr: start from the root cluster linked to itself and refine through a cluster tree over the
   // patches (cluster.h); false: from a link between every pair of patches that face each other.
   // hmcr: each ray's pair descends from the root cluster's with itself, not from its patches'.

@@ -236,6 +236,59 @@ TEST(InnerIntegral, AGrazingSourceWhollyAboveTheHorizonTakesARule) {
   EXPECT_NEAR(value, exact, 5e-3 * exact);
 }
 
+// F(x, S_j) across an element E from its quadratic, where smooth_across holds, against the
+// exact inner integral at points of E, over random pairs of quads (skewed too) and triangles,
+// turned every way and at any distance: within the tolerance of the mean over E's points.
+// Without its second-order terms the quadratic errs beyond it.
+TEST(QuadraticFormFactor, WithinTheToleranceWhereSmooth) {
+  RandomStream rng(11);
+  auto uniform = [&] { return 2 * rng.next() - 1; };
+  auto unit = [&] {
+    const Vec3 v{uniform(), uniform(), uniform()};
+    return v / length(v);
+  };
+  auto polygon = [&](const Vec3& centre, double size) {
+    const Vec3 a = unit(), b = normalize(cross(a, unit()));
+    const double skew = 0.3 * uniform();
+    if (rng.next() < 0.3) return make_triangle(centre - a * size, centre + a * size, centre + b * size);
+    return make_quad(centre + (a * -1.0 + b * -1.0) * size, centre + (a * (1 + skew) + b * -1.0) * size,
+                     centre + (a + b * (1 - skew)) * size, centre + (a * -1.0 + b) * size);
+  };
+  for (const double tolerance : {1e-2, 3e-2}) {
+    double worst = 0, worst_linear = 0;
+    int smooth = 0;
+    for (int i = 0; i < 200000 && smooth < 4000; ++i) {
+      const Surface e = make_surface(polygon({0, 0, 0}, 1));
+      const double r = rng.next();
+      const Surface source = make_surface(polygon(unit() * (4 + 60 * r * r), 0.2 + 4 * rng.next()));
+      if (!smooth_across(e, source, tolerance)) continue;
+      ++smooth;
+      const PlaneAxes axes = plane_axes(e);
+      const Monomials q = quadratic_form_factor(e, source, axes);
+      const AreaMap map = make_area_map(e.shape);
+      std::vector<std::pair<double, double>> values;  // exact, quadratic
+      double mean = 0, error = 0, linear = 0;
+      for (int k = 0; k < 16; ++k) {
+        const Vec3 x = sample_point(map, rng.next(), rng.next());
+        const Monomials m = monomials(x - e.centroid, axes);
+        double value = 0, first_order = 0;
+        for (int j = 0; j < 6; ++j) value += q[j] * m[j], first_order += j < 3 ? q[j] * m[j] : 0;
+        const double exact = point_to_polygon(x, e.normal, source);
+        mean += exact / 16;
+        error = std::max(error, std::fabs(value - exact));
+        linear = std::max(linear, std::fabs(first_order - exact));
+      }
+      worst = std::max(worst, error / mean / tolerance);
+      worst_linear = std::max(worst_linear, linear / mean / tolerance);
+    }
+    std::printf("measured: at a tolerance of %g, %d smooth pairs, within %.2f of it; to first order, %.2f\n", tolerance,
+                smooth, worst, worst_linear);
+    EXPECT_GT(smooth, 1000);
+    EXPECT_LT(worst, 1.0);
+    EXPECT_GT(worst_linear, 1.0);
+  }
+}
+
 // A small receiver tilted to a large source's plane and just above it (9 mm, where its own
 // radius is 24 mm and the source's nearest point 320 mm away): F(x, S_j) is proportional to the
 // height, which varies across the receiver by a half of itself, so one sample is not enough

@@ -214,6 +214,42 @@ TEST(RowCorrections, TheFloorsLeavesGatherWhatAFinalGatherOfTheSolutionSees) {
   EXPECT_LT(rms, 0.035);
 }
 
+// The links smooth at an end take their leaves' factors from a quadratic across it, not one
+// per leaf: the same solution to within the quadratics' error (0.04% RMS, 0.3% at most), and
+// 0.06% less power absorbed, as the leaves' own midpoint rules read such pairs 0.03-0.08% high
+// and the quadratics 0.004% low (against a tight cubature, over TI's pairs at 3,000 leaves).
+TEST(RowCorrections, SmoothLinksGatherAsFactorsPerLeafDo) {
+  const Scene scene = test::cornell_box();
+  const RayCaster caster(scene);
+  SolveOptions o;
+  o.oracle = "ti";
+  o.target_elements = 3000;
+  const Solution per_leaf = [&] {
+    SolveOptions without = o;
+    without.smooth_links = false;
+    return solve(scene, caster, without);
+  }();
+  const Solution smooth = solve(scene, caster, o);
+  ASSERT_EQ(smooth.hierarchy.elements.size(), per_leaf.hierarchy.elements.size());
+  double area = 0, squares = 0, mean = 0, worst = 0;
+  for (size_t e = 0; e < smooth.hierarchy.elements.size(); ++e) {
+    const Element &a = smooth.hierarchy.elements[e], &b = per_leaf.hierarchy.elements[e];
+    if (!a.is_leaf() || !(b.radiosity.g > 0)) continue;
+    const double difference = a.radiosity.g - b.radiosity.g;
+    area += a.surface.area, squares += a.surface.area * difference * difference;
+    mean += a.surface.area * b.radiosity.g;
+    worst = std::max(worst, std::fabs(difference) / b.radiosity.g);
+  }
+  const double rms = std::sqrt(squares / area) / (mean / area);
+  const double absorbed = smooth.stats.absorbed.g / per_leaf.stats.absorbed.g - 1;
+  std::printf("measured: the leaves' radiosity %.4f%% RMS apart, %.3f%% at most; absorbed power %+.4f%%\n",
+              100 * rms, 100 * worst, 100 * absorbed);
+  EXPECT_GT(rms, 0);  // some links were smooth
+  EXPECT_LT(rms, 1e-3);
+  EXPECT_LT(worst, 5e-3);
+  EXPECT_LT(std::fabs(absorbed), 1e-3);
+}
+
 // A link whose lines all stopped carries nothing: solving leaves it out (group_carrying_by_*),
 // and then neither its receiver's leaves nor its source's get a factor for it, while every
 // other link's receiving factors are what they were with it in.

@@ -26,6 +26,7 @@ void solve_links(const Scene& scene, const RayCaster& caster, Solution& s, const
   const auto corrections_start = Clock::now();  // the gathering needs by_receiver either way
   RowCorrection how{.correct = correction == Correction::full,
                     .tolerance = options.quadrature_tolerance,
+                    .smooth = options.smooth_links,
                     .caster = &caster,
                     .noise = options.correction_noise,
                     .lines = options.correction_lines,
