@@ -45,9 +45,9 @@ inline Monomials monomials(const Vec3& offset, const PlaneAxes& axes) {
 }
 
 // F(x, S_j) for the points x of an element E, as a quadratic in the monomials of x - E's
-// centroid: Taylor's expansion to second order about the centroid of the kernel at the nodes of
-// S_j's mean rule. Where smooth_across holds, its error is at most about 1% of the mean F(E,
-// S_j) (measured in form_factor_test.cpp), as small as the midpoint rule's on E's leaves.
+// centroid: Taylor's expansion to second order about the centroid, of the kernel at the nodes
+// of S_j's mean rule. Where smooth_across holds it is within the tolerance of F's mean over E
+// (QuadraticFormFactor.WithinTheToleranceWhereSmooth: within 0.76 of it at 1e-2, 0.53 at 3e-2).
 Monomials quadratic_form_factor(const Surface& e, const Surface& source, const PlaneAxes& axes);
 
 // Whether F(x, S_j) is a quadratic across E within the tolerance: each lies wholly in front

@@ -43,6 +43,12 @@ void order_leaves(const Hierarchy& h, std::vector<int>& leaves, std::vector<int>
   count = leaf_counts(h);
 }
 
+// An element's links lie scattered through `links`, and with millions of them (TI at 20,000
+// leaves: 3.1 M) waiting for each was a third of the corrections' loop's own work, form
+// factors and lines apart. Fetched this many ahead (with, when sending, their places in
+// `sent`), TI's corrections there took 6% less.
+constexpr int ahead = 8;
+
 // A quadratic (its coefficients) at a point (its monomials).
 template <typename Real>
 double value_of(const Real* quadratic, const Monomials& m) {
@@ -158,6 +164,7 @@ RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, LinksBy
         smooth.clear();
         int* kept = first;
         for (int* k = first; k != last; ++k) {
+          if (last - k > ahead) __builtin_prefetch(&links[k[ahead]]);
           const Link& l = links[*k];
           if (seen(l) == Seen::wholly && smooth_across(el.surface, h.elements[other(l)].surface, how.tolerance))
             smooth.push_back(*k);
@@ -202,12 +209,17 @@ RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, LinksBy
       const Surface& surface = h.elements[e].surface;
       const PlaneAxes& axes = rows.axes[surface.patch];
       float* into = rows.received_quadratic.data() + rows.received_quadratic_first[e];
-      for (int k = rows.smooth_from[e]; k < by_receiver.offset[e + 1]; ++k, into += 6) {
+      for (int k = rows.smooth_from[e], last = by_receiver.offset[e + 1]; k < last; ++k, into += 6) {
+        if (k + ahead < last) __builtin_prefetch(&links[by_receiver.order[k + ahead]]);
         const Monomials q =
             quadratic_form_factor(surface, h.elements[links[by_receiver.order[k]].source].surface, axes);
         std::copy(q.begin(), q.end(), into);
       }
-      for (int k = sending_smooth_from[e]; k < by_source.offset[e + 1]; ++k) {
+      for (int k = sending_smooth_from[e], last = by_source.offset[e + 1]; k < last; ++k) {
+        if (k + ahead < last) {
+          __builtin_prefetch(&links[by_source.order[k + ahead]]);
+          __builtin_prefetch(&rows.sent_first[by_source.order[k + ahead]]);
+        }
         const int l = by_source.order[k];
         const Monomials q = quadratic_form_factor(surface, h.elements[links[l].receiver].surface, axes);
         std::copy(q.begin(), q.end(), rows.sent.begin() + rows.sent_first[l]);
@@ -291,11 +303,6 @@ RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, LinksBy
     };
     tbb::enumerable_thread_specific<std::vector<Known>> known_per_thread{std::vector<Known>(n)};
     tbb::enumerable_thread_specific<std::vector<std::size_t>> sent_at_per_thread;
-    // An element's links lie scattered through `links`, and with millions of them (TI at 20,000
-    // leaves: 3.1 M) waiting for each was a third of the loop's own work, form factors and lines
-    // apart. Fetched a few ahead (with, when sending, their places in `sent`), TI's corrections
-    // there take 6% less.
-    constexpr int ahead = 8;
     parallel_over(rows.leaves.size(), [&](std::size_t i) {
       const int leaf = rows.leaves[i];
       how.limits.stop.check();
@@ -467,6 +474,10 @@ RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, LinksBy
       for (int k = smooth; k < to; ++k, q += 6) delivered[k - from] = value_of(q, area_moments);
     }
     for (int k = from; k < to; ++k) {
+      if (k + ahead < to) {
+        __builtin_prefetch(&links[by_receiver.order[k + ahead]]);
+        __builtin_prefetch(&rows.sent_first[by_receiver.order[k + ahead]]);
+      }
       const int l = by_receiver.order[k];
       const double per_delivered = delivered[k - from] > 0 ? 1 / delivered[k - from] : 0;
       float* sent = rows.sent.data() + rows.sent_first[l];

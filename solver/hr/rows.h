@@ -30,6 +30,12 @@
 // sum_j F(leaf, S_j) / sum_j F(ancestor, S_j), would lump the links: at a corner, where a leaf
 // sees the adjacent wall far more than its ancestor does, the wall's weight would scale the
 // light's contribution too, and leaves of different depths would alternate.
+// Where a link is smooth at an end (wholly visible, the end small next to the distance and to
+// its height above the other's plane), F(x, other end) is a quadratic across that end, and its
+// leaves take their factors from it: a receiver's leaves through a quadratic field of
+// irradiance pushed down its quadtree, a source's through its leaves' moments pulled up. On
+// TI's Cornell box this spared half of the pairs and a tenth of the corrections' time, and
+// moved no error; the leaves' own rules had read those pairs 0.03-0.08% high.
 //
 // Power is then conserved link by link, and what a leaf sends in all sums to its column,
 // sum_R F(x, R) over its links' receivers: 1 in a closed scene, to quadrature and visibility
@@ -72,8 +78,8 @@ struct RowScales {
   // Links smooth at an end (smooth_across: wholly visible, and F(x, other end) a quadratic
   // across that end, an interior element) take their leaves' form factors from the quadratic,
   // in the monomials of the leaf's centroid's offset from that end's (form_factor.h), instead
-  // of one per leaf: TI at the fixed epsilon of 20,000 leaves, 6.9 M of 14.4 M receiving
-  // pairs and 10.0 M of 19.3 M sending ones. Axes per patch.
+  // of one per leaf: TI at its fixed epsilon for 20,000 leaves, 8.5 M of 14.4 M receiving pairs
+  // (0.77 M links) and 11.9 M of 19.3 M sending ones (1.23 M links). Axes per patch.
   // Receiving: by_receiver has each element's smooth links after the others, from
   // smooth_from[e]; their quadratics, 6 coefficients each, in received_quadratic from
   // received_quadratic_first[e].
