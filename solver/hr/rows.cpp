@@ -97,14 +97,16 @@ LineShares line_shares(const Hierarchy& h, const std::vector<Link>& links, const
   std::vector<double> gathered(n, 0), received(n, 0);
   LineShares s{std::vector<double>(n, 0), std::vector<double>(n, 0), std::vector<double>(n, 0)};
   parallel_over(n, [&](int e) {
-    for (int k = by_receiver.offset[e]; k < by_receiver.offset[e + 1]; ++k) {
+    for (int k = by_receiver.offset[e], last = by_receiver.offset[e + 1]; k < last; ++k) {
+      if (k + ahead < last) __builtin_prefetch(&links[by_receiver.order[k + ahead]]);
       const Link& l = links[by_receiver.order[k]];
       const double b = brightness[l.source];
       gathered[e] += b * l.form_factor;
       if (seen(l) == Seen::partly) received[e] += b * l.form_factor / l.visibility;
     }
     const double area = h.elements[e].surface.area;
-    for (int k = by_source.offset[e]; k < by_source.offset[e + 1]; ++k) {
+    for (int k = by_source.offset[e], last = by_source.offset[e + 1]; k < last; ++k) {
+      if (k + ahead < last) __builtin_prefetch(&links[by_source.order[k + ahead]]);
       const Link& l = links[by_source.order[k]];
       if (seen(l) == Seen::partly)
         s.column[e] += h.elements[l.receiver].surface.area * l.form_factor / (l.visibility * area);
