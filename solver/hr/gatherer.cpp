@@ -88,10 +88,14 @@ Rgb Gatherer::absorbed() const {
 }
 
 namespace {
-// The offset of a's centroid from b's in b's patch's axes.
-std::pair<double, double> offset(const Surface& a, const Surface& b, const PlaneAxes& axes) {
-  const Vec3 d = a.centroid - b.centroid;
-  return {dot(d, axes.u), dot(d, axes.v)};
+// The monomials of an element's centroid's offset from its parent's, in their patch's axes.
+Monomials from_parent(const Hierarchy& h, const Element& el, const std::vector<PlaneAxes>& axes) {
+  return monomials(el.surface.centroid - h.elements[el.parent].surface.centroid, axes[el.surface.patch]);
+}
+Rgb value_at(const RgbQuadratic& q, const Monomials& m) {
+  Rgb sum;
+  for (int j = 0; j < 6; ++j) sum += q[j] * m[j];
+  return sum;
 }
 }  // namespace
 
@@ -105,7 +109,8 @@ void Gatherer::pull_moments() {
     RgbQuadratic& m = moments_[e];
     if (el.is_leaf()) m[0] = el.radiosity * (el.surface.area * rows_.column_scale[e]);
     if (el.parent < 0) continue;
-    const auto [x, y] = offset(el.surface, h_.elements[el.parent].surface, rows_.axes[el.surface.patch]);
+    const Monomials offset = from_parent(h_, el, rows_.axes);
+    const double x = offset[1], y = offset[2];
     RgbQuadratic& p = moments_[el.parent];
     p[0] += m[0];
     p[1] += m[1] + m[0] * x;
@@ -187,11 +192,7 @@ std::pair<double, double> Gatherer::push_pull(int e, std::vector<int>& path) {
         for (int k = by_receiver_.offset[ancestor]; k < rows_.smooth_from[ancestor]; ++k)
           el.irradiance += carried(by_receiver_.order[k]) * *received++;
       }
-      if (el.parent >= 0) {
-        const auto [x, y] = offset(el.surface, h_.elements[el.parent].surface, rows_.axes[el.surface.patch]);
-        const RgbQuadratic& f = smooth_irradiance_[el.parent];
-        el.irradiance += f[0] + f[1] * x + f[2] * y + f[3] * (x * x) + f[4] * (x * y) + f[5] * (y * y);
-      }
+      if (el.parent >= 0) el.irradiance += value_at(smooth_irradiance_[el.parent], from_parent(h_, el, rows_.axes));
     } else {
       for (int level = 0; level < el.level; ++level)
         el.irradiance += h_.elements[path[level]].gathered * rows_.receiving(e, level);
@@ -213,10 +214,11 @@ std::pair<double, double> Gatherer::push_pull(int e, std::vector<int>& path) {
   el.irradiance = el.level > 0 ? h_.elements[el.parent].irradiance + el.gathered : el.gathered;
   if (rows_.per_link() && el.parent >= 0) {
     // The parent's quadratic about this element's centroid, added to its own.
-    const auto [x, y] = offset(el.surface, h_.elements[el.parent].surface, rows_.axes[el.surface.patch]);
+    const Monomials offset = from_parent(h_, el, rows_.axes);
+    const double x = offset[1], y = offset[2];
     const RgbQuadratic& p = smooth_irradiance_[el.parent];
     RgbQuadratic& f = smooth_irradiance_[e];
-    f[0] += p[0] + p[1] * x + p[2] * y + p[3] * (x * x) + p[4] * (x * y) + p[5] * (y * y);
+    f[0] += value_at(p, offset);
     f[1] += p[1] + p[3] * (2 * x) + p[4] * y;
     f[2] += p[2] + p[4] * x + p[5] * (2 * y);
     f[3] += p[3], f[4] += p[4], f[5] += p[5];

@@ -14,6 +14,10 @@
 
 namespace hrad {
 
+// A quadratic across an element (coefficients of its monomials, form_factor.h), or the
+// moments of one, per channel: for RowScales's smooth links.
+using RgbQuadratic = std::array<Rgb, 6>;
+
 struct Iteration {
   int count = 0;
   double residual = 0;
@@ -61,8 +65,6 @@ class Gatherer {
     float r = 0, g = 0, b = 0;
   };
   std::vector<CarriedRgb> carried_;
-  // A quadratic or the moments of one, per channel (RowScales's smooth links).
-  using RgbQuadratic = std::array<Rgb, 6>;
   std::vector<RgbQuadratic> moments_;
   // Per element, the irradiance along its smooth links as a quadratic across it, that of its
   // ancestors' added once push_pull reaches it.
