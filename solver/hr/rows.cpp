@@ -203,7 +203,7 @@ RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, LinksBy
                      (pairs + rows.sent_first.back() + rows.received_quadratic_first.back()) * sizeof(float));
     assign_in_parallel(rows.received, pairs, 0.0f);
     assign_in_parallel(rows.sent, rows.sent_first.back(), 0.0f);
-    rows.received_quadratic.resize(rows.received_quadratic_first.back());
+    rows.received_quadratic.resize(rows.received_quadratic_first.back());  // each written below
     // The quadratics; a leaf's column takes those of its ancestors' smooth sending links, summed
     // per element.
     std::vector<Monomials> sending_quadratic(n, Monomials{});

@@ -85,7 +85,7 @@ struct RowScales {
   // received_quadratic_first[e].
   std::vector<int> smooth_from;
   std::vector<std::size_t> received_quadratic_first;
-  std::vector<float> received_quadratic;
+  UninitializedVector<float> received_quadratic;
   // Sending: per link, whether sent holds its quadratic; per leaf, the factor that keeps its
   // column to 1 (the stored weights have it already).
   std::vector<std::uint8_t> sent_quadratic;
