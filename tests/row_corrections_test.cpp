@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <string>
 
 #include "io/scene_reader.h"
 #include "solver/form_factor.h"
@@ -23,6 +24,14 @@ namespace hrad {
 namespace {
 
 using test::rectangle;
+
+// Options for an oracle's solve at a leaf budget.
+SolveOptions at_budget(const std::string& oracle, int leaves) {
+  SolveOptions o;
+  o.oracle = oracle;
+  o.target_elements = leaves;
+  return o;
+}
 
 // The corrections' arrays are made without values and filled in parallel: every entry must be
 // written, over chunks of 2^18 and the remainder, and again when the array is taken anew.
@@ -85,9 +94,7 @@ TEST(RowCorrections, NoBeadsAlongACorner) {
   Scene scene = corner();
   RayCaster caster(scene);
   for (std::string oracle : {"ks", "rs", "mi", "ti"}) {
-    SolveOptions o;
-    o.oracle = oracle;
-    o.target_elements = 3000;
+    const SolveOptions o = at_budget(oracle, 3000);
     Solution s = solve(scene, caster, o);
     const auto values = along_the_edge(scene, s, 0.002);
     ASSERT_GE(values.size(), 20u) << oracle << " did not refine along the edge";
@@ -120,9 +127,7 @@ TEST(RowCorrections, AClosedRoomWithABlockAbsorbsWhatItEmits) {
   Scene scene = room_with_block();
   RayCaster caster(scene);
   for (std::string oracle : {"tp", "ks", "mi"}) {
-    SolveOptions o;
-    o.oracle = oracle;
-    o.target_elements = 2000;
+    const SolveOptions o = at_budget(oracle, 2000);
     const Solution s = solve(scene, caster, o);
     const double lost = 1 - s.stats.absorbed.g / s.stats.emitted.g;
     std::printf("measured: %s loses %.2f%% of the power\n", oracle.c_str(), 100 * lost);
@@ -147,9 +152,7 @@ TEST_P(ClosedBox, AbsorbsWhatItEmits) {
   // (TP, TI, RS) to 0.40% (IS, MI); with eight lines for every leaf and link, KS lost 0.73%.
   Scene scene = read_scene("cornell_box_closed");
   RayCaster caster(scene);
-  SolveOptions o;
-  o.oracle = GetParam();
-  o.target_elements = closed_box_leaves;
+  const SolveOptions o = at_budget(GetParam(), closed_box_leaves);
   const Solution s = solve(scene, caster, o);
   const double lost = 1 - s.stats.absorbed.g / s.stats.emitted.g;
   std::printf("measured: %s loses %.2f%% of the power\n", o.oracle.c_str(), 100 * lost);
@@ -196,9 +199,7 @@ TEST(RowCorrections, TheFloorsLeavesGatherWhatAFinalGatherOfTheSolutionSees) {
   // of its lit part (a floor strip at the short block's foot gathered 0.039 for 0.021).
   Scene scene = test::cornell_box();
   RayCaster caster(scene);
-  SolveOptions o;
-  o.oracle = "tp";
-  o.target_elements = 2000;
+  const SolveOptions o = at_budget("tp", 2000);
   const Solution s = solve(scene, caster, o);
   double area = 0, squares = 0, gathered = 0;
   for (int e = 0; e < static_cast<int>(s.hierarchy.elements.size()); ++e) {
@@ -216,14 +217,13 @@ TEST(RowCorrections, TheFloorsLeavesGatherWhatAFinalGatherOfTheSolutionSees) {
 
 // The links smooth at an end take their leaves' factors from a quadratic across it, not one
 // per leaf: the same solution to within the quadratics' error (0.04% RMS, 0.3% at most), and
-// 0.06% less power absorbed, as the leaves' own midpoint rules read such pairs 0.03-0.08% high
-// and the quadratics 0.004% low (against a tight cubature, over TI's pairs at 3,000 leaves).
+// 0.06% less power absorbed: against a tight cubature (a scratch build, over TI's smooth pairs
+// at its fixed epsilon for 20,000 leaves) the leaves' own rules read them 0.05% high on
+// average, the quadratics 0.006%.
 TEST(RowCorrections, SmoothLinksGatherAsFactorsPerLeafDo) {
   const Scene scene = test::cornell_box();
   const RayCaster caster(scene);
-  SolveOptions o;
-  o.oracle = "ti";
-  o.target_elements = 3000;
+  const SolveOptions o = at_budget("ti", 3000);
   const Solution per_leaf = [&] {
     SolveOptions without = o;
     without.smooth_links = false;
@@ -256,9 +256,7 @@ TEST(RowCorrections, SmoothLinksGatherAsFactorsPerLeafDo) {
 TEST(RowCorrections, TheLinksThatCarryNothingGetNoFactors) {
   const Scene scene = test::cornell_box();
   const RayCaster caster(scene);
-  SolveOptions o;
-  o.oracle = "tp";
-  o.target_elements = 2000;
+  const SolveOptions o = at_budget("tp", 2000);
   const Solution s = solve(scene, caster, o);
   const Hierarchy& h = s.hierarchy;
   const std::vector<Link>& links = s.links;

@@ -35,7 +35,7 @@
 // leaves take their factors from it: a receiver's leaves through a quadratic field of
 // irradiance pushed down its quadtree, a source's through its leaves' moments pulled up. On
 // TI's Cornell box this spared half of the pairs and a tenth of the corrections' time, and
-// moved no error; the leaves' own rules had read those pairs 0.03-0.08% high.
+// moved no error; the leaves' own rules had read those pairs 0.05% high on average.
 //
 // Power is then conserved link by link, and what a leaf sends in all sums to its column,
 // sum_R F(x, R) over its links' receivers: 1 in a closed scene, to quadrature and visibility
