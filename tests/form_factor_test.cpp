@@ -32,6 +32,16 @@ using test::perpendicular_rectangles;
 using test::point_to_corner_rectangle;
 using test::rectangle;
 
+// Numbers uniform in [-1, 1) and directions uniform in a cube's, from one stream.
+struct RandomVectors {
+  RandomStream rng;
+  double uniform() { return 2 * rng.next() - 1; }
+  Vec3 unit() {
+    const Vec3 v{uniform(), uniform(), uniform()};
+    return v / length(v);
+  }
+};
+
 TEST(PointKernel, FacingPointsAndBackFaces) {
   Vec3 up{0, 0, 1}, down{0, 0, -1};
   EXPECT_DOUBLE_EQ(point_kernel({0, 0, 0}, up, {0, 0, 2}, down), 1 / (pi * 4));
@@ -186,12 +196,10 @@ TEST(UnoccludedFormFactor, ASourceAFewSizesAwayTakesGaussPoints) {
 // within the tolerance, and some of them by a rule. Then a wall's element at a floor's level seen from the floor far
 // away, as a Cornell box's floor leaves see the walls.
 TEST(InnerIntegral, AGrazingSourceWhollyAboveTheHorizonTakesARule) {
-  RandomStream rng(5);
-  auto uniform = [&] { return 2 * rng.next() - 1; };
-  auto unit = [&] {
-    const Vec3 v{uniform(), uniform(), uniform()};
-    return v / length(v);
-  };
+  RandomVectors random{RandomStream(5)};
+  RandomStream& rng = random.rng;
+  auto uniform = [&] { return random.uniform(); };
+  auto unit = [&] { return random.unit(); };
   const double tolerance = 3e-2;
   double worst = 0;
   int admitted = 0, by_rule = 0;
@@ -241,12 +249,10 @@ TEST(InnerIntegral, AGrazingSourceWhollyAboveTheHorizonTakesARule) {
 // turned every way and at any distance: within the tolerance of the mean over E's points.
 // Without its second-order terms the quadratic errs beyond it.
 TEST(QuadraticFormFactor, WithinTheToleranceWhereSmooth) {
-  RandomStream rng(11);
-  auto uniform = [&] { return 2 * rng.next() - 1; };
-  auto unit = [&] {
-    const Vec3 v{uniform(), uniform(), uniform()};
-    return v / length(v);
-  };
+  RandomVectors random{RandomStream(11)};
+  RandomStream& rng = random.rng;
+  auto uniform = [&] { return random.uniform(); };
+  auto unit = [&] { return random.unit(); };
   auto polygon = [&](const Vec3& centre, double size) {
     const Vec3 a = unit(), b = normalize(cross(a, unit()));
     const double skew = 0.3 * uniform();

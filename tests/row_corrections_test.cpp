@@ -242,8 +242,8 @@ TEST(RowCorrections, SmoothLinksGatherAsFactorsPerLeafDo) {
   }
   const double rms = std::sqrt(squares / area) / (mean / area);
   const double absorbed = smooth.stats.absorbed.g / per_leaf.stats.absorbed.g - 1;
-  std::printf("measured: the leaves' radiosity %.4f%% RMS apart, %.3f%% at most; absorbed power %+.4f%%\n",
-              100 * rms, 100 * worst, 100 * absorbed);
+  std::printf("measured: the leaves' radiosity %.4f%% RMS apart, %.3f%% at most; absorbed power %+.4f%%\n", 100 * rms,
+              100 * worst, 100 * absorbed);
   EXPECT_GT(rms, 0);  // some links were smooth
   EXPECT_LT(rms, 1e-3);
   EXPECT_LT(worst, 5e-3);
