@@ -34,7 +34,7 @@
 // its height above the other's plane), F(x, other end) is a quadratic across that end, and its
 // leaves take their factors from it: a receiver's leaves through a quadratic field of
 // irradiance pushed down its quadtree, a source's through its leaves' moments pulled up. On
-// TI's Cornell box this spared half of the pairs and a tenth of the corrections' time, and
+// TI's Cornell box this spared three fifths of the pairs and a sixth of the corrections' time, and
 // moved no error; the leaves' own rules had read those pairs 0.05% high on average.
 //
 // Power is then conserved link by link, and what a leaf sends in all sums to its column,
