@@ -81,6 +81,20 @@ double mean_by_rule(const Surface& s, Integrand f) {
   return mean;
 }
 
+// Whether S_j's centroid, or its 2 x 2 Gauss points, give the inner integral within the
+// tolerance from `apart` away (squared, as S_j's radius is), a grazing view adding t to their
+// errors (inner_integral).
+bool centroid_rule_holds(double apart2, double source_radius2, double grazing, double tolerance) {
+  return apart2 * tolerance > 2 * source_radius2 * (2 + grazing);
+}
+bool gauss_rule_holds(double apart2, double source_radius2, double grazing, double tolerance) {
+  return apart2 * apart2 * tolerance > 16 * source_radius2 * source_radius2 * (1 + grazing);
+}
+// t = |n_x . n_S| cos_S / cos_x.
+double grazing_factor(const Vec3& nx, const Surface& source, double cos_x, double cos_s) {
+  return std::fabs(dot(nx, source.normal)) * cos_s / cos_x;
+}
+
 }  // namespace
 
 double inner_integral(const Vec3& x, const Vec3& nx, double x_radius, const Surface& source, const Vec3& between,
@@ -102,11 +116,11 @@ double inner_integral(const Vec3& x, const Vec3& nx, double x_radius, const Surf
     if (!(cos_x > 0 && cos_s > 0)) return point_to_polygon(x, nx, source);
     for (const Vec3& v : source.shape.vertices())
       if (!(dot(nx, v - x) >= 0)) return point_to_polygon(x, nx, source);
-    grazing = std::fabs(dot(nx, source.normal)) * cos_s / cos_x;
+    grazing = grazing_factor(nx, source, cos_x, cos_s);
   }
-  if (apart2 * tolerance > 2 * source_radius2 * (2 + grazing))
+  if (centroid_rule_holds(apart2, source_radius2, grazing, tolerance))
     return source.area * cos_x * cos_s * per_distance * per_distance / std::numbers::pi;
-  if (source.shape.count == 4 && apart2 * apart2 * tolerance > 16 * source_radius2 * source_radius2 * (1 + grazing))
+  if (source.shape.count == 4 && gauss_rule_holds(apart2, source_radius2, grazing, tolerance))
     return source.area * mean_by_rule(source, [&](const Vec3& y) { return point_kernel(x, nx, y, source.normal); });
   return point_to_polygon(x, nx, source);
 }
@@ -157,10 +171,10 @@ bool smooth_across(const Surface& e, const Surface& source, double tolerance) {
   const Vec3 d = between / distance;
   const double cos_x = dot(e.normal, d), cos_s = -dot(source.normal, d);
   const double reach = std::max(source.radius, r) / distance, apart = distance - r;
-  const double grazing = cos_x <= reach || cos_s <= reach ? std::fabs(dot(e.normal, source.normal)) * cos_s / cos_x : 0;
+  const double grazing = cos_x <= reach || cos_s <= reach ? grazing_factor(e.normal, source, cos_x, cos_s) : 0;
   const double apart2 = apart * apart, source_radius2 = source.radius * source.radius;
-  return source.shape.count == 4 ? apart2 * apart2 * tolerance > 16 * source_radius2 * source_radius2 * (1 + grazing)
-                                 : apart2 * tolerance > 2 * source_radius2 * (2 + grazing);
+  return source.shape.count == 4 ? gauss_rule_holds(apart2, source_radius2, grazing, tolerance)
+                                 : centroid_rule_holds(apart2, source_radius2, grazing, tolerance);
 }
 
 namespace {

@@ -43,6 +43,34 @@ inline Monomials monomials(const Vec3& offset, const PlaneAxes& axes) {
   const double x = dot(offset, axes.u), y = dot(offset, axes.v);
   return {1, x, y, x * x, x * y, y * y};
 }
+// A quadratic with these 6 coefficients (numbers, or colours) at a point of these monomials.
+template <typename Coefficients>
+auto quadratic_at(const Coefficients& c, const Monomials& m) {
+  auto sum = c[0] * m[0];
+  for (int j = 1; j < 6; ++j) sum += c[j] * m[j];
+  return sum;
+}
+// The same quadratic, of offsets from a point (x, y) away from c's origin.
+template <typename T>
+std::array<T, 6> quadratic_about(const std::array<T, 6>& c, double x, double y) {
+  return {quadratic_at(c, Monomials{1, x, y, x * x, x * y, y * y}),
+          c[1] + c[3] * (2 * x) + c[4] * y,
+          c[2] + c[4] * x + c[5] * (2 * y),
+          c[3],
+          c[4],
+          c[5]};
+}
+// Moments m (sums of weights times the monomials of offsets from an origin) about an origin
+// that the first lies (x, y) from.
+template <typename T>
+std::array<T, 6> moments_about(const std::array<T, 6>& m, double x, double y) {
+  return {m[0],
+          m[1] + m[0] * x,
+          m[2] + m[0] * y,
+          m[3] + m[1] * (2 * x) + m[0] * (x * x),
+          m[4] + m[1] * y + m[2] * x + m[0] * (x * y),
+          m[5] + m[2] * (2 * y) + m[0] * (y * y)};
+}
 
 // F(x, S_j) for the points x of an element E, as a quadratic in the monomials of x - E's
 // centroid: Taylor's expansion to second order about the centroid, of the kernel at the nodes

@@ -295,6 +295,31 @@ TEST(QuadraticFormFactor, WithinTheToleranceWhereSmooth) {
   }
 }
 
+// A quadratic moved to another origin is the same function there, and moments moved to
+// another origin are the moments about it: what the gathering pushes down and pulls up through
+// the quadtree for the links smooth at an end (rows.h), checked against direct sums.
+TEST(QuadraticFormFactor, MovedToAnotherOriginQuadraticsAndMomentsAgree) {
+  RandomVectors random{RandomStream(13)};
+  const PlaneAxes axes{{1, 0, 0}, {0, 1, 0}};
+  for (int trial = 0; trial < 100; ++trial) {
+    std::array<double, 6> c;
+    for (double& coefficient : c) coefficient = random.uniform();
+    const Vec3 origin{random.uniform(), random.uniform(), 0};
+    const std::array<double, 6> moved = quadratic_about(c, origin.x, origin.y);
+    std::array<double, 6> moments{}, moments_at_origin{};
+    for (int k = 0; k < 20; ++k) {
+      const Vec3 x{random.uniform(), random.uniform(), 0};
+      EXPECT_NEAR(quadratic_at(moved, monomials(x - origin, axes)), quadratic_at(c, monomials(x, axes)), 1e-12);
+      const double weight = random.uniform();
+      const Monomials about_origin = monomials(x - origin, axes), about_zero = monomials(x, axes);
+      for (int j = 0; j < 6; ++j)
+        moments_at_origin[j] += weight * about_origin[j], moments[j] += weight * about_zero[j];
+    }
+    const std::array<double, 6> pulled = moments_about(moments_at_origin, origin.x, origin.y);
+    for (int j = 0; j < 6; ++j) EXPECT_NEAR(pulled[j], moments[j], 1e-12) << j;
+  }
+}
+
 // A small receiver tilted to a large source's plane and just above it (9 mm, where its own
 // radius is 24 mm and the source's nearest point 320 mm away): F(x, S_j) is proportional to the
 // height, which varies across the receiver by a half of itself, so one sample is not enough

@@ -92,11 +92,6 @@ namespace {
 Monomials from_parent(const Hierarchy& h, const Element& el, const std::vector<PlaneAxes>& axes) {
   return monomials(el.surface.centroid - h.elements[el.parent].surface.centroid, axes[el.surface.patch]);
 }
-Rgb value_at(const RgbQuadratic& q, const Monomials& m) {
-  Rgb sum;
-  for (int j = 0; j < 6; ++j) sum += q[j] * m[j];
-  return sum;
-}
 }  // namespace
 
 void Gatherer::pull_moments() {
@@ -110,14 +105,8 @@ void Gatherer::pull_moments() {
     if (el.is_leaf()) m[0] = el.radiosity * (el.surface.area * rows_.column_scale[e]);
     if (el.parent < 0) continue;
     const Monomials offset = from_parent(h_, el, rows_.axes);
-    const double x = offset[1], y = offset[2];
-    RgbQuadratic& p = moments_[el.parent];
-    p[0] += m[0];
-    p[1] += m[1] + m[0] * x;
-    p[2] += m[2] + m[0] * y;
-    p[3] += m[3] + m[1] * (2 * x) + m[0] * (x * x);
-    p[4] += m[4] + m[1] * y + m[2] * x + m[0] * (x * y);
-    p[5] += m[5] + m[2] * (2 * y) + m[0] * (y * y);
+    const RgbQuadratic moved = moments_about(m, offset[1], offset[2]);
+    for (int j = 0; j < 6; ++j) moments_[el.parent][j] += moved[j];
   }
 }
 
@@ -192,7 +181,7 @@ std::pair<double, double> Gatherer::push_pull(int e, std::vector<int>& path) {
         for (int k = by_receiver_.offset[ancestor]; k < rows_.smooth_from[ancestor]; ++k)
           el.irradiance += carried(by_receiver_.order[k]) * *received++;
       }
-      if (el.parent >= 0) el.irradiance += value_at(smooth_irradiance_[el.parent], from_parent(h_, el, rows_.axes));
+      if (el.parent >= 0) el.irradiance += quadratic_at(smooth_irradiance_[el.parent], from_parent(h_, el, rows_.axes));
     } else {
       for (int level = 0; level < el.level; ++level)
         el.irradiance += h_.elements[path[level]].gathered * rows_.receiving(e, level);
@@ -215,13 +204,8 @@ std::pair<double, double> Gatherer::push_pull(int e, std::vector<int>& path) {
   if (rows_.per_link() && el.parent >= 0) {
     // The parent's quadratic about this element's centroid, added to its own.
     const Monomials offset = from_parent(h_, el, rows_.axes);
-    const double x = offset[1], y = offset[2];
-    const RgbQuadratic& p = smooth_irradiance_[el.parent];
-    RgbQuadratic& f = smooth_irradiance_[e];
-    f[0] += value_at(p, offset);
-    f[1] += p[1] + p[3] * (2 * x) + p[4] * y;
-    f[2] += p[2] + p[4] * x + p[5] * (2 * y);
-    f[3] += p[3], f[4] += p[4], f[5] += p[5];
+    const RgbQuadratic moved = quadratic_about(smooth_irradiance_[el.parent], offset[1], offset[2]);
+    for (int j = 0; j < 6; ++j) smooth_irradiance_[e][j] += moved[j];
   }
   next_sent_[e] = Rgb{};
   Rgb b, sent_to_clusters;

@@ -49,14 +49,6 @@ void order_leaves(const Hierarchy& h, std::vector<int>& leaves, std::vector<int>
 // `sent`), TI's corrections there took 6% less.
 constexpr int ahead = 8;
 
-// A quadratic (its coefficients) at a point (its monomials).
-template <typename Real>
-double value_of(const Real* quadratic, const Monomials& m) {
-  double sum = 0;
-  for (int j = 0; j < 6; ++j) sum += quadratic[j] * m[j];
-  return sum;
-}
-
 // Whether a link's lines found its source seen from its receiver.
 enum class Seen { not_at_all, partly, wholly };
 Seen seen(const Link& l) {
@@ -344,7 +336,7 @@ RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, LinksBy
       const PlaneAxes& axes = rows.axes[surface.patch];
       for (int a = h.elements[leaf].parent; a >= 0; a = h.elements[a].parent)
         column[leaf] +=
-            value_of(sending_quadratic[a].data(), monomials(surface.centroid - h.elements[a].surface.centroid, axes));
+            quadratic_at(sending_quadratic[a], monomials(surface.centroid - h.elements[a].surface.centroid, axes));
 
       const int position = rows.leaves_first[leaf];
       std::size_t pairs = 0;
@@ -473,7 +465,7 @@ RowScales row_scales(const Hierarchy& h, const std::vector<Link>& links, LinksBy
         for (int j = 0; j < 6; ++j) area_moments[j] += surface.area * m[j];
       }
       const float* q = rows.received_quadratic.data() + rows.received_quadratic_first[e];
-      for (int k = smooth; k < to; ++k, q += 6) delivered[k - from] = value_of(q, area_moments);
+      for (int k = smooth; k < to; ++k, q += 6) delivered[k - from] = quadratic_at(q, area_moments);
     }
     for (int k = from; k < to; ++k) {
       if (k + ahead < to) {
